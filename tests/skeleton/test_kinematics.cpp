@@ -105,6 +105,51 @@ TEST_CASE("FK: size mismatches are refused, skeleton errors reported") {
     CHECK_FALSE(loco::forward_kinematics<double>(s, loco::span<const double>(d), loco::span<Eigen::Isometry3d>(none)));
 }
 
+TEST_CASE_TEMPLATE("rotation_between: the shortest arc, against Rodrigues' formula; antiparallel gives a half turn",
+                   Scalar, float, double) {
+    loco::splitmix64 rng(loco_test::logged_seed(0x5eed0a7cu, "rotation_between"));
+    const double tol = std::is_same<Scalar, float>::value ? 2e-6 : 1e-13;
+    auto rv = [&]() {
+        return Eigen::Vector3d(rng.uniform(-2.0, 2.0), rng.uniform(-2.0, 2.0), rng.uniform(-2.0, 2.0));
+    };
+    // Nearer than this to antiparallel, float's rounding of u.v (and Eigen's own threshold) make the arc arbitrary.
+    const double near = std::is_same<Scalar, float>::value ? 3e-2 : 1e-3;
+    for (int trial = 0; trial < 1000; ++trial) {
+        Eigen::Vector3d u = rv(), v = rv();
+        if (trial % 10 == 0) v = -u + near * rv();  // near-antiparallel
+        if (trial % 10 == 1) v = 3.0 * u + 1e-4 * rv();  // near-parallel
+        if (u.norm() < 1e-3 || v.norm() < 1e-3) continue;
+        const auto q = loco::rotation_between<Scalar>(u.cast<Scalar>(), v.cast<Scalar>());
+        CHECK(std::abs(static_cast<double>(q.norm()) - 1.0) < tol);
+        // Reference in double: axis n = u x v / |u x v|, angle atan2(|u x v|, u.v), Rodrigues' rotation matrix.
+        const Eigen::Vector3d a = u.normalized(), b = v.normalized();
+        const Eigen::Vector3d cr = a.cross(b);
+        // Within the documented antiparallel threshold the half-turn fallback applies (checked below).
+        if (1.0 + a.dot(b) < 10.0 * static_cast<double>(Eigen::NumTraits<Scalar>::dummy_precision())) continue;
+        const double angle = std::atan2(cr.norm(), a.dot(b));
+        Eigen::Matrix3d ref = Eigen::Matrix3d::Identity();
+        if (cr.norm() > 1e-12) {
+            const Eigen::Vector3d n = cr.normalized();
+            Eigen::Matrix3d k;
+            k << 0, -n.z(), n.y(), n.z(), 0, -n.x(), -n.y(), n.x(), 0;
+            ref += std::sin(angle) * k + (1 - std::cos(angle)) * k * k;
+        }
+        const Eigen::Matrix3d got = q.toRotationMatrix().template cast<double>();
+        const double scale = std::is_same<Scalar, float>::value ? 1.0 : 1.0 / std::max(cr.norm(), 1e-3);
+        CHECK((got - ref).cwiseAbs().maxCoeff() < tol * 50 * scale);
+        CHECK(((got * a) - b).norm() < tol * 50 * scale);
+    }
+    // Exactly antiparallel: a half turn about an axis perpendicular to u.
+    for (const Eigen::Vector3d& u : {Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(0, 0, -2), Eigen::Vector3d(1, 2, 3)}) {
+        const auto q = loco::rotation_between<Scalar>(u.cast<Scalar>(), (-u).cast<Scalar>());
+        const Eigen::Vector3d axis = q.vec().template cast<double>();
+        CHECK(std::abs(static_cast<double>(q.w())) < tol);
+        CHECK(std::abs(axis.norm() - 1.0) < tol * 10);
+        CHECK(std::abs(axis.dot(u.normalized())) < tol * 10);
+        CHECK(((q.toRotationMatrix().template cast<double>() * u) + u).norm() < tol * 50 * u.norm());
+    }
+}
+
 TEST_CASE_TEMPLATE("two-bone IK: exact for reachable targets, nearest point otherwise", Scalar, float, double) {
     using vec3 = Eigen::Matrix<Scalar, 3, 1>;
     loco::splitmix64 rng(loco_test::logged_seed(0x1c0ffeeu, "ik"));

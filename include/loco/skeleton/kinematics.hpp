@@ -37,6 +37,27 @@ inline void post_rotate_axis(Eigen::Matrix<Scalar, 3, 3>& r, int axis, Scalar an
 }
 }  // namespace detail
 
+// The shortest-arc rotation taking the direction of u onto the direction of v (both non-zero; need not be unit).
+// Same result as Eigen's Quaternion::FromTwoVectors away from the antiparallel case, without its SVD fallback
+// (which costs every translation unit several seconds of template instantiation): for u, v antiparallel the axis is
+// u.unitOrthogonal(), a half turn. noexcept, no allocation, deterministic; no trig.
+template <class Scalar>
+Eigen::Quaternion<Scalar> rotation_between(const Eigen::Matrix<Scalar, 3, 1>& u,
+                                           const Eigen::Matrix<Scalar, 3, 1>& v) noexcept {
+    const Eigen::Matrix<Scalar, 3, 1> a = u.normalized();
+    const Eigen::Matrix<Scalar, 3, 1> b = v.normalized();
+    const Scalar c = a.dot(b);
+    if (c < Scalar(-1) + Eigen::NumTraits<Scalar>::dummy_precision()) {
+        const Eigen::Matrix<Scalar, 3, 1> axis = a.unitOrthogonal();
+        return Eigen::Quaternion<Scalar>(Scalar(0), axis.x(), axis.y(), axis.z());
+    }
+    // q = (cos(t/2), sin(t/2) n) with cos t = c and a x b = sin t n: w = sqrt((1 + c)/2), vec = (a x b) / (2 w).
+    const Scalar s = std::sqrt((Scalar(1) + c) * Scalar(2));
+    const Eigen::Matrix<Scalar, 3, 1> axis = a.cross(b) / s;
+    // Unit analytically; normalised against the rounding of c near the antiparallel threshold.
+    return Eigen::Quaternion<Scalar>(s * Scalar(0.5), axis.x(), axis.y(), axis.z()).normalized();
+}
+
 // Local rotation of joint j for the given DOFs (radians).
 template <class Scalar>
 Eigen::Matrix<Scalar, 3, 3> joint_local_rotation(const skeleton& skel, int j, span<const Scalar> dofs) noexcept {
@@ -134,7 +155,6 @@ two_bone_ik_result<Scalar> two_bone_ik(const Eigen::Matrix<Scalar, 3, 1>& a, con
                                        const Eigen::Matrix<Scalar, 3, 1>& target,
                                        const Eigen::Matrix<Scalar, 3, 1>& pole) noexcept {
     using vec3 = Eigen::Matrix<Scalar, 3, 1>;
-    using quat = Eigen::Quaternion<Scalar>;
     using T = scalar_traits<Scalar>;
     two_bone_ik_result<Scalar> res;
     res.mid = b;
@@ -165,10 +185,10 @@ two_bone_ik_result<Scalar> two_bone_ik(const Eigen::Matrix<Scalar, 3, 1>& a, con
     const Scalar h = std::sqrt(std::max(l1 * l1 - x * x, Scalar(0)));
     const vec3 new_b = a + dir * x + side * h;
     const vec3 new_c = a + dir * dc;
-    res.root_delta = quat::FromTwoVectors(b - a, new_b - a);
+    res.root_delta = rotation_between<Scalar>(b - a, new_b - a);
     // After root_delta, the lower bone points along root_delta * (c - b); rotate it onto new_c - new_b.
     const vec3 lower_after_root = res.root_delta * (c - b);
-    res.mid_delta = quat::FromTwoVectors(lower_after_root, new_c - new_b);
+    res.mid_delta = rotation_between<Scalar>(lower_after_root, new_c - new_b);
     res.mid = new_b;
     res.end = new_c;
     res.reached = d >= dmin && d <= dmax;
