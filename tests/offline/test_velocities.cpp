@@ -155,3 +155,63 @@ TEST_CASE("bad input is rejected with the clip's name") {
     res = loco::offline::measure_cycle_velocities<double>(t, l, r);
     CHECK(!res.ok());
 }
+
+// The hand-written least-squares solver (Householder QR with column pivoting) against the normal equations solved
+// in long double by Gauss-Jordan elimination with partial pivoting (independent code), and its rank test.
+TEST_CASE_TEMPLATE("least_squares matches the normal equations; rank deficiency is refused", Scalar, float, double) {
+    using matx = typename loco::scalar_traits<Scalar>::matx;
+    loco::splitmix64 rng(loco_test::logged_seed(0x1ea57u, "least_squares"));
+    const double tol = std::is_same<Scalar, float>::value ? 2e-4 : 1e-10;
+    for (int trial = 0; trial < 50; ++trial) {
+        const int n = 5 + static_cast<int>(rng.next() % 60), m = 1 + static_cast<int>(rng.next() % 5) + (n > 12 ? 6 : 0);
+        const int r = 1 + static_cast<int>(rng.next() % 3);
+        matx A(n, m), B(n, r);
+        for (int i = 0; i < n; ++i) {
+            for (int j = 0; j < m; ++j) A(i, j) = static_cast<Scalar>(rng.uniform(-1.0, 1.0));
+            for (int j = 0; j < r; ++j) B(i, j) = static_cast<Scalar>(rng.uniform(-3.0, 3.0));
+        }
+        // Reference: (A^T A) x = A^T b in long double.
+        std::vector<std::vector<long double>> N(static_cast<std::size_t>(m),
+                                                std::vector<long double>(static_cast<std::size_t>(m + r), 0.0L));
+        for (int a = 0; a < m; ++a) {
+            for (int i = 0; i < n; ++i) {
+                for (int b = 0; b < m; ++b) N[size_t(a)][size_t(b)] += (long double)A(i, a) * (long double)A(i, b);
+                for (int c = 0; c < r; ++c) N[size_t(a)][size_t(m + c)] += (long double)A(i, a) * (long double)B(i, c);
+            }
+        }
+        for (int k = 0; k < m; ++k) {
+            int p = k;
+            for (int i = k + 1; i < m; ++i)
+                if (std::fabs(N[size_t(i)][size_t(k)]) > std::fabs(N[size_t(p)][size_t(k)])) p = i;
+            std::swap(N[size_t(k)], N[size_t(p)]);
+            for (int i = 0; i < m; ++i) {
+                if (i == k) continue;
+                const long double f = N[size_t(i)][size_t(k)] / N[size_t(k)][size_t(k)];
+                for (int j = k; j < m + r; ++j) N[size_t(i)][size_t(j)] -= f * N[size_t(k)][size_t(j)];
+            }
+        }
+        matx QR = A, Bw = B, X;
+        REQUIRE(loco::offline::detail::least_squares<Scalar>(QR, Bw, X));
+        REQUIRE(X.rows() == m);
+        REQUIRE(X.cols() == r);
+        for (int j = 0; j < m; ++j)
+            for (int c = 0; c < r; ++c) {
+                const long double ref = N[size_t(j)][size_t(m + c)] / N[size_t(j)][size_t(j)];
+                CHECK(std::abs(static_cast<double>(X(j, c)) - static_cast<double>(ref)) < tol * (1 + std::fabs((double)ref)));
+            }
+        // A duplicated column (and an all-zero column) make A rank deficient: refused, X untouched.
+        if (m >= 2) {
+            matx D = A, Bd = B, Xd(1, 1);
+            Xd(0, 0) = Scalar(7);
+            D.col(m - 1) = D.col(0) * Scalar(2);
+            CHECK_FALSE(loco::offline::detail::least_squares<Scalar>(D, Bd, Xd));
+            CHECK(Xd(0, 0) == Scalar(7));
+            matx Z = A, Bz = B;
+            Z.col(0).setZero();
+            CHECK_FALSE(loco::offline::detail::least_squares<Scalar>(Z, Bz, Xd));
+        }
+    }
+    // Fewer equations than unknowns: refused.
+    matx A = matx::Ones(2, 3), B = matx::Ones(2, 1), X;
+    CHECK_FALSE(loco::offline::detail::least_squares<Scalar>(A, B, X));
+}

@@ -31,12 +31,12 @@
 #include <loco/core/strict_fp.hpp>
 
 #include <Eigen/Core>
-#include <Eigen/QR>
 
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <limits>
+#include <numeric>
 #include <string>
 #include <vector>
 
@@ -108,6 +108,71 @@ std::vector<Scalar> trapezoid_weights(span<const Scalar> t) {
     return w;
 }
 
+// Linear least squares min ||A x_j - b_j|| for every column b_j of B (n x r), by Householder QR with column
+// pivoting (Golub & Van Loan, Matrix Computations, alg. 5.4.1), written out here so that the offline code does not
+// instantiate Eigen's QR module (seconds of compile time in every translation unit that builds a library). A and B
+// are overwritten; on success X (m x r) holds the solutions. Returns false (X untouched) when n < m or A is
+// numerically rank deficient: |R_kk| <= m eps max|R_jj| (Eigen's ColPivHouseholderQR default threshold).
+template <class Scalar>
+bool least_squares(typename scalar_traits<Scalar>::matx& A, typename scalar_traits<Scalar>::matx& B,
+                   typename scalar_traits<Scalar>::matx& X) {
+    const Eigen::Index n = A.rows(), m = A.cols(), r = B.cols();
+    if (n < m || B.rows() != n || m == 0) return false;
+    std::vector<Eigen::Index> perm(static_cast<std::size_t>(m));
+    std::iota(perm.begin(), perm.end(), Eigen::Index(0));
+    Scalar max_pivot = 0;
+    for (Eigen::Index k = 0; k < m; ++k) {
+        // Pivot: the remaining column of largest norm below row k (recomputed exactly; m is small).
+        Eigen::Index best = k;
+        Scalar best_norm2 = -1;
+        for (Eigen::Index j = k; j < m; ++j) {
+            Scalar s2 = 0;
+            for (Eigen::Index i = k; i < n; ++i) s2 += A(i, j) * A(i, j);
+            if (s2 > best_norm2) {
+                best_norm2 = s2;
+                best = j;
+            }
+        }
+        if (best != k) {
+            for (Eigen::Index i = 0; i < n; ++i) std::swap(A(i, k), A(i, best));
+            std::swap(perm[static_cast<std::size_t>(k)], perm[static_cast<std::size_t>(best)]);
+        }
+        const Scalar norm = std::sqrt(best_norm2);
+        if (!(norm > 0)) return false;
+        // Householder reflector H = I - v v^T / (v^T v / 2) mapping A(k:n, k) onto alpha e_1, alpha = -sign(A_kk) norm.
+        const Scalar alpha = A(k, k) > 0 ? -norm : norm;
+        const Scalar v0 = A(k, k) - alpha;
+        const Scalar half_vtv = norm * norm - A(k, k) * alpha;  // (v^T v) / 2 with v = A(k:n, k) - alpha e_1
+        auto reflect = [&](auto& M, Eigen::Index col) {
+            Scalar dot = v0 * M(k, col);
+            for (Eigen::Index i = k + 1; i < n; ++i) dot += A(i, k) * M(i, col);
+            const Scalar f = dot / half_vtv;
+            M(k, col) -= f * v0;
+            for (Eigen::Index i = k + 1; i < n; ++i) M(i, col) -= f * A(i, k);
+        };
+        if (half_vtv > 0) {
+            for (Eigen::Index j = k + 1; j < m; ++j) reflect(A, j);
+            for (Eigen::Index j = 0; j < r; ++j) reflect(B, j);
+        }
+        A(k, k) = alpha;
+        for (Eigen::Index i = k + 1; i < n; ++i) A(i, k) = 0;
+        max_pivot = std::max(max_pivot, std::abs(alpha));
+    }
+    const Scalar threshold = Scalar(m) * std::numeric_limits<Scalar>::epsilon() * max_pivot;
+    for (Eigen::Index k = 0; k < m; ++k)
+        if (!(std::abs(A(k, k)) > threshold)) return false;
+    X.resize(m, r);
+    for (Eigen::Index c = 0; c < r; ++c) {
+        for (Eigen::Index k = m - 1; k >= 0; --k) {
+            Scalar acc = B(k, c);
+            for (Eigen::Index j = k + 1; j < m; ++j) acc -= A(k, j) * B(j, c);
+            B(k, c) = acc / A(k, k);  // B's first m rows now hold the solution in pivoted order
+        }
+        for (Eigen::Index k = 0; k < m; ++k) X(perm[static_cast<std::size_t>(k)], c) = B(k, c);
+    }
+    return true;
+}
+
 // Result of fitting P(tau) = pattern(tau) + periodic(tau), tau = t - t0 in [0, T], by weighted least squares.
 // The periodic part (harmonics 1..K of the cycle frequency, per coordinate) absorbs the sway and surge of the
 // shoulders, which a plain line or circle fit would mistake for a tilt or a curvature (a lateral sway of 3 cm over a
@@ -143,10 +208,12 @@ pattern_fit<Scalar> fit_line(const std::vector<Scalar>& tau, const std::vector<S
         bx(i) = sw * x[k];
         by(i) = sw * y[k];
     }
-    Eigen::ColPivHouseholderQR<matx> qr(A);
+    matx QR = A, B(n, 2), X;
+    B.col(0) = bx;
+    B.col(1) = by;
     pattern_fit<Scalar> f;
-    if (qr.rank() < m) return f;
-    const vecx sx = qr.solve(bx), sy = qr.solve(by);
+    if (!least_squares<Scalar>(QR, B, X)) return f;
+    const vecx sx = X.col(0), sy = X.col(1);
     f.ok = sx.allFinite() && sy.allFinite();
     f.rss = (A * sx - bx).squaredNorm() + (A * sy - by).squaredNorm();
     f.p0 = sx(0);
@@ -194,10 +261,10 @@ pattern_fit<Scalar> fit_arc(const std::vector<Scalar>& tau, const std::vector<Sc
         b(2 * i) = sw * x[k];
         b(2 * i + 1) = sw * y[k];
     }
-    Eigen::ColPivHouseholderQR<matx> qr(A);
+    matx QR = A, B = b, X;
     pattern_fit<Scalar> f;
-    if (qr.rank() < m) return f;
-    const vecx sol = qr.solve(b);
+    if (!least_squares<Scalar>(QR, B, X)) return f;
+    const vecx sol = X.col(0);
     f.ok = sol.allFinite();
     f.rss = (A * sol - b).squaredNorm();
     f.p0 = sol(0);
