@@ -7,39 +7,26 @@
 //   random  uniform inside the hull, previous cell as hint;   cold  the same queries, no hint (hint = -1).
 // ns_per_query = time / queries. CGAL 5.5 (Delaunay_triangulation_3::locate, exact predicates): previous-cell hint
 // 56 ns (68), 69 ns (1e3), 372 ns (1e5); cold random 225 ns (68), 660 ns (1e3).
+#include "bench_point_sets.hpp"
+
 #include <loco/core/rng.hpp>
 #include <loco/geometry/triangulation.hpp>
 
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstddef>
+#include <cstdint>
 #include <memory>
 #include <vector>
 
 namespace {
 
-using point = std::array<double, 3>;
+using point = loco_bench::point3;
 using tri_type = loco::geometry::triangulation<double>;
 constexpr std::size_t k_queries = 4096;
-
-std::vector<point> library_shaped() {
-    std::vector<point> p;
-    const double speeds[3] = {0.5, 1.0, 1.5};
-    for (double w : {0.5, 1.0, 1.5}) p.push_back({{0, w, 0}}), p.push_back({{0, -w, 0}});
-    for (double r : {1.0, 2.0, 3.0})
-        for (double v : speeds) p.push_back({{v, v / r, 0}}), p.push_back({{v, -v / r, 0}});
-    for (double v : speeds) p.push_back({{v, 0, 0}});
-    for (int k = 1; k <= 11; ++k)
-        for (double v : speeds) p.push_back({{v, 0, v * std::sin(k * 3.14159265358979323846 / 12)}});
-    for (double v : {2.5, 3.0, 3.5}) p.push_back({{v, 0, 0}});
-    p.push_back({{3.0, 1.0, 0}});
-    p.push_back({{3.0, -1.0, 0}});
-    p.push_back({{2.5, 0, 0.5}});
-    p.push_back({{2.5, 0, -0.5}});
-    p.push_back({{0, 0, 0}});
-    return p;
-}
 
 struct fixture {
     std::vector<point> pts;
@@ -84,13 +71,7 @@ std::vector<point> make_drift(const fixture& f, bool reflect_at_hull, std::uint6
 
 fixture make(std::size_t n) {
     fixture f;
-    if (n == 68) {
-        f.pts = library_shaped();
-    } else {
-        loco::splitmix64 rng(777);
-        f.pts.resize(n);
-        for (auto& p : f.pts) p = {{rng.uniform01(), rng.uniform01(), rng.uniform01()}};
-    }
+    f.pts = n == 68 ? loco_bench::library_shaped() : loco_bench::random_cube(n, 777);
     f.tri = std::make_unique<tri_type>(std::move(tri_type::build(loco::span<const point>(f.pts.data(), f.pts.size()))).value());
     f.lo = f.hi = f.pts[0];
     for (const auto& p : f.pts)

@@ -3,51 +3,23 @@
 // symbolic perturbation). items_per_second = points per second; ns_per_point = build time / points.
 // CGAL 5.5 Delaunay_triangulation_3 (exact predicates) on this machine class: 82 us (68), 3.2 ms (1e3),
 // 0.40 s (1e5), 4.2 s (1e6), 4.6 ms (grid).
-#include <loco/core/rng.hpp>
+#include "bench_point_sets.hpp"
+
 #include <loco/geometry/triangulation.hpp>
 
 #include <benchmark/benchmark.h>
 
-#include <array>
-#include <cmath>
+#include <cstddef>
+#include <cstdint>
 #include <vector>
 
 namespace {
 
-using point = std::array<double, 3>;
+using point = loco_bench::point3;
+using loco_bench::grid10;
+using loco_bench::library_shaped;
 
-std::vector<point> library_shaped() {
-    std::vector<point> p;
-    const double speeds[3] = {0.5, 1.0, 1.5};
-    for (double w : {0.5, 1.0, 1.5}) p.push_back({{0, w, 0}}), p.push_back({{0, -w, 0}});
-    for (double r : {1.0, 2.0, 3.0})
-        for (double v : speeds) p.push_back({{v, v / r, 0}}), p.push_back({{v, -v / r, 0}});
-    for (double v : speeds) p.push_back({{v, 0, 0}});
-    for (int k = 1; k <= 11; ++k)
-        for (double v : speeds) p.push_back({{v, 0, v * std::sin(k * 3.14159265358979323846 / 12)}});
-    for (double v : {2.5, 3.0, 3.5}) p.push_back({{v, 0, 0}});
-    p.push_back({{3.0, 1.0, 0}});
-    p.push_back({{3.0, -1.0, 0}});
-    p.push_back({{2.5, 0, 0.5}});
-    p.push_back({{2.5, 0, -0.5}});
-    p.push_back({{0, 0, 0}});
-    return p;
-}
-
-std::vector<point> random_cube(std::size_t n) {
-    loco::splitmix64 rng(12345);
-    std::vector<point> p(n);
-    for (auto& x : p) x = {{rng.uniform01(), rng.uniform01(), rng.uniform01()}};
-    return p;
-}
-
-std::vector<point> grid10() {
-    std::vector<point> p;
-    for (int i = 0; i < 10; ++i)
-        for (int j = 0; j < 10; ++j)
-            for (int k = 0; k < 10; ++k) p.push_back({{double(i), double(j), double(k)}});
-    return p;
-}
+std::vector<point> random_cube(std::size_t n) { return loco_bench::random_cube(n, 12345); }
 
 void run(benchmark::State& state, const std::vector<point>& pts) {
     std::size_t cells = 0;

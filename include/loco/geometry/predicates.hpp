@@ -511,24 +511,31 @@ inline bool orient3d_filter_shewchuk(const double* a, const double* b, const dou
     if (bound_out) *bound_out = bound;
     return det > bound || -det > bound;
 }
-inline double orient3d_exact_value_shewchuk(const double* a, const double* b, const double* c,
-                                            const double* d) noexcept {
+// The exact expansion of Shewchuk's orient3d determinant (shared by the sign and the rounded value below).
+inline auto orient3d_exact_expansion_shewchuk(const double* a, const double* b, const double* c,
+                                              const double* d) noexcept {
     const auto adx = diff_xp(a[0], d[0]), bdx = diff_xp(b[0], d[0]), cdx = diff_xp(c[0], d[0]);
     const auto ady = diff_xp(a[1], d[1]), bdy = diff_xp(b[1], d[1]), cdy = diff_xp(c[1], d[1]);
     const auto adz = diff_xp(a[2], d[2]), bdz = diff_xp(b[2], d[2]), cdz = diff_xp(c[2], d[2]);
-    const auto e = adz * (bdx * cdy - cdx * bdy) + bdz * (cdx * ady - adx * cdy) + cdz * (adx * bdy - bdx * ady);
+    return adz * (bdx * cdy - cdx * bdy) + bdz * (cdx * ady - adx * cdy) + cdz * (adx * bdy - bdx * ady);
+}
+inline double orient3d_exact_value_shewchuk(const double* a, const double* b, const double* c,
+                                            const double* d) noexcept {
+    const auto e = orient3d_exact_expansion_shewchuk(a, b, c, d);
     double v = 0;
     for (int i = 0; i < e.n; ++i) v += e.c[i];  // increasing magnitude, non-overlapping: faithful enough
     return v;
 }
 inline int orient3d_exact_shewchuk(const double* a, const double* b, const double* c, const double* d) noexcept {
-    const auto adx = diff_xp(a[0], d[0]), bdx = diff_xp(b[0], d[0]), cdx = diff_xp(c[0], d[0]);
-    const auto ady = diff_xp(a[1], d[1]), bdy = diff_xp(b[1], d[1]), cdy = diff_xp(c[1], d[1]);
-    const auto adz = diff_xp(a[2], d[2]), bdz = diff_xp(b[2], d[2]), cdz = diff_xp(c[2], d[2]);
-    const auto m1 = bdx * cdy - cdx * bdy;
-    const auto m2 = cdx * ady - adx * cdy;
-    const auto m3 = adx * bdy - bdx * ady;
-    return sign(adz * m1 + bdz * m2 + cdz * m3);
+    return sign(orient3d_exact_expansion_shewchuk(a, b, c, d));
+}
+// Exact shortcut for the commonest undecided case, points on an axis-aligned plane (a library's v_l = 0 or
+// omega = 0 samples): when one coordinate of a, b, c equals d's exactly (a[k] - d[k] == 0 in IEEE arithmetic iff
+// a[k] == d[k]), a column of the determinant is exactly zero and so is the determinant.
+inline bool orient3d_zero_column(const double* a, const double* b, const double* c, const double* d) noexcept {
+    for (int k = 0; k < 3; ++k)
+        if (a[k] == d[k] && b[k] == d[k] && c[k] == d[k]) return true;
+    return false;
 }
 
 // Shewchuk's incircle (relative to d): > 0 iff d inside circle abc for counter-clockwise a, b, c.
@@ -593,8 +600,9 @@ inline bool insphere_filter(const double* a, const double* b, const double* c, c
     if (permanent_out) *permanent_out = permanent;
     return det > bound || -det > bound;
 }
+// The insphere determinant (relative to e) of the differences x, y, z, in the arithmetic of E (exact for expansions).
 template <class E>
-int insphere_from(const E (&x)[4], const E (&y)[4], const E (&z)[4]) {
+auto insphere_det(const E (&x)[4], const E (&y)[4], const E (&z)[4]) {
     const auto ab = x[0] * y[1] - x[1] * y[0];
     const auto bc = x[1] * y[2] - x[2] * y[1];
     const auto cd = x[2] * y[3] - x[3] * y[2];
@@ -609,7 +617,11 @@ int insphere_from(const E (&x)[4], const E (&y)[4], const E (&z)[4]) {
     const auto blift = x[1] * x[1] + y[1] * y[1] + z[1] * z[1];
     const auto clift = x[2] * x[2] + y[2] * y[2] + z[2] * z[2];
     const auto dlift = x[3] * x[3] + y[3] * y[3] + z[3] * z[3];
-    return sign((dlift * abc - clift * dab) + (blift * cda - alift * bcd));
+    return (dlift * abc - clift * dab) + (blift * cda - alift * bcd);
+}
+template <class E>
+int insphere_from(const E (&x)[4], const E (&y)[4], const E (&z)[4]) {
+    return sign(insphere_det(x, y, z));
 }
 constexpr double k_isp_bound_b = (5.0 + 72.0 * k_eps) * k_eps;
 inline int insphere_exact_shewchuk(const double* a, const double* b, const double* c, const double* d,
@@ -622,37 +634,17 @@ inline int insphere_exact_shewchuk(const double* a, const double* b, const doubl
             dx[k][i] = diff_xp(p[i][k], e[k]);
             exact_differences = exact_differences && dx[k][i].n == 1;
         }
-    if (exact_differences) {  // stage 2: differences are doubles; stack expansions (<= 1152 components)
-        xp<1> x[4], y[4], z[4];
-        for (int i = 0; i < 4; ++i) {
-            x[i] = make_xp(dx[0][i].c[0]);
-            y[i] = make_xp(dx[1][i].c[0]);
-            z[i] = make_xp(dx[2][i].c[0]);
-        }
-        return insphere_from(x, y, z);
-    }
-    {  // stage B (Shewchuk): the determinant of the rounded differences, exactly, within its proven error bound
+    {
+        // Stage 2 when every difference is a double (the expansions are then exact), else Shewchuk's stage B: the
+        // determinant of the rounded differences, decisive when it clears its proven error bound. Stack expansions.
         xp<1> x[4], y[4], z[4];
         for (int i = 0; i < 4; ++i) {
             x[i] = make_xp(dx[0][i].c[dx[0][i].n - 1]);
             y[i] = make_xp(dx[1][i].c[dx[1][i].n - 1]);
             z[i] = make_xp(dx[2][i].c[dx[2][i].n - 1]);
         }
-        const auto ab = x[0] * y[1] - x[1] * y[0];
-        const auto bc = x[1] * y[2] - x[2] * y[1];
-        const auto cd = x[2] * y[3] - x[3] * y[2];
-        const auto da = x[3] * y[0] - x[0] * y[3];
-        const auto ac = x[0] * y[2] - x[2] * y[0];
-        const auto bd = x[1] * y[3] - x[3] * y[1];
-        const auto abc = z[0] * bc - z[1] * ac + z[2] * ab;
-        const auto bcd = z[1] * cd - z[2] * bd + z[3] * bc;
-        const auto cda = z[2] * da + z[3] * ac + z[0] * cd;
-        const auto dab = z[3] * ab + z[0] * bd + z[1] * da;
-        const auto al = x[0] * x[0] + y[0] * y[0] + z[0] * z[0];
-        const auto bl = x[1] * x[1] + y[1] * y[1] + z[1] * z[1];
-        const auto cl = x[2] * x[2] + y[2] * y[2] + z[2] * z[2];
-        const auto dl = x[3] * x[3] + y[3] * y[3] + z[3] * z[3];
-        const auto det = (dl * abc - cl * dab) + (bl * cda - al * bcd);
+        const auto det = insphere_det(x, y, z);
+        if (exact_differences) return sign(det);
         double v = 0;
         for (int i = 0; i < det.n; ++i) v += det.c[i];
         const double bound = k_isp_bound_b * permanent;
@@ -678,6 +670,7 @@ inline int orient2d(const double* a, const double* b, const double* c) noexcept 
 inline int orient3d(const double* a, const double* b, const double* c, const double* d) noexcept {
     double det;
     if (detail::orient3d_filter_shewchuk(b, a, c, d, det)) return detail::sgn(det);  // swap a, b: loco's sign
+    if (detail::orient3d_zero_column(a, b, c, d)) return 0;
 #if defined(LOCO_GEOMETRY_FIXED_STAGE)
     bool fixed_ok;
     const int fs = detail::orient3d_fixed_shewchuk(b, a, c, d, fixed_ok);

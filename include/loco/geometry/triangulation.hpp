@@ -52,6 +52,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 #include <string>
 #include <type_traits>
@@ -200,6 +201,8 @@ private:
     int m_grid_n = 1;
     double m_grid_lo[3] = {0, 0, 0};
     double m_grid_inv[3] = {0, 0, 0};
+    double m_far_inv[3] = {0, 0, 0};  // 1 / (extent per vertex^(1/D)): a hint farther than 1.5 of these jumps
+    int m_far_n = 1;
     std::vector<int> m_grid;
 
     // ---- helpers ----
@@ -262,6 +265,31 @@ private:
         bnd[1] = k * (za * pcd + zc * pad + zd * pac);
         bnd[2] = k * (za * pbd + zb * pad + zd * pab);
         bnd[3] = k * (za * pbc + zb * pac + zc * pab);
+    }
+
+    // The same four orientations with one semi-static error bound for all of them (returned): every permanent of
+    // orient_all3 is at most 6 MX MY MZ (MX = max |X_i| etc.; rounding is monotone), so bound = K fl(MX MY MZ) with
+    // K = 6 A (1 + 1e-9) is at least each of Shewchuk's bounds A * permanent. Cheaper; looser.
+    double orient_all3_semi(const cell& c, const double* q, double* o) const noexcept {
+        double X[4], Y[4], Z[4];
+        for (int i = 0; i < 4; ++i) {
+            const double* p = P(c.v[i]);
+            X[i] = p[0] - q[0];
+            Y[i] = p[1] - q[1];
+            Z[i] = p[2] - q[2];
+        }
+        const double mab = X[0] * Y[1] - X[1] * Y[0], mac = X[0] * Y[2] - X[2] * Y[0];
+        const double mad = X[0] * Y[3] - X[3] * Y[0], mbc = X[1] * Y[2] - X[2] * Y[1];
+        const double mbd = X[1] * Y[3] - X[3] * Y[1], mcd = X[2] * Y[3] - X[3] * Y[2];
+        o[0] = Z[1] * mcd - Z[2] * mbd + Z[3] * mbc;
+        o[1] = -(Z[0] * mcd - Z[2] * mad + Z[3] * mac);
+        o[2] = Z[0] * mbd - Z[1] * mad + Z[3] * mab;
+        o[3] = -(Z[0] * mbc - Z[1] * mac + Z[2] * mab);
+        const double mx = std::max(std::max(std::fabs(X[0]), std::fabs(X[1])), std::max(std::fabs(X[2]), std::fabs(X[3])));
+        const double my = std::max(std::max(std::fabs(Y[0]), std::fabs(Y[1])), std::max(std::fabs(Y[2]), std::fabs(Y[3])));
+        const double mz = std::max(std::max(std::fabs(Z[0]), std::fabs(Z[1])), std::max(std::fabs(Z[2]), std::fabs(Z[3])));
+        constexpr double k = 6.0 * detail::k_o3d_bound_a * (1.0 + 1e-9);
+        return k * (mx * my * mz);
     }
 
     // The same orientation computed exactly and rounded (for the weights of badly conditioned cells).
@@ -330,19 +358,34 @@ private:
                     return make_error(error_code::invalid_argument,
                                       "triangulation: point " + std::to_string(i) + " has a non-finite coordinate");
             }
-        // Duplicates: sort lexicographically, equal neighbours merge to the smallest index.
-        std::vector<int> order(n);
-        for (std::size_t i = 0; i < n; ++i) order[i] = static_cast<int>(i);
-        std::sort(order.begin(), order.end(), [&](int a, int b) {
-            const auto& pa = in[idx(a)];
-            const auto& pb = in[idx(b)];
+        // Duplicates: sort by a hash of the coordinates (equal points, -0 and +0 included, hash equally), then by
+        // the coordinates and the index; equal points are then adjacent and merge to the smallest index.
+        auto coord_hash = [](const std::array<double, 3>& p) noexcept {
+            std::uint64_t h = 0x9e3779b97f4a7c15ull;
+            for (std::size_t k = 0; k < 3; ++k) {
+                const double x = p[k] + 0.0;  // -0 -> +0
+                std::uint64_t b;
+                std::memcpy(&b, &x, sizeof b);
+                h = (h ^ b) * 0xbf58476d1ce4e5b9ull;
+                h ^= h >> 31;
+            }
+            return h;
+        };
+        std::vector<std::pair<std::uint64_t, int>> order(n);
+        for (std::size_t i = 0; i < n; ++i) order[i] = {coord_hash(in[i]), static_cast<int>(i)};
+        std::sort(order.begin(), order.end(), [&](const std::pair<std::uint64_t, int>& a,
+                                                  const std::pair<std::uint64_t, int>& b) {
+            if (a.first != b.first) return a.first < b.first;
+            const auto& pa = in[idx(a.second)];
+            const auto& pb = in[idx(b.second)];
             if (pa != pb) return pa < pb;
-            return a < b;
+            return a.second < b.second;
         });
         std::vector<int> rep(n);
         for (std::size_t s = 0; s < n; ++s) {
-            const int i = order[s];
-            rep[idx(i)] = (s > 0 && in[idx(order[s - 1])] == in[idx(i)]) ? rep[idx(order[s - 1])] : i;
+            const int i = order[s].second;
+            const int prev = s > 0 ? order[s - 1].second : -1;
+            rep[idx(i)] = (prev >= 0 && in[idx(prev)] == in[idx(i)]) ? rep[idx(prev)] : i;
         }
         m_vertex_of_input.assign(n, -1);
         for (std::size_t i = 0; i < n; ++i) {
@@ -615,8 +658,6 @@ private:
             if (!in_simplex) ord.push_back(static_cast<int>(v));
         }
         if (!m_options.spatial_sort || ord.size() < 2) return ord;
-        splitmix64 rng(m_options.seed);
-        for (std::size_t i = ord.size() - 1; i > 0; --i) std::swap(ord[i], ord[rng.below(i + 1)]);
         double lo[3], sc[3];
         for (int k = 0; k < D; ++k) {
             lo[k] = m_pts[0][idx(k)];
@@ -624,40 +665,41 @@ private:
             for (const auto& p : m_pts) lo[k] = std::min(lo[k], p[idx(k)]), hi = std::max(hi, p[idx(k)]);
             sc[k] = hi > lo[k] ? 65535.0 / (hi - lo[k]) : 0.0;
         }
+        // BRIO: each point joins round `level` with probability 2^-(level+1) (SplitMix64), the last round (level 0)
+        // holding about half of the points, the first (level R) the rest, where R makes the first round about 128
+        // points; rounds are inserted from level R down to 0, each in Hilbert order. One sort of
+        // (round << 48 | Hilbert key, vertex) pairs (Hilbert keys have 16 D <= 48 bits), keys computed in vertex order.
+        int levels = 0;
+        while ((ord.size() >> levels) >= 256) ++levels;
+        splitmix64 rng(m_options.seed);
         std::vector<std::pair<std::uint64_t, int>> keyed(ord.size());
         for (std::size_t i = 0; i < ord.size(); ++i) {
+            const auto& p = m_pts[idx(ord[i])];
             std::uint32_t x[D];
             for (int k = 0; k < D; ++k) {
-                const double t = (m_pts[idx(ord[i])][idx(k)] - lo[k]) * sc[k];
+                const double t = (p[idx(k)] - lo[k]) * sc[k];
                 x[k] = static_cast<std::uint32_t>(std::min(65535.0, std::max(0.0, t)));
             }
-            keyed[i] = {hilbert_key<D>(x), ord[i]};
+            int level = 0;
+            if (levels > 0) {
+                const std::uint64_t r = rng.next() | (std::uint64_t{1} << levels);
+                while (!((r >> level) & 1u)) ++level;
+            }
+            keyed[i] = {(static_cast<std::uint64_t>(levels - level) << 48) | hilbert_key<D>(x), ord[i]};
         }
-        // BRIO rounds: [0, n/2^r) ... [n/4, n/2), [n/2, n); each round sorted along the curve.
-        std::size_t b = keyed.size();
-        while (b > 0) {
-            const std::size_t a = b < 128 ? 0 : b / 2;
-            std::sort(keyed.begin() + static_cast<std::ptrdiff_t>(a), keyed.begin() + static_cast<std::ptrdiff_t>(b));
-            b = a;
-        }
+        std::sort(keyed.begin(), keyed.end());
         for (std::size_t i = 0; i < keyed.size(); ++i) ord[i] = keyed[i].second;
         return ord;
     }
 
     // Build-time workspace.
-    struct hash_entry {
-        std::uint64_t key;
-        int cell;
-        int facet;
-        std::uint32_t stamp;
-    };
     struct workspace {
-        std::vector<std::uint32_t> mark;  // per cell: stamp (in conflict) or stamp + 1 (tested, not in conflict)
-        std::uint32_t stamp = 0;
+        // Per cell: 0 untested, 1 in conflict, 2 tested and not in conflict. Reset as the insertion ends
+        // (out cells in pass 1, conflict cells when their slot is reused), so no epoch is needed.
+        std::vector<std::uint8_t> mark;
         std::vector<int> stack, conflict, free_cells;
         std::vector<std::pair<int, int>> boundary;  // (conflict cell, facet index)
-        std::vector<hash_entry> table;
-        std::uint32_t table_stamp = 0;
+        std::vector<int> created;                   // new cell of each boundary facet, same order
         splitmix64 rng;
     };
 
@@ -666,6 +708,10 @@ private:
         const cell& C = m_cells[idx(c)];
         const int k = inf_pos<D>(C);
         if (k < 0) {
+            if constexpr (D == 3) {  // the filter inline; the exact stages and the perturbation only when needed
+                double det;
+                if (detail::insphere_filter(P(C.v[0]), P(C.v[1]), P(C.v[2]), P(C.v[3]), P(p), det)) return det < 0;
+            }
             const double* pts[D + 2];
             int ids[D + 2];
             for (int i = 0; i <= D; ++i) pts[i] = P(C.v[i]), ids[i] = C.v[i];
@@ -721,24 +767,10 @@ private:
         }
     }
 
-    static std::uint64_t ridge_key(const int* ids, int count) noexcept {  // count = D - 1 ids, order-free
-        if (count <= 0) return 0;
-        if (count == 1) return static_cast<std::uint64_t>(static_cast<std::int64_t>(ids[0]) + 1);
-        std::uint64_t a = static_cast<std::uint64_t>(static_cast<std::int64_t>(ids[0]) + 1);
-        std::uint64_t b = static_cast<std::uint64_t>(static_cast<std::int64_t>(ids[1]) + 1);
-        if (a > b) std::swap(a, b);
-        return (a << 32) | b;
-    }
-
     template <int D>
     void insert(int p, int start, workspace& ws, int& last) {
         const int c0 = walk_exact<D>(P(p), start, ws.rng);
-        ws.stamp += 2;
-        if (ws.stamp >= 0xfffffff0u) {
-            std::fill(ws.mark.begin(), ws.mark.end(), 0u);
-            ws.stamp = 2;
-        }
-        const std::uint32_t s_in = ws.stamp, s_out = ws.stamp + 1;
+        constexpr std::uint8_t s_in = 1, s_out = 2;
         ws.stack.clear();
         ws.conflict.clear();
         ws.boundary.clear();
@@ -750,7 +782,7 @@ private:
             ws.stack.pop_back();
             for (int i = 0; i <= D; ++i) {
                 const int nb = m_cells[idx(c)].n[i];
-                const std::uint32_t m = ws.mark[idx(nb)];
+                const std::uint8_t m = ws.mark[idx(nb)];
                 if (m == s_in) continue;
                 if (m == s_out) {
                     ws.boundary.emplace_back(c, i);
@@ -766,52 +798,59 @@ private:
                 }
             }
         }
-        // Hash table for linking the new cells around p (each ridge is shared by exactly two new cells).
-        std::size_t tsize = 16;
-        while (tsize < 4 * D * ws.boundary.size()) tsize *= 2;
-        if (ws.table.size() < tsize) {
-            ws.table.assign(tsize, hash_entry{0, 0, 0, 0});
-            ws.table_stamp = 0;
-        }
-        ++ws.table_stamp;
-        if (ws.table_stamp == 0) {
-            for (auto& e : ws.table) e.stamp = 0;
-            ws.table_stamp = 1;
-        }
-        const std::size_t mask = tsize - 1;
+        // Pass 1: one new cell per boundary facet (c, i): c's vertices with v[i] = p, linked to the outside cell;
+        // the dead conflict cell c keeps the new cell's id, encoded as -2 - id, in n[i] (CGAL's "create_star" in
+        // two passes; the encoding tells a boundary facet from a conflict neighbour without the marks).
+        ws.created.clear();
         for (const auto& bf : ws.boundary) {
             const int c = bf.first, i = bf.second;
             const int nc = new_cell(ws);
             ws.mark[idx(nc)] = 0;
             cell& N = m_cells[idx(nc)];
-            const cell& C = m_cells[idx(c)];
+            cell& C = m_cells[idx(c)];
+            const int out = C.n[i];
+            ws.mark[idx(out)] = 0;
             for (int k = 0; k < 4; ++k) N.v[k] = C.v[k], N.n[k] = -1;
             N.v[i] = p;
-            const int out = C.n[i];
             N.n[i] = out;
             cell& O = m_cells[idx(out)];
-            for (int k = 0; k <= D; ++k)
-                if (O.n[k] == c) O.n[k] = nc;
+            for (int k = 0; k <= D; ++k) O.n[k] = O.n[k] == c ? nc : O.n[k];
+            C.n[i] = -2 - nc;
+            ws.created.push_back(nc);
+        }
+        // Pass 2: the neighbour of new cell N (from boundary facet (c, i)) across its facet j != i is the new cell
+        // on the other boundary facet holding the ridge r = c's vertices other than v[i], v[j]: found by turning
+        // around r through the conflict region. At each step the walk crosses the facet of `cur` opposite
+        // cur.v[k], which holds r and the vertex x. A cell entered around r holds r, x and one more vertex z: the
+        // xor of its vertices with r and x (branch-free).
+        auto index_of = [](const cell& U, int v) noexcept {
+            int r = 0;
+            for (int t = 1; t <= D; ++t) r += (U.v[t] == v) ? t : 0;
+            return r;
+        };
+        for (std::size_t b = 0; b < ws.boundary.size(); ++b) {
+            const int c = ws.boundary[b].first, i = ws.boundary[b].second, nc = ws.created[b];
             for (int j = 0; j <= D; ++j) {
-                if (j == i) continue;
-                int ids[2] = {0, 0}, cnt = 0;
-                for (int k = 0; k <= D; ++k)
-                    if (k != i && k != j) ids[cnt++] = N.v[k];
-                const std::uint64_t key = ridge_key(ids, cnt);
-                std::size_t h = static_cast<std::size_t>((key * 0x9e3779b97f4a7c15ull) >> 40) & mask;
+                if (j == i || m_cells[idx(nc)].n[j] >= 0) continue;
+                const cell& C = m_cells[idx(c)];
+                int rx = 0;  // xor of the ridge vertices
+                for (int t = 0; t <= D; ++t) rx ^= (t != i && t != j) ? C.v[t] : 0;
+                int cur = c, k = j, x = C.v[i];
                 for (;;) {
-                    hash_entry& e = ws.table[h];
-                    if (e.stamp != ws.table_stamp) {
-                        e = hash_entry{key, nc, j, ws.table_stamp};
+                    const cell& U = m_cells[idx(cur)];
+                    const int nb = U.n[k];
+                    if (nb < 0) {  // boundary facet (cur, k): -2 - nb is the new cell built on it
+                        const int m = -2 - nb;
+                        m_cells[idx(nc)].n[j] = m;
+                        m_cells[idx(m)].n[index_of(U, x)] = nc;
                         break;
                     }
-                    if (e.key == key && e.cell >= 0) {
-                        N.n[j] = e.cell;
-                        m_cells[idx(e.cell)].n[e.facet] = nc;
-                        e.cell = -1;  // used
-                        break;
-                    }
-                    h = (h + 1) & mask;
+                    const cell& B = m_cells[idx(nb)];
+                    int z = rx ^ x;
+                    for (int t = 0; t <= D; ++t) z ^= B.v[t];
+                    k = index_of(B, x);
+                    cur = nb;
+                    x = z;
                 }
             }
             last = nc;
@@ -866,7 +905,7 @@ private:
             }
         workspace ws;
         ws.rng = splitmix64(m_options.seed ^ 0x5bd1e995ull);
-        ws.mark.assign(m_cells.size(), 0u);
+        ws.mark.assign(m_cells.size(), std::uint8_t{0});
         std::vector<int> ord = insertion_order<D>(s);
         renumber<D>(s, ord);  // vertex ids in insertion order: coordinates of consecutive insertions are adjacent
         m_cells.reserve(m_pts.size() * (D == 3 ? 7 : D == 2 ? 2 : 1) + 16);
@@ -928,6 +967,34 @@ private:
         m_cells.swap(out);
     }
 
+    // Start cell for a cold query near q (grid construction): the filtered visibility walk of locate (D = 3;
+    // undecided facets count as not crossed, so it may stop one cell short: a start cell need not contain q), or
+    // the exact walk (D < 3). Returns a finite cell.
+    template <int D>
+    int walk_near(const double* q, int c, splitmix64& rng) const noexcept {
+        if constexpr (D == 3) {
+            double o[4], bnd[4];
+            int prev = -1;
+            for (int steps = 0; steps <= m_max_steps; ++steps) {
+                const cell& C = m_cells[idx(c)];
+                orient_all3(C, q, o, bnd);
+                int cand[4], nc = 0;
+                for (int i = 0; i < 4; ++i)
+                    if (C.n[i] != prev && o[i] < -bnd[i]) cand[nc++] = i;
+                if (nc == 0) return c;
+                const int next = C.n[cand[nc > 1 ? rng.below(static_cast<std::uint64_t>(nc)) : 0]];
+                if (static_cast<std::size_t>(next) >= m_finite) return c;
+                prev = c;
+                c = next;
+            }
+            return c;
+        } else {
+            c = walk_exact<D>(q, c, rng);
+            const int k = inf_pos<D>(m_cells[idx(c)]);
+            return k >= 0 ? m_cells[idx(c)].n[k] : c;
+        }
+    }
+
     template <int D>
     void build_grid() {
         const std::size_t nv = m_pts.size();
@@ -936,33 +1003,46 @@ private:
             lo[k] = hi[k] = m_pts[0][idx(k)];
             for (const auto& p : m_pts) lo[k] = std::min(lo[k], p[idx(k)]), hi[k] = std::max(hi[k], p[idx(k)]);
         }
-        const double target = std::max(1.0, static_cast<double>(nv));  // about one bucket per vertex
-        int g = static_cast<int>(std::floor(std::pow(target, 1.0 / D)));
+        // The far-hint scale: about one vertex per cell of a g^D lattice over the bounding box.
+        const double per_vertex = std::max(1.0, static_cast<double>(nv));
+        int g = static_cast<int>(std::floor(std::pow(per_vertex, 1.0 / D)));
         g = std::max(1, std::min(g, D == 3 ? 64 : D == 2 ? 512 : 65536));
+        m_far_n = g;
+        for (int k = 0; k < D; ++k) m_far_inv[k] = hi[k] > lo[k] ? g / (hi[k] - lo[k]) : 0.0;
+        // Jump-grid buckets: one per vertex up to 4096 vertices, at least 8 per axis (small sets: a cold query then
+        // starts within about a bucket of its cell), then one per 8 vertices (large sets: the grid is built by one
+        // walk per bucket; cold queries there walk a few more steps).
+        const double buckets = nv <= 4096 ? per_vertex : std::max(4096.0, per_vertex / 8);
+        g = static_cast<int>(std::floor(std::pow(buckets, 1.0 / D)));
+        g = std::max(D == 1 ? 1 : 8, std::min(g, D == 3 ? 64 : D == 2 ? 512 : 65536));
         m_grid_n = g;
         std::size_t total = 1;
         for (int k = 0; k < D; ++k) total *= static_cast<std::size_t>(g);
         m_grid.assign(total, 0);
+        double w[3] = {0, 0, 0};
         for (int k = 0; k < D; ++k) {
             m_grid_lo[k] = lo[k];
             m_grid_inv[k] = hi[k] > lo[k] ? g / (hi[k] - lo[k]) : 0.0;
+            w[k] = m_grid_inv[k] > 0 ? 1.0 / m_grid_inv[k] : 0.0;
         }
         splitmix64 rng(m_options.seed ^ 0x2545f4914f6cdd1dull);
+        const std::size_t gs = static_cast<std::size_t>(g);
+        const std::size_t nz = D == 3 ? gs : 1, ny = D >= 2 ? gs : 1;
+        // The cell holding each bucket's centre (filtered walk), buckets in boustrophedon order (consecutive buckets
+        // are adjacent: each walk is short).
         int c = 0;
-        for (std::size_t b = 0; b < total; ++b) {
-            std::size_t r = b;
-            double q[3] = {0, 0, 0};
-            for (int k = 0; k < D; ++k) {
-                const std::size_t ik = r % static_cast<std::size_t>(g);
-                r /= static_cast<std::size_t>(g);
-                const double w = m_grid_inv[k] > 0 ? 1.0 / m_grid_inv[k] : 0.0;
-                q[k] = lo[k] + (static_cast<double>(ik) + 0.5) * w;
+        for (std::size_t z = 0; z < nz; ++z)
+            for (std::size_t yy = 0; yy < ny; ++yy) {
+                const std::size_t y = (z & 1) ? ny - 1 - yy : yy;
+                for (std::size_t xx = 0; xx < gs; ++xx) {
+                    const std::size_t x = ((z * ny + yy) & 1) ? gs - 1 - xx : xx;
+                    const std::size_t ijk[3] = {x, y, z};
+                    double q[3] = {0, 0, 0};
+                    for (int k = 0; k < D; ++k) q[k] = lo[k] + (static_cast<double>(ijk[k]) + 0.5) * w[k];
+                    c = walk_near<D>(q, c, rng);
+                    m_grid[x + gs * (y + gs * z)] = c;
+                }
             }
-            c = walk_exact<D>(q, c, rng);
-            const int k = inf_pos<D>(m_cells[idx(c)]);
-            if (k >= 0) c = m_cells[idx(c)].n[k];
-            m_grid[b] = c;
-        }
     }
 
     template <int D>
@@ -978,57 +1058,130 @@ private:
     }
 
     // ======================================== locate ========================================
+    // Out of line (rare paths of the 3D walk; keeps the hot loop's registers free).
+    [[gnu::noinline]] int orient_exact3(const cell& C, int i, const double* q) const noexcept {
+        return orient_with<3>(C, i, q);
+    }
+    [[gnu::noinline]] void finish_accurate3(location<Scalar>& loc, int c, const double* q,
+                                            const std::array<double, 3>& q3) const noexcept {
+        double o[4];
+        for (int i = 0; i < 4; ++i) o[i] = orient_accurate<3>(m_cells[idx(c)], i, q);
+        finish_inside<3>(loc, c, o, q3, true);
+    }
+
     template <int D>
     location<Scalar> locate_d(const double* q, const std::array<double, 3>& q3, int hint, bool on_subspace) const noexcept {
         location<Scalar> loc;
         const int ncells = static_cast<int>(m_cells.size());
         int c = (hint >= 0 && hint < ncells) ? hint : grid_cell<D>(q);
-        if (c == hint && m_grid_n > 2) {  // a hint far from the query (more than one grid bucket away): jump instead
-            const cell& H = m_cells[idx(c)];
-            const int v0 = H.v[0] != k_inf ? H.v[0] : H.v[1];
-            const double* pv = P(v0);
-            for (int k = 0; k < D; ++k)
-                if (std::fabs(q[k] - pv[k]) * m_grid_inv[k] > 1.5) {
-                    c = grid_cell<D>(q);
-                    break;
-                }
-        }
-        {
-            const int k = inf_pos<D>(m_cells[idx(c)]);
-            if (k >= 0) c = m_cells[idx(c)].n[k];
-        }
-        // Stateless deterministic face order: a SplitMix64 stream seeded by the start cell.
-        splitmix64 rng(m_options.seed + static_cast<std::uint64_t>(c));
+        // A hint far from the query (about a vertex spacing away): start from the jump grid instead. In 3D this is
+        // checked only when q is not in the hint cell itself.
+        auto hint_far = [&](int h) noexcept {
+            const cell& H = m_cells[idx(h)];
+            const double* pv = P(H.v[0] != k_inf ? H.v[0] : H.v[1]);
+            bool far = false;
+            for (int k = 0; k < D; ++k) far = far || std::fabs(q[k] - pv[k]) * m_far_inv[k] > 1.5;
+            return far;
+        };
+        bool check_far = c == hint && m_far_n > 2;
+        if (D != 3 && check_far && hint_far(c)) c = grid_cell<D>(q);
+        if (static_cast<std::size_t>(c) >= m_finite) c = m_cells[idx(c)].n[inf_pos<D>(m_cells[idx(c)])];
         int prev = -1, steps = 0;
         double o[4] = {0, 0, 0, 0}, bnd[4] = {0, 0, 0, 0};
+        if constexpr (D == 3) {
+            // All four orientations of each visited cell at once (shared minors). The facet the walk came through
+            // is not tested (q is strictly on its inner side). Among the facets q certainly lies beyond, one is
+            // chosen by a SplitMix64 stream seeded by the start cell (drawn only when there are several); facets
+            // the filter cannot decide are settled exactly only when no facet is certainly negative.
+            std::uint64_t rs = m_options.seed + static_cast<std::uint64_t>(c);
+            while (steps <= m_max_steps) {
+                const cell& C = m_cells[idx(c)];
+                int cand[4], nc = 0, und[4], nu = 0, came = -1;
+                {  // semi-static filter first
+                    const double b = orient_all3_semi(C, q, o);
+                    for (int i = 0; i < 4; ++i) {
+                        bnd[i] = b;
+                        if (C.n[i] == prev) {
+                            came = i;
+                            continue;
+                        }
+                        if (o[i] < -b) cand[nc++] = i;
+                        else if (!(o[i] > b)) und[nu++] = i;
+                    }
+                }
+                if (nu > 0 || (nc == 0 && !(4 * bnd[0] <= 1e-13 * ((o[0] + o[1]) + (o[2] + o[3]))))) {
+                    // undecided or needing accurate weights: Shewchuk's per-orientation bounds
+                    orient_all3(C, q, o, bnd);
+                    nc = nu = 0;
+                    for (int i = 0; i < 4; ++i) {
+                        if (i == came) continue;
+                        if (o[i] < -bnd[i]) cand[nc++] = i;
+                        else if (!(o[i] > bnd[i])) und[nu++] = i;
+                    }
+                }
+                if (nc == 0)
+                    for (int u = 0; u < nu; ++u) {  // filter undecided: exact sign
+                        const int i = und[u];
+                        const int sgn = orient_exact3(C, i, q);
+                        if (sgn < 0) cand[nc++] = i;
+                        else if (sgn == 0 || o[i] < 0) o[i] = 0;
+                    }
+                if (nc == 0) {
+                    if (came >= 0 && o[came] < 0) o[came] = 0;
+                    // Badly conditioned cell (flat sliver): the rounding of the float orientations could be a
+                    // visible part of the weights; recompute them exactly (rounded once).
+                    loc.steps = steps;
+                    if (!((bnd[0] + bnd[1]) + (bnd[2] + bnd[3]) <= 1e-13 * ((o[0] + o[1]) + (o[2] + o[3])))) {
+                        finish_accurate3(loc, c, q, q3);
+                        return loc;
+                    }
+                    const double w0 = o[0] > 0 ? o[0] : 0, w1 = o[1] > 0 ? o[1] : 0, w2 = o[2] > 0 ? o[2] : 0,
+                                 w3 = o[3] > 0 ? o[3] : 0;
+                    const double inv = 1.0 / ((w0 + w1) + (w2 + w3));  // > 0: the cell passed the check above
+                    loc.cell = c;
+                    for (std::size_t i = 0; i < 4; ++i) loc.vertices[i] = m_input_of_vertex[idx(C.v[i])];
+                    loc.weights[0] = static_cast<Scalar>(w0 * inv);
+                    loc.weights[1] = static_cast<Scalar>(w1 * inv);
+                    loc.weights[2] = static_cast<Scalar>(w2 * inv);
+                    loc.weights[3] = static_cast<Scalar>(w3 * inv);
+                    for (std::size_t k = 0; k < 3; ++k) loc.point[k] = static_cast<Scalar>(q3[k]);
+                    loc.status = locate_status::inside;
+                    return loc;
+                }
+                if (check_far) {
+                    check_far = false;
+                    if (hint_far(c)) {
+                        c = grid_cell<D>(q);
+                        rs = m_options.seed + static_cast<std::uint64_t>(c);
+                        continue;
+                    }
+                }
+                int pick = cand[0];
+                if (nc > 1) {
+                    splitmix64 rng(rs);
+                    pick = cand[rng.below(static_cast<std::uint64_t>(nc))];
+                    rs = rng.state();
+                }
+                const int next = C.n[pick];
+                ++steps;
+                if (static_cast<std::size_t>(next) >= m_finite) {
+                    loc.steps = steps;
+                    clamp<D>(loc, next, q);
+                    return loc;
+                }
+                prev = c;
+                c = next;
+            }
+        } else {
+        // Stateless deterministic face order: a SplitMix64 stream seeded by the start cell.
+        splitmix64 rng(m_options.seed + static_cast<std::uint64_t>(c));
         while (steps <= m_max_steps) {
             const cell& C = m_cells[idx(c)];
             const std::uint64_t r = rng.next();
-            const int off = D == 3 ? static_cast<int>(r >> 62) : static_cast<int>((r >> 32) % (D + 1));
+            const int off = static_cast<int>((r >> 32) % (D + 1));
             int next = -1, came = -1;
-            if constexpr (D == 3) {
-                orient_all3(C, q, o, bnd);
-                for (int t = 0; t < 4; ++t) {
-                    const int fi = (off + t) & 3;
-                    if (C.n[fi] == prev) {
-                        came = fi;
-                        continue;
-                    }
-                    double v = o[fi];
-                    if (!(v > bnd[fi] || -v > bnd[fi])) {  // filter undecided: exact sign
-                        const int sgn = orient_with<D>(C, fi, q);
-                        v = sgn < 0 ? -1.0 : (v < 0 || sgn == 0 ? 0.0 : v);
-                        o[fi] = v;
-                    }
-                    if (v < 0) {
-                        next = C.n[fi];
-                        break;
-                    }
-                }
-                if (next < 0 && came >= 0 && o[came] < 0) o[came] = 0;
-            } else
             for (int t = 0; t <= D; ++t) {
-                const int fi = D == 3 ? ((off + t) & 3) : (off + t) % (D + 1);
+                const int fi = (off + t) % (D + 1);
                 if (C.n[fi] == prev) {
                     came = fi;
                     continue;
@@ -1048,7 +1201,7 @@ private:
                 o[fi] = v;
             }
             if (next < 0) {
-                if (D != 3 && came >= 0) {  // the facet we came through: q is on its inner side
+                if (came >= 0) {  // the facet we came through: q is on its inner side
                     bool certain;
                     const double v = orient_value<D>(C, came, q, certain, &bnd[came]);
                     o[came] = v > 0 ? v : 0;
@@ -1067,14 +1220,14 @@ private:
                 return loc;
             }
             ++steps;
-            if (inf_pos<D>(m_cells[idx(next)]) >= 0) {
+            if (static_cast<std::size_t>(next) >= m_finite) {
                 loc.steps = steps;
                 clamp<D>(loc, next, q);
                 return loc;
             }
             prev = c;
             c = next;
-            (void)came;
+        }
         }
         // Step cap reached: brute force.
         loc.steps = steps;
@@ -1108,9 +1261,10 @@ private:
             sum = D + 1;
         }
         loc.cell = c;
+        const double inv = 1.0 / sum;
         for (int i = 0; i <= D; ++i) {
             loc.vertices[idx(i)] = m_input_of_vertex[idx(C.v[i])];
-            loc.weights[idx(i)] = static_cast<Scalar>(w[i] / sum);
+            loc.weights[idx(i)] = static_cast<Scalar>(w[i] * inv);
         }
         if (on_subspace) {
             loc.status = locate_status::inside;
