@@ -16,14 +16,20 @@
 //     in order along the line (exact). Dimension 0 (one distinct point): one cell with that vertex.
 //   * Cospherical / cocircular ties are broken by a symbolic perturbation (predicates.hpp), so every cell has
 //     non-zero volume and the result is a Delaunay triangulation (no vertex strictly inside any circumsphere).
-//   * Spatial sorting: BRIO rounds (Amenta, Choi, Rote 2003) of a SplitMix64 shuffle, each round in Hilbert order,
-//     then each point is located by a walk from the previous insertion and inserted by a conflict-region BFS.
+//   * Spatial sorting: BRIO rounds (Amenta, Choi, Rote 2003; each point joins a round at random, SplitMix64), each
+//     round in Hilbert order (fewer than 256 points: one round in random order); each point is located by a walk from the previous insertion and inserted by a
+//     conflict-region search (per-cell marks, no sets) whose new cells are linked by turning around their ridges
+//     through the dead conflict cells (no hashing).
 //
 // Locate (per frame: noexcept, no allocation, deterministic): a visibility walk from `hint` (the cell of the previous
-// location, or -1 for "none": then a start cell is taken from a uniform jump grid built with the triangulation).
-// The faces of each cell are tried from a SplitMix64-chosen start, the facet the walk came through is not tested
-// again. Orientation tests are floating-point filtered with an exact fallback. A step cap (options::max_walk_steps)
-// falls back to a brute-force scan of all cells, which still returns the right answer.
+// location, or -1 for "none": then a start cell is taken from a uniform jump grid built with the triangulation, whose
+// buckets hold the cell of their centre; a hint about a vertex spacing away from a query outside its cell is replaced
+// by the grid's cell too). In 3D the four orientations of a cell are evaluated at once (shared 2x2 minors, a
+// semi-static filter, then Shewchuk's per-orientation bounds when needed) and reused as the barycentric weights; the
+// facet the walk came through is not tested again, and among the facets the query certainly lies beyond one is chosen
+// by a SplitMix64 stream (lower dimensions: faces tried from a SplitMix64-chosen start). Undecided signs are settled
+// exactly. A step cap (options::max_walk_steps) falls back to a brute-force scan of all cells, which still returns
+// the right answer.
 //   * Inside the hull: status inside, the cell, barycentric weights (each in [0, 1], sum 1), point = the query.
 //   * Outside the hull: status clamped, point = the nearest point of the hull (Euclidean, in the triangulation's
 //     coordinates), found by a descent over hull facets (facets visible from the query, moving to a strictly closer
@@ -658,12 +664,18 @@ private:
             if (!in_simplex) ord.push_back(static_cast<int>(v));
         }
         if (!m_options.spatial_sort || ord.size() < 2) return ord;
+        if (ord.size() < 256) {  // one BRIO round: a random order (cheaper here than a curve order, smaller cavities)
+            splitmix64 rng0(m_options.seed);
+            for (std::size_t i = ord.size() - 1; i > 0; --i) std::swap(ord[i], ord[rng0.below(i + 1)]);
+            return ord;
+        }
+        const double top = 65535.0;
         double lo[3], sc[3];
         for (int k = 0; k < D; ++k) {
             lo[k] = m_pts[0][idx(k)];
             double hi = lo[k];
             for (const auto& p : m_pts) lo[k] = std::min(lo[k], p[idx(k)]), hi = std::max(hi, p[idx(k)]);
-            sc[k] = hi > lo[k] ? 65535.0 / (hi - lo[k]) : 0.0;
+            sc[k] = hi > lo[k] ? top / (hi - lo[k]) : 0.0;
         }
         // BRIO: each point joins round `level` with probability 2^-(level+1) (SplitMix64), the last round (level 0)
         // holding about half of the points, the first (level R) the rest, where R makes the first round about 128
@@ -678,7 +690,7 @@ private:
             std::uint32_t x[D];
             for (int k = 0; k < D; ++k) {
                 const double t = (p[idx(k)] - lo[k]) * sc[k];
-                x[k] = static_cast<std::uint32_t>(std::min(65535.0, std::max(0.0, t)));
+                x[k] = static_cast<std::uint32_t>(std::min(top, std::max(0.0, t)));
             }
             int level = 0;
             if (levels > 0) {
@@ -967,20 +979,21 @@ private:
         m_cells.swap(out);
     }
 
-    // Start cell for a cold query near q (grid construction): the filtered visibility walk of locate (D = 3;
-    // undecided facets count as not crossed, so it may stop one cell short: a start cell need not contain q), or
+    // Start cell for a cold query near q (grid construction): the visibility walk of locate with the semi-static
+    // filter only (D = 3; undecided facets count as not crossed, so it may stop one cell short: a start cell need
+    // not contain q), or
     // the exact walk (D < 3). Returns a finite cell.
     template <int D>
     int walk_near(const double* q, int c, splitmix64& rng) const noexcept {
         if constexpr (D == 3) {
-            double o[4], bnd[4];
+            double o[4];
             int prev = -1;
             for (int steps = 0; steps <= m_max_steps; ++steps) {
                 const cell& C = m_cells[idx(c)];
-                orient_all3(C, q, o, bnd);
+                const double b = orient_all3_semi(C, q, o);
                 int cand[4], nc = 0;
                 for (int i = 0; i < 4; ++i)
-                    if (C.n[i] != prev && o[i] < -bnd[i]) cand[nc++] = i;
+                    if (C.n[i] != prev && o[i] < -b) cand[nc++] = i;
                 if (nc == 0) return c;
                 const int next = C.n[cand[nc > 1 ? rng.below(static_cast<std::uint64_t>(nc)) : 0]];
                 if (static_cast<std::size_t>(next) >= m_finite) return c;
