@@ -17,9 +17,9 @@
 //   * Cospherical / cocircular ties are broken by a symbolic perturbation (predicates.hpp), so every cell has
 //     non-zero volume and the result is a Delaunay triangulation (no vertex strictly inside any circumsphere).
 //   * Spatial sorting: BRIO rounds (Amenta, Choi, Rote 2003; each point joins a round at random, SplitMix64), each
-//     round in Hilbert order (fewer than 256 points: one round in random order); each point is located by a walk from the previous insertion and inserted by a
-//     conflict-region search (per-cell marks, no sets) whose new cells are linked by turning around their ridges
-//     through the dead conflict cells (no hashing).
+//     round in Hilbert order (fewer than 256 points: one round in random order); each point is located by a walk
+//     from the previous insertion and inserted by a conflict-region search (per-cell marks, no sets) whose new cells
+//     are linked by turning around their ridges through the dead conflict cells (no hashing).
 //
 // Locate (per frame: noexcept, no allocation, deterministic): a visibility walk from `hint` (the cell of the previous
 // location, or -1 for "none": then a start cell is taken from a uniform jump grid built with the triangulation, whose
@@ -291,9 +291,10 @@ private:
         o[1] = -(Z[0] * mcd - Z[2] * mad + Z[3] * mac);
         o[2] = Z[0] * mbd - Z[1] * mad + Z[3] * mab;
         o[3] = -(Z[0] * mbc - Z[1] * mac + Z[2] * mab);
-        const double mx = std::max(std::max(std::fabs(X[0]), std::fabs(X[1])), std::max(std::fabs(X[2]), std::fabs(X[3])));
-        const double my = std::max(std::max(std::fabs(Y[0]), std::fabs(Y[1])), std::max(std::fabs(Y[2]), std::fabs(Y[3])));
-        const double mz = std::max(std::max(std::fabs(Z[0]), std::fabs(Z[1])), std::max(std::fabs(Z[2]), std::fabs(Z[3])));
+        auto max_abs = [](const double* v) noexcept {
+            return std::max(std::max(std::fabs(v[0]), std::fabs(v[1])), std::max(std::fabs(v[2]), std::fabs(v[3])));
+        };
+        const double mx = max_abs(X), my = max_abs(Y), mz = max_abs(Z);
         constexpr double k = 6.0 * detail::k_o3d_bound_a * (1.0 + 1e-9);
         return k * (mx * my * mz);
     }
@@ -678,7 +679,7 @@ private:
             sc[k] = hi > lo[k] ? top / (hi - lo[k]) : 0.0;
         }
         // BRIO: each point joins round `level` with probability 2^-(level+1) (SplitMix64), the last round (level 0)
-        // holding about half of the points, the first (level R) the rest, where R makes the first round about 128
+        // holding about half of the points, the first (level R) the rest, where R makes the first round 128 to 256
         // points; rounds are inserted from level R down to 0, each in Hilbert order. One sort of
         // (round << 48 | Hilbert key, vertex) pairs (Hilbert keys have 16 D <= 48 bits), keys computed in vertex order.
         int levels = 0;
@@ -1122,8 +1123,9 @@ private:
                         else if (!(o[i] > b)) und[nu++] = i;
                     }
                 }
-                if (nu > 0 || (nc == 0 && !(4 * bnd[0] <= 1e-13 * ((o[0] + o[1]) + (o[2] + o[3]))))) {
-                    // undecided or needing accurate weights: Shewchuk's per-orientation bounds
+                if (nc == 0 && (nu > 0 || !(4 * bnd[0] <= 1e-13 * ((o[0] + o[1]) + (o[2] + o[3]))))) {
+                    // no facet certainly crossed, and undecided ones or weights needing accuracy (slivers):
+                    // Shewchuk's per-orientation bounds
                     orient_all3(C, q, o, bnd);
                     nc = nu = 0;
                     for (int i = 0; i < 4; ++i) {
