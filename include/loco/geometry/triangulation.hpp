@@ -23,8 +23,8 @@
 //
 // Locate (per frame: noexcept, no allocation, deterministic): a visibility walk from `hint` (the cell of the previous
 // location, or -1 for "none": then a start cell is taken from a uniform jump grid built with the triangulation, whose
-// buckets hold the cell of their centre; a hint about a vertex spacing away from a query outside its cell is replaced
-// by the grid's cell too). In 3D the four orientations of a cell are evaluated at once (shared 2x2 minors, a
+// buckets hold the cell of their centre; a hint cell that a query is outside of and more than about one cell away
+// from is replaced by the grid's cell too). In 3D the four orientations of a cell are evaluated at once (shared 2x2 minors, a
 // semi-static filter, then Shewchuk's per-orientation bounds when needed) and reused as the barycentric weights; the
 // facet the walk came through is not tested again, and among the facets the query certainly lies beyond one is chosen
 // by a SplitMix64 stream (lower dimensions: faces tried from a SplitMix64-chosen start). Undecided signs are settled
@@ -1072,6 +1072,18 @@ private:
     }
 
     // ======================================== locate ========================================
+    // A 3D hint cell is far from a query outside it when the query lies beyond the cell's bounding box enlarged by
+    // half its width on some axis (more than about one cell away): a walk from there would cost more than a cold
+    // start from the jump grid.
+    bool hint_far3(const cell& C, const double* q) const noexcept {
+        bool far = false;
+        for (int k = 0; k < 3; ++k) {
+            const double a = P(C.v[0])[k], b = P(C.v[1])[k], c = P(C.v[2])[k], d = P(C.v[3])[k];
+            const double lo = std::min(std::min(a, b), std::min(c, d)), hi = std::max(std::max(a, b), std::max(c, d));
+            far = far || std::fabs(2 * q[k] - (lo + hi)) > 2 * (hi - lo);
+        }
+        return far;
+    }
     // Out of line (rare paths of the 3D walk; keeps the hot loop's registers free).
     [[gnu::noinline]] int orient_exact3(const cell& C, int i, const double* q) const noexcept {
         return orient_with<3>(C, i, q);
@@ -1088,8 +1100,8 @@ private:
         location<Scalar> loc;
         const int ncells = static_cast<int>(m_cells.size());
         int c = (hint >= 0 && hint < ncells) ? hint : grid_cell<D>(q);
-        // A hint far from the query (about a vertex spacing away): start from the jump grid instead. In 3D this is
-        // checked only when q is not in the hint cell itself.
+        // A hint far from the query: start from the jump grid instead. In 1D / 2D: about a vertex spacing away. In
+        // 3D: checked only when q is not in the hint cell itself, by hint_far3.
         auto hint_far = [&](int h) noexcept {
             const cell& H = m_cells[idx(h)];
             const double* pv = P(H.v[0] != k_inf ? H.v[0] : H.v[1]);
@@ -1097,7 +1109,7 @@ private:
             for (int k = 0; k < D; ++k) far = far || std::fabs(q[k] - pv[k]) * m_far_inv[k] > 1.5;
             return far;
         };
-        bool check_far = c == hint && m_far_n > 2;
+        bool check_far = c == hint && (D == 3 || m_far_n > 2);
         if (D != 3 && check_far && hint_far(c)) c = grid_cell<D>(q);
         if (static_cast<std::size_t>(c) >= m_finite) c = m_cells[idx(c)].n[inf_pos<D>(m_cells[idx(c)])];
         int prev = -1, steps = 0;
@@ -1165,7 +1177,7 @@ private:
                 }
                 if (check_far) {
                     check_far = false;
-                    if (hint_far(c)) {
+                    if (hint_far3(C, q)) {
                         c = grid_cell<D>(q);
                         rs = m_options.seed + static_cast<std::uint64_t>(c);
                         continue;
