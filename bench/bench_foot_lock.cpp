@@ -9,6 +9,7 @@
 
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -79,9 +80,48 @@ void bm_step(benchmark::State& state) {
     if (Lock) state.counters["left_locked_fraction"] = static_cast<double>(locked) / static_cast<double>(i ? i : 1);
 }
 
+// The foot lock alone: apply() on a recorded sequence of 600 controller frames (blend, phase, root, pose), the pose
+// row restored before each call (a 66-scalar copy, included in the figure).
+template <class Scalar>
+void bm_apply_only(benchmark::State& state) {
+    const auto& s = setup<Scalar>::get();
+    loco::controller_context<Scalar> ctx;
+    if (!s.ctrl->resize(ctx)) setup<Scalar>::fail("resize");
+    const std::size_t frames = 600, dofs = s.lib.dof_count();
+    std::vector<Scalar> rows(frames * dofs, Scalar(0));
+    std::vector<loco::blend_weights<Scalar>> blends(frames);
+    std::vector<Scalar> phases(frames);
+    std::vector<loco::root_transform<Scalar>> roots(frames);
+    const Scalar dt = Scalar(1) / Scalar(60);
+    for (std::size_t f = 0; f < frames; ++f) {
+        const auto rep = s.ctrl->step(ctx, dt, drift<Scalar>(f), loco::span<Scalar>(rows.data() + f * dofs, dofs), roots[f]);
+        blends[f] = rep.blend;
+        phases[f] = rep.phase;
+    }
+    loco::foot_lock_state<Scalar> fls;
+    std::vector<Scalar> ch(dofs);
+    std::size_t f = 0, active = 0;
+    for (auto _ : state) {
+        std::copy(rows.begin() + static_cast<std::ptrdiff_t>(f * dofs), rows.begin() + static_cast<std::ptrdiff_t>((f + 1) * dofs), ch.begin());
+        const auto lr = s.lock->apply(fls, blends[f], phases[f], dt, roots[f], loco::span<Scalar>(ch));
+        active += (lr.mode[0] != loco::foot_lock_mode::free ? 1 : 0) + (lr.mode[1] != loco::foot_lock_mode::free ? 1 : 0);
+        benchmark::DoNotOptimize(ch.data());
+        benchmark::ClobberMemory();
+        if (++f == frames) {
+            f = 0;
+            fls.reset();
+        }
+    }
+    state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
+    state.counters["active_legs_per_step"] =
+        static_cast<double>(active) / static_cast<double>(state.iterations() ? state.iterations() : 1);
+}
+
 }  // namespace
 
 BENCHMARK_TEMPLATE(bm_step, float, false)->Name("step/float/plain");
 BENCHMARK_TEMPLATE(bm_step, float, true)->Name("step/float/with_foot_lock");
 BENCHMARK_TEMPLATE(bm_step, double, false)->Name("step/double/plain");
 BENCHMARK_TEMPLATE(bm_step, double, true)->Name("step/double/with_foot_lock");
+BENCHMARK_TEMPLATE(bm_apply_only, float)->Name("foot_lock_only/float");
+BENCHMARK_TEMPLATE(bm_apply_only, double)->Name("foot_lock_only/double");

@@ -12,6 +12,8 @@
 #include <cstdlib>
 #include <limits>
 #include <new>
+#include <random>
+#include <type_traits>
 #include <vector>
 
 // Counting global operator new. The replacements pair malloc with free on purpose; GCC cannot see that they replace
@@ -289,6 +291,108 @@ TEST_CASE_TEMPLATE("foot lock: bad input writes nothing; create() names what is 
     auto fl2 = loco::foot_lock<Scalar>::create(fx.lib, {}, &m);
     REQUIRE_FALSE(fl2.ok());
     CHECK(fl2.err().message.find("right_knee") != std::string::npos);
+}
+
+TEST_CASE_TEMPLATE("foot lock: the batched polynomial sin, cos and atan2 match the C library to a few ulp", Scalar, float, double) {
+    using T = loco::scalar_traits<Scalar>;
+    namespace d = loco::detail;
+    std::mt19937_64 rng(loco_test::logged_seed(20261214, "fast trig"));
+    constexpr std::size_t n = 64 * d::trig_lanes;
+    std::vector<Scalar> x(n), s(n), c(n), y(n), a(n);
+    // Random angles over the whole fast range, small angles, and the quadrant boundaries k pi/4 (+- 1 ulp).
+    std::uniform_real_distribution<double> wide(-d::fast_trig_limit, d::fast_trig_limit), narrow(-4, 4);
+    for (std::size_t i = 0; i < n; ++i) x[i] = static_cast<Scalar>(i % 3 == 0 ? wide(rng) : narrow(rng));
+    for (int k = -16; k <= 16; ++k) {
+        const auto b = static_cast<std::size_t>(3 * (k + 16));
+        const Scalar q = static_cast<Scalar>(k * 0.78539816339744830962);
+        x[b] = q;
+        x[b + 1] = std::nextafter(q, Scalar(10));
+        x[b + 2] = std::nextafter(q, Scalar(-10));
+    }
+    x[200] = Scalar(0);
+    x[201] = -Scalar(0);
+    x[202] = Scalar(1e-30);
+    d::fast_sincos<Scalar>(x.data(), s.data(), c.data(), n);
+    double worst_s = 0, worst_c = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+        const double xd = static_cast<double>(x[i]);
+        worst_s = std::max(worst_s, std::abs(static_cast<double>(s[i]) - std::sin(xd)));
+        worst_c = std::max(worst_c, std::abs(static_cast<double>(c[i]) - std::cos(xd)));
+    }
+    const double eps = static_cast<double>(T::epsilon());
+    MESSAGE("sin error " << worst_s / eps << " eps, cos error " << worst_c / eps << " eps");
+    CHECK(worst_s <= 2 * eps);
+    CHECK(worst_c <= 2 * eps);
+    CHECK(s[200] == Scalar(0));
+    CHECK(c[200] == Scalar(1));
+    CHECK(s[202] == Scalar(1e-30));
+    // Out of the fast range (and non-finite): the C library, lane block by lane block.
+    std::vector<Scalar> big(d::trig_lanes, Scalar(0.5)), bs(d::trig_lanes), bc(d::trig_lanes);
+    big[3] = Scalar(1e6);
+    big[4] = std::numeric_limits<Scalar>::quiet_NaN();
+    d::fast_sincos<Scalar>(big.data(), bs.data(), bc.data(), d::trig_lanes);
+    CHECK(bs[3] == std::sin(Scalar(1e6)));
+    CHECK(bc[3] == std::cos(Scalar(1e6)));
+    CHECK(std::isnan(bs[4]));
+    CHECK(bs[0] == std::sin(Scalar(0.5)));
+
+    // atan2: random directions of random lengths (all octants), the axes, the diagonals, zero.
+    std::uniform_real_distribution<double> ang(-T::pi, T::pi), len(-3, 3);
+    for (std::size_t i = 0; i < n; ++i) {
+        const double t = ang(rng), r = std::pow(10.0, len(rng));
+        y[i] = static_cast<Scalar>(r * std::sin(t));
+        x[i] = static_cast<Scalar>(r * std::cos(t));
+    }
+    const Scalar special[][2] = {{0, 1}, {1, 0}, {0, -1}, {-1, 0}, {1, 1}, {-1, 1}, {1, -1}, {-1, -1}, {0, 0}, {Scalar(1e-30), 1}};
+    for (std::size_t i = 0; i < 10; ++i) {
+        y[i] = special[i][0];
+        x[i] = special[i][1];
+    }
+    d::fast_atan2<Scalar>(y.data(), x.data(), a.data(), n);
+    double worst_a = 0;
+    for (std::size_t i = 0; i < n; ++i)
+        worst_a = std::max(worst_a, std::abs(static_cast<double>(a[i]) -
+                                             std::atan2(static_cast<double>(y[i]), static_cast<double>(x[i]))));
+    MESSAGE("atan2 error " << worst_a / eps << " eps (angles up to pi)");
+    CHECK(worst_a <= 4 * eps);
+    CHECK(a[0] == Scalar(0));
+    CHECK(a[8] == Scalar(0));
+}
+
+TEST_CASE_TEMPLATE("foot lock: the trig-free two-bone IK rotations agree with skeleton/kinematics' two_bone_ik", Scalar, float, double) {
+    using vec3 = typename loco::scalar_traits<Scalar>::vec3;
+    std::mt19937_64 rng(loco_test::logged_seed(7, "two-bone chains"));
+    std::uniform_real_distribution<double> u(-1, 1);
+    auto rnd = [&](double scale) {
+        return vec3(static_cast<Scalar>(scale * u(rng)), static_cast<Scalar>(scale * u(rng)), static_cast<Scalar>(scale * u(rng)));
+    };
+    double worst_rot = 0, worst_end = 0;
+    int reached = 0;
+    for (int trial = 0; trial < 500; ++trial) {
+        const vec3 a = rnd(1), b = a + rnd(0.5), c = b + rnd(0.5);
+        const vec3 target = a + rnd(0.6), pole = rnd(1);
+        const auto ref = loco::two_bone_ik<Scalar>(a, b, c, target, pole);
+        const auto fast = loco::detail::two_bone_ik_rotations<Scalar>(a, b, c, target, pole);
+        // Out of reach the chain is stretched (or folded) straight, where the knee's height h = sqrt(l1^2 - x^2) is
+        // sqrt(round-off): the deltas are then compared through the end point only.
+        if (ref.reached) {
+            worst_rot = std::max(worst_rot, static_cast<double>((fast.root_delta - ref.root_delta.toRotationMatrix()).cwiseAbs().maxCoeff()));
+            worst_rot = std::max(worst_rot, static_cast<double>((fast.mid_delta - ref.mid_delta.toRotationMatrix()).cwiseAbs().maxCoeff()));
+        }
+        // The chain rebuilt from the deltas ends where two_bone_ik says (and on the target when reachable).
+        const vec3 nb = a + fast.root_delta * (b - a);
+        const vec3 nc = nb + fast.mid_delta * (fast.root_delta * (c - b));
+        worst_end = std::max(worst_end, static_cast<double>((nc - ref.end).norm()));
+        if (ref.reached) {
+            ++reached;
+            worst_end = std::max(worst_end, static_cast<double>((nc - target).norm()));
+        }
+    }
+    const double tol = std::is_same<Scalar, float>::value ? 3e-4 : 1e-11;  // float: targets near full stretch
+    MESSAGE("max rotation entry difference " << worst_rot << ", end point " << worst_end << " m (" << reached << " reached)");
+    CHECK(reached > 100);
+    CHECK(worst_rot < tol);
+    CHECK(worst_end < tol);
 }
 
 TEST_CASE("foot lock: apply() allocates nothing") {

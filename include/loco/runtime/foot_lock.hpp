@@ -38,6 +38,13 @@
 //   channels = hip: R_parent^T R_thigh'; knee: R_thigh'^T R_shin'; ankle: R_shin'^T R_foot (animated world foot);
 //              each decomposed in the joint's own channel order, on the Euler solution and 2 pi branch closest to
 //              the animated values, so channel values never jump.
+// Cost (bench/bench_foot_lock.cpp): a free foot (most of the swing) costs the blended stance test only. A locked or
+//   fading foot computes only its own chain root -> ankle (not the whole skeleton); the sines and cosines of that
+//   chain's rotation channels come from one batched polynomial evaluation (detail::fast_sincos), the IK deltas are
+//   rotation matrices from two vectors (Rodrigues, no trigonometry: detail::two_bone_ik_rotations), and the nine Euler
+//   angles of hip, knee and ankle one batched polynomial atan2 (detail::fast_atan2; the middle angle as
+//   atan2(sin b, cos b), no asin). Both match the C library to a few ulp (tested); foot_points() keeps std::sin/cos,
+//   so the tests and offline/quality.hpp measure the result with an independent evaluation.
 // Units: metres, seconds, radians; positions in loco's world frame (z up). Buffers: `channels` is the caller's frame
 // row (library.dof_count() scalars, skeleton DOF order), read and written; `root` is the pelvis world transform the
 // step wrote (read only). The library must carry its skeleton hierarchy (library_skeleton::hierarchy) and the legs
@@ -45,6 +52,7 @@
 #ifndef LOCO_RUNTIME_FOOT_LOCK_HPP
 #define LOCO_RUNTIME_FOOT_LOCK_HPP
 
+#include <loco/core/angle.hpp>
 #include <loco/core/result.hpp>
 #include <loco/core/scalar_traits.hpp>
 #include <loco/core/span.hpp>
@@ -59,6 +67,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstddef>
@@ -152,7 +161,8 @@ inline Eigen::Vector3d heel_proxy_offset(const skeleton& s, int toe, double sole
 
 namespace detail {
 // The two Tait-Bryan solutions of R = R_i(a) R_j(b) R_k(c), (a, b, c) and (a + pi, pi - b, c + pi), each moved to
-// the 2 pi branch nearest `near`; returns the one closest to `near`.
+// the 2 pi branch nearest `near`; returns the one closest to `near`. (Reference version with the C library's
+// asin/atan2; the per-frame path uses euler_batch below.)
 template <class Scalar>
 std::array<Scalar, 3> euler_nearest(const char* order, const Eigen::Matrix<Scalar, 3, 3>& r,
                                     const std::array<Scalar, 3>& near) noexcept {
@@ -173,6 +183,228 @@ template <class Scalar>
 Scalar smoothstep01(Scalar x) noexcept {
     x = x < Scalar(0) ? Scalar(0) : (x > Scalar(1) ? Scalar(1) : x);
     return x * x * (Scalar(3) - Scalar(2) * x);
+}
+
+// ---- Batched polynomial trigonometry for the foot lock's per-frame path -----------------------------------------
+// Branch-free lane loops (a compiler can vectorise them), deterministic (IEEE arithmetic in round-to-nearest mode),
+// no table, no allocation. Accuracy against the C library is checked in tests/quality/test_foot_lock.cpp (a few ulp).
+//   sin, cos: x = k pi/2 + y, k = round(2x/pi), y = x - k p1 - k p2 - k p3 (Cody-Waite: p1 + p2 + p3 = pi/2 and p1,
+//             p2 carry 12 (float) / 30 (double) mantissa bits, so k p1 and k p2 are exact for |x| <= fast_trig_limit),
+//             |y| <= pi/4; Taylor polynomials sin y = y - y^3/3! + ... through y^9 (float) / y^17 (double), and
+//             cos y = 1 - y^2/2! + ... through y^10 / y^18 (first omitted term < 2e-9 resp. 5e-17 of the result);
+//             the quadrant k mod 4 swaps and negates them. |x| > fast_trig_limit or non-finite: std::sin/std::cos.
+//   atan2:    r = min(|x|, |y|) / max(|x|, |y|) in [0, 1]; for r > tan(pi/8), atan r = pi/4 + atan((r - 1)/(r + 1)),
+//             so that the argument z (one division: (min - max)/(min + max)) has |z| <= tan(pi/8); atan z = z P(z^2), P the Chebyshev fit (mpmath.chebyfit)
+//             of atan(sqrt t)/sqrt t on t in [0, tan^2(pi/8)] with 6 (float; fit error 6.2e-10) or 12 (double;
+//             1.3e-18) coefficients; then the octant: pi/2 - a when |y| > |x|, pi - a when x < 0, -a when y < 0.
+template <class Scalar>
+struct fast_trig;
+template <>
+struct fast_trig<float> {
+    static constexpr float p1 = 0x1.92p+0f, p2 = 0x1.fb4p-12f, p3 = 7.54978995e-8f;
+    static constexpr float round_magic = 0x1.8p+23f;  // (v + m) - m rounds |v| < 2^22 to an integer
+    static constexpr int sin_terms = 4, cos_terms = 5, atan_terms = 6;
+};
+template <>
+struct fast_trig<double> {
+    static constexpr double p1 = 0x1.921fb54p+0, p2 = 0x1.10b46118p-30, p3 = 0x1.313198a2e037p-61;
+    static constexpr double round_magic = 0x1.8p+52;
+    static constexpr int sin_terms = 8, cos_terms = 9, atan_terms = 12;
+};
+// (-1)^i / (2i+1)! and (-1)^i / (2i)!, i = 1, 2, ...
+constexpr double fast_sin_coef[8] = {-1.0 / 6,         1.0 / 120,           -1.0 / 5040,           1.0 / 362880,
+                                     -1.0 / 39916800,  1.0 / 6227020800.0,  -1.0 / 1307674368000.0, 1.0 / 355687428096000.0};
+constexpr double fast_cos_coef[9] = {-1.0 / 2,          1.0 / 24,              -1.0 / 720,
+                                     1.0 / 40320,       -1.0 / 3628800,        1.0 / 479001600.0,
+                                     -1.0 / 87178291200.0, 1.0 / 20922789888000.0, -1.0 / 6402373705728000.0};
+constexpr double fast_atan_coef_float[6] = {0.999999999371228156, -0.333333068930485128, 0.199981830410832056,
+                                            -0.142395326696489746, 0.105698288064144481,  -0.0602630522765845910};
+constexpr double fast_atan_coef_double[12] = {
+    0.999999999999999998737,  -0.333333333333331211634, 0.199999999999408914622,  -0.14285714279250244942,
+    0.111111107449196582369,  -0.0909089680906402707612, 0.0769204533090222495211, -0.0666295181362919008814,
+    0.0584687829733087252005, -0.0503510245660155184283, 0.037965257453865936236,  -0.0178053972054194452284};
+
+// Lanes of one batch: the lane loops have this fixed trip count (buffers are padded to a multiple of it).
+constexpr std::size_t trig_lanes = 8;
+// |x| (radians) above which fast_sincos uses the C library.
+constexpr double fast_trig_limit = 1000;
+
+// v rounded to the nearest integer (ties to even) for |v| < 2^22 (float) / 2^51 (double).
+template <class Scalar>
+inline Scalar round_small(Scalar v) noexcept {
+    constexpr Scalar m = fast_trig<Scalar>::round_magic;
+    return (v + m) - m;
+}
+
+// s[i] = sin x[i], c[i] = cos x[i]; n a multiple of trig_lanes.
+template <class Scalar>
+void fast_sincos(const Scalar* x, Scalar* s, Scalar* c, std::size_t n) noexcept {
+    using F = fast_trig<Scalar>;
+    constexpr Scalar two_over_pi = Scalar(0.636619772367581343075535053490057448);
+    for (std::size_t b = 0; b < n; b += trig_lanes) {
+        int out_of_range = 0;
+        for (std::size_t l = 0; l < trig_lanes; ++l) {
+            const bool in = std::abs(x[b + l]) <= Scalar(fast_trig_limit);
+            out_of_range |= in ? 0 : 1;
+            const Scalar v = in ? x[b + l] : Scalar(0);  // keeps the int conversion below defined
+            const Scalar k = round_small(v * two_over_pi);
+            Scalar y = v - k * F::p1;
+            y -= k * F::p2;
+            y -= k * F::p3;
+            const Scalar z = y * y;
+            Scalar ps = Scalar(fast_sin_coef[F::sin_terms - 1]);
+            for (int i = F::sin_terms - 2; i >= 0; --i) ps = ps * z + Scalar(fast_sin_coef[i]);
+            Scalar pc = Scalar(fast_cos_coef[F::cos_terms - 1]);
+            for (int i = F::cos_terms - 2; i >= 0; --i) pc = pc * z + Scalar(fast_cos_coef[i]);
+            const Scalar sp = y + y * z * ps;
+            const Scalar cp = Scalar(1) + z * pc;
+            const int q = static_cast<int>(k) & 3;
+            const Scalar ss = (q & 1) ? cp : sp;
+            const Scalar cc = (q & 1) ? sp : cp;
+            s[b + l] = (q & 2) ? -ss : ss;
+            c[b + l] = ((q + 1) & 2) ? -cc : cc;
+        }
+        if (out_of_range)  // huge or non-finite input in this block: the C library
+            for (std::size_t l = 0; l < trig_lanes; ++l) {
+                s[b + l] = std::sin(x[b + l]);
+                c[b + l] = std::cos(x[b + l]);
+            }
+    }
+}
+
+// a[i] = atan2(y[i], x[i]) in [-pi, pi]; n a multiple of trig_lanes. atan2(0, 0) = 0.
+template <class Scalar>
+void fast_atan2(const Scalar* y, const Scalar* x, Scalar* a, std::size_t n) noexcept {
+    using T = scalar_traits<Scalar>;
+    constexpr int terms = fast_trig<Scalar>::atan_terms;
+    constexpr const double* coef = terms == 6 ? fast_atan_coef_float : fast_atan_coef_double;
+    constexpr Scalar tan_pi_8 = Scalar(0.414213562373095048801688724209698079);
+    constexpr Scalar quarter_pi = Scalar(0.785398163397448309615660845819875721);
+    for (std::size_t b = 0; b < n; b += trig_lanes)
+        for (std::size_t l = 0; l < trig_lanes; ++l) {
+            const Scalar yy = y[b + l], xx = x[b + l];
+            const Scalar ax = std::abs(xx), ay = std::abs(yy);
+            const Scalar mx = ax > ay ? ax : ay, mn = ax > ay ? ay : ax;
+            // z = r or (r - 1)/(r + 1) with r = mn/mx, as one division.
+            const bool big = mn > tan_pi_8 * mx;
+            const Scalar num = big ? mn - mx : mn, den = big ? mn + mx : mx;
+            const Scalar z = den > Scalar(0) ? num / den : Scalar(0);
+            const Scalar t = z * z;
+            Scalar p = Scalar(coef[terms - 1]);
+            for (int i = terms - 2; i >= 0; --i) p = p * t + Scalar(coef[i]);
+            Scalar v = z * p;
+            v = big ? v + quarter_pi : v;
+            v = ay > ax ? T::half_pi - v : v;
+            v = xx < Scalar(0) ? T::pi - v : v;
+            a[b + l] = yy < Scalar(0) ? -v : v;
+        }
+}
+
+// 3x3 products on the column-major storage, always inlined (the per-frame path's few matrix products).
+template <class Scalar>
+EIGEN_ALWAYS_INLINE Eigen::Matrix<Scalar, 3, 3> mul3(const Eigen::Matrix<Scalar, 3, 3>& a,
+                                                     const Eigen::Matrix<Scalar, 3, 3>& b) noexcept {
+    Eigen::Matrix<Scalar, 3, 3> r;
+    const Scalar* A = a.data();
+    const Scalar* B = b.data();
+    Scalar* C = r.data();
+    for (int j = 0; j < 3; ++j)
+        for (int i = 0; i < 3; ++i) C[i + 3 * j] = A[i] * B[3 * j] + A[i + 3] * B[3 * j + 1] + A[i + 6] * B[3 * j + 2];
+    return r;
+}
+// a^T b.
+template <class Scalar>
+EIGEN_ALWAYS_INLINE Eigen::Matrix<Scalar, 3, 3> tmul3(const Eigen::Matrix<Scalar, 3, 3>& a,
+                                                      const Eigen::Matrix<Scalar, 3, 3>& b) noexcept {
+    Eigen::Matrix<Scalar, 3, 3> r;
+    const Scalar* A = a.data();
+    const Scalar* B = b.data();
+    Scalar* C = r.data();
+    for (int j = 0; j < 3; ++j)
+        for (int i = 0; i < 3; ++i)
+            C[i + 3 * j] = A[3 * i] * B[3 * j] + A[3 * i + 1] * B[3 * j + 1] + A[3 * i + 2] * B[3 * j + 2];
+    return r;
+}
+template <class Scalar>
+EIGEN_ALWAYS_INLINE Eigen::Matrix<Scalar, 3, 1> mv3(const Eigen::Matrix<Scalar, 3, 3>& a,
+                                                    const Eigen::Matrix<Scalar, 3, 1>& v) noexcept {
+    const Scalar* A = a.data();
+    return Eigen::Matrix<Scalar, 3, 1>(A[0] * v.x() + A[3] * v.y() + A[6] * v.z(), A[1] * v.x() + A[4] * v.y() + A[7] * v.z(),
+                                       A[2] * v.x() + A[5] * v.y() + A[8] * v.z());
+}
+
+// Minimal rotation taking the direction of u onto the direction of v, given nn = |u| |v| (Rodrigues, no
+// trigonometry): R = c I + [w]x + w w^T / (1 + c), w = (u x v) / nn, c = u.v / nn; with e = u x v,
+// w w^T / (1 + c) = e e^T / (nn (nn + u.v)), so the two divisions are independent. Opposite directions: the half turn
+// about an axis perpendicular to u. nn = 0 (a zero vector) or not finite: identity.
+template <class Scalar>
+EIGEN_ALWAYS_INLINE Eigen::Matrix<Scalar, 3, 3> rotation_between(const Eigen::Matrix<Scalar, 3, 1>& u,
+                                                                 const Eigen::Matrix<Scalar, 3, 1>& v, Scalar nn) noexcept {
+    using mat3 = Eigen::Matrix<Scalar, 3, 3>;
+    using vec3 = Eigen::Matrix<Scalar, 3, 1>;
+    if (!(nn > Scalar(0)) || !std::isfinite(nn)) return mat3::Identity();
+    const Scalar dot = u.x() * v.x() + u.y() * v.y() + u.z() * v.z();
+    if (dot < (Scalar(-1) + scalar_traits<Scalar>::dummy_precision()) * nn) {
+        const vec3 a = u.unitOrthogonal();
+        return Scalar(2) * a * a.transpose() - mat3::Identity();
+    }
+    const Scalar ex = u.y() * v.z() - u.z() * v.y(), ey = u.z() * v.x() - u.x() * v.z(), ez = u.x() * v.y() - u.y() * v.x();
+    const Scalar inv = Scalar(1) / nn, k = Scalar(1) / (nn * (nn + dot));
+    const Scalar c = dot * inv, wx = ex * inv, wy = ey * inv, wz = ez * inv;
+    mat3 r;
+    r << c + k * ex * ex, k * ex * ey - wz, k * ex * ez + wy,  //
+        k * ey * ex + wz, c + k * ey * ey, k * ey * ez - wx,   //
+        k * ez * ex - wy, k * ez * ey + wx, c + k * ez * ez;
+    return r;
+}
+
+// two_bone_ik (skeleton/kinematics.hpp) with the deltas as rotation matrices built without trigonometry and without
+// quaternions: the same knee and ankle placement (law of cosines for the knee's distance x along the hip -> target
+// line, h = sqrt(l1^2 - x^2) for its height towards the pole side), the same degenerate cases (identity deltas).
+// Arranged for a short chain of dependent square roots and divisions: the pole side is taken from
+// pole d^2 - t (t.pole) (no normalised direction needed first), and the lengths the two rotations need are known
+// in closed form (|new thigh| = sqrt(x^2 + h^2), |new shin| = sqrt((dc - x)^2 + h^2), the bend plane axes orthonormal).
+template <class Scalar>
+struct two_bone_rotations {
+    Eigen::Matrix<Scalar, 3, 3> root_delta = Eigen::Matrix<Scalar, 3, 3>::Identity();  // about the hip
+    Eigen::Matrix<Scalar, 3, 3> mid_delta = Eigen::Matrix<Scalar, 3, 3>::Identity();   // about the new knee
+};
+template <class Scalar>
+two_bone_rotations<Scalar> two_bone_ik_rotations(const Eigen::Matrix<Scalar, 3, 1>& a, const Eigen::Matrix<Scalar, 3, 1>& b,
+                                                 const Eigen::Matrix<Scalar, 3, 1>& c,
+                                                 const Eigen::Matrix<Scalar, 3, 1>& target,
+                                                 const Eigen::Matrix<Scalar, 3, 1>& pole) noexcept {
+    using vec3 = Eigen::Matrix<Scalar, 3, 1>;
+    two_bone_rotations<Scalar> res;
+    const vec3 u1 = b - a, u2 = c - b, tt = target - a;
+    const Scalar l1s = u1.squaredNorm(), l2s = u2.squaredNorm(), d2 = tt.squaredNorm();
+    const Scalar l1 = std::sqrt(l1s), l2 = std::sqrt(l2s), d = std::sqrt(d2);
+    const Scalar tiny = scalar_traits<Scalar>::length_tolerance();
+    if (!(l1 > tiny) || !(l2 > tiny) || !(d > tiny) || !std::isfinite(d)) return res;
+    const Scalar inv_d = Scalar(1) / d;
+    const Scalar dmax = l1 + l2, dmin = std::abs(l1 - l2);
+    const Scalar dc = std::min(std::max(d, dmin), dmax);
+    // Side = the pole perpendicular to the target direction, here scaled by d^2; fall back to the current knee side.
+    vec3 side = pole * d2 - tt * tt.dot(pole);
+    Scalar sn = side.norm();
+    if (sn <= tiny * (Scalar(1) + pole.norm()) * d2) {
+        side = u1 * d2 - tt * tt.dot(u1);
+        sn = side.norm();
+        if (sn <= tiny * d2) {
+            side = tt.unitOrthogonal();
+            sn = Scalar(1);
+        }
+    }
+    const Scalar inv_sn = Scalar(1) / sn;
+    const Scalar x = (dc * dc + l1s - l2s) / (Scalar(2) * dc);
+    const Scalar h2 = std::max(l1s - x * x, Scalar(0));
+    const Scalar h = std::sqrt(h2);
+    const Scalar ax = x * inv_d, ah = h * inv_sn, ac = dc * inv_d;
+    const vec3 new_u1 = tt * ax + side * ah;
+    const vec3 new_u2 = tt * ac - new_u1;
+    res.root_delta = rotation_between<Scalar>(u1, new_u1, l1 * std::sqrt(x * x + h2));
+    res.mid_delta = rotation_between<Scalar>(mv3(res.root_delta, u2), new_u2, l2 * std::sqrt((dc - x) * (dc - x) + h2));
+    return res;
 }
 }  // namespace detail
 
@@ -236,10 +468,15 @@ public:
                 if (s.parent(j4[k]) != j4[k - 1])
                     return make_error(error_code::unsupported, "foot lock: '" + s.name(j4[k]) + "' is not a child of '" +
                                                                    s.name(j4[k - 1]) + "' (two-bone leg needed)");
-            for (int k = 0; k < 3; ++k)
+            for (int k = 0; k < 3; ++k) {
                 if (s.rotation_count(j4[k]) != 3)
                     return make_error(error_code::unsupported,
                                       "foot lock: joint '" + s.name(j4[k]) + "' needs three rotation channels");
+                const int a0 = s.rotation_axis(j4[k], 0), a1 = s.rotation_axis(j4[k], 1), a2 = s.rotation_axis(j4[k], 2);
+                if (a0 == a1 || a1 == a2 || a0 == a2)
+                    return make_error(error_code::unsupported, "foot lock: joint '" + s.name(j4[k]) +
+                                                                   "' needs three different rotation axes (Tait-Bryan order)");
+            }
             // Path root -> ankle.
             int path[64];
             int n = 0;
@@ -256,7 +493,10 @@ public:
                 const int j = path[n - 1 - k];
                 chain_joint& c = L.joints[static_cast<std::size_t>(k)];
                 c.offset = s.offset(j).template cast<Scalar>();
-                for (int a = 0; a < 3; ++a) c.position_dof[a] = s.position_dof(j, a);
+                for (int a = 0; a < 3; ++a) {
+                    c.position_dof[a] = s.position_dof(j, a);
+                    c.has_position = c.has_position || c.position_dof[a] >= 0;
+                }
                 c.rotations = s.rotation_count(j);
                 for (int i = 0; i < c.rotations; ++i) {
                     c.axis[i] = s.rotation_axis(j, i);
@@ -264,6 +504,10 @@ public:
                     c.order[i] = static_cast<char>('X' + c.axis[i]);
                 }
                 c.order[3] = '\0';
+                if (c.rotations == 3) {  // R(i, k) = sgn sin b for R = R_i(a) R_j(b) R_k(c) (to_euler_ordered)
+                    c.euler_sign = ((c.axis[1] - c.axis[0] + 3) % 3 == 1) ? Scalar(1) : Scalar(-1);
+                    c.order_code = 9 * c.axis[0] + 3 * c.axis[1] + c.axis[2];
+                }
             }
             L.hip = n - 3;
             L.knee = n - 2;
@@ -298,7 +542,7 @@ public:
         if (!m_lib || channels.size() < m_dofs || !std::isfinite(phase) || !std::isfinite(dt) || !root.position.allFinite())
             return rep;
         if (dt < Scalar(0)) dt = Scalar(0);
-        for (int side = 0; side < 2; ++side) run_leg(st, *m_lib, b, phase, dt, root, channels.data(), side, rep);
+        run_legs(st, *m_lib, b, phase, dt, root, channels.data(), rep);
         st.started = true;
         rep.applied = true;
         return rep;
@@ -312,6 +556,9 @@ private:
         int axis[3] = {0, 0, 0};
         int dof[3] = {-1, -1, -1};
         char order[4] = {0, 0, 0, 0};
+        Scalar euler_sign = 1;      // parity of the axis order (hip, knee, ankle)
+        bool has_position = false;  // some position channel replaces a component of the offset
+        int order_code = -1;        // 9 axis[0] + 3 axis[1] + axis[2] for three rotations, else -1
     };
     struct leg {
         std::array<chain_joint, max_chain> joints{};
@@ -354,8 +601,8 @@ private:
         p.hip = P[L.hip];
         p.knee = P[L.knee];
         p.ankle = P[L.ankle];
-        p.toe = P[L.ankle] + R[L.ankle] * toe_translation(L, ch);
-        p.heel = P[L.ankle] + R[L.ankle] * L.heel_offset;
+        p.toe = P[L.ankle] + detail::mv3(R[L.ankle], toe_translation(L, ch));
+        p.heel = P[L.ankle] + detail::mv3(R[L.ankle], L.heel_offset);
         return p;
     }
 
@@ -369,28 +616,208 @@ private:
         if (why != foot_lock_release::stance_end) f.blocked = true;
     }
 
-    void run_leg(foot_lock_state<Scalar>& st, const motion_library<Scalar>& lib, const blend_weights<Scalar>& b, Scalar phase,
-                 Scalar dt, const root_transform<Scalar>& root, Scalar* ch, int side, foot_lock_report<Scalar>& rep) const noexcept {
-        const std::size_t si = side == 0 ? 0 : 1;
-        foot_lock_foot<Scalar>& f = st.feet[si];
-        const leg& L = m_legs[si];
-        const bool stance = blended_stance(lib, b, side, phase) >= m_options.contact_threshold;
-        if (!st.started) f.stance = stance;  // first frame: a foot already in stance locks where it is
-        if (!stance) f.blocked = false;
-        rep.stance[si] = stance;
-        if (f.mode == foot_lock_mode::free && (!stance || f.blocked)) {
-            f.stance = stance;
-            rep.mode[si] = f.mode;
-            return;  // nothing to do: the animated leg stays as it is
+    static constexpr std::size_t max_angles = 3 * (max_chain - 1);
+    static constexpr std::size_t lanes_up(std::size_t n) noexcept {
+        return (n + detail::trig_lanes - 1) / detail::trig_lanes * detail::trig_lanes;
+    }
+    // R <- R R_axis(angle) from the angle's cosine and sine (post_rotate_axis of skeleton/kinematics.hpp), with the
+    // two mixed columns known at compile time.
+    // On a local copy m (column-major, 9 scalars) that the compiler keeps in registers.
+    template <int Axis>
+    EIGEN_ALWAYS_INLINE static void post_rotate_fixed(Scalar* m, Scalar c, Scalar s) noexcept {
+        constexpr int i = (Axis + 1) % 3, k = (Axis + 2) % 3;
+        for (int e = 0; e < 3; ++e) {
+            const Scalar a = m[3 * i + e], b = m[3 * k + e];
+            m[3 * i + e] = c * a + s * b;
+            m[3 * k + e] = c * b - s * a;
         }
+    }
+    template <int A, int B, int C>
+    EIGEN_ALWAYS_INLINE static void post_rotate3(Scalar* m, const Scalar* c, const Scalar* s) noexcept {
+        post_rotate_fixed<A>(m, c[0], s[0]);
+        post_rotate_fixed<B>(m, c[1], s[1]);
+        post_rotate_fixed<C>(m, c[2], s[2]);
+    }
+    // chain_fk from the chain's rotation channel cosines and sines (cs, sn, in chain order): the world rotation is
+    // carried in nine local scalars (registers) from joint to joint, each joint's three elementary rotations applied
+    // with their axes known at compile time (one switch on the joint's axis order).
+    void chain_fk_fast(const leg& L, const mat3& r0, const vec3& p0, const Scalar* ch, const Scalar* cs, const Scalar* sn,
+                       mat3* R, vec3* P) const noexcept {
+        Scalar m[9];
+        for (int e = 0; e < 9; ++e) m[e] = r0.data()[e];
+        Scalar px = p0.x(), py = p0.y(), pz = p0.z();
+        R[0] = r0;
+        P[0] = p0;
+        std::size_t a = 0;
+        for (int k = 1; k < L.count; ++k) {
+            const chain_joint& c = L.joints[static_cast<std::size_t>(k)];
+            const vec3 t = c.has_position ? local_translation(c, ch) : c.offset;
+            px += m[0] * t.x() + m[3] * t.y() + m[6] * t.z();
+            py += m[1] * t.x() + m[4] * t.y() + m[7] * t.z();
+            pz += m[2] * t.x() + m[5] * t.y() + m[8] * t.z();
+            const Scalar* co = cs + a;
+            const Scalar* si = sn + a;
+            switch (c.order_code) {
+                case 5: post_rotate3<0, 1, 2>(m, co, si); break;
+                case 7: post_rotate3<0, 2, 1>(m, co, si); break;
+                case 11: post_rotate3<1, 0, 2>(m, co, si); break;
+                case 15: post_rotate3<1, 2, 0>(m, co, si); break;
+                case 19: post_rotate3<2, 0, 1>(m, co, si); break;
+                case 21: post_rotate3<2, 1, 0>(m, co, si); break;
+                default:
+                    for (int i = 0; i < c.rotations; ++i) {
+                        if (c.axis[i] == 0)
+                            post_rotate_fixed<0>(m, co[i], si[i]);
+                        else if (c.axis[i] == 1)
+                            post_rotate_fixed<1>(m, co[i], si[i]);
+                        else
+                            post_rotate_fixed<2>(m, co[i], si[i]);
+                    }
+            }
+            a += static_cast<std::size_t>(c.rotations);
+            for (int e = 0; e < 9; ++e) R[k].data()[e] = m[e];
+            P[k] = vec3(px, py, pz);
+        }
+    }
+
+    // Per-leg work of one frame.
+    struct leg_frame {
         mat3 R[max_chain];
         vec3 P[max_chain];
-        chain_fk(L, root, ch, R, P);
-        const leg_points p = points(L, ch, R, P);
-        const Scalar l1 = (p.knee - p.hip).norm(), l2 = (p.ankle - p.knee).norm();
-        const Scalar reach = m_options.max_reach * (l1 + l2);
-        const Scalar sole = m_options.sole_depth;
+        leg_points p;
+        std::size_t first_angle = 0;  // offset of the chain's angles in the frame's sincos batch
+        bool active = false;          // locked or releasing at the start of the frame, or about to lock
+        bool solve = false;           // IK and channel write this frame
+    };
 
+    // Both legs of one frame: the stance bookkeeping of each leg; for the legs that are (or become) locked or fading,
+    // one sincos batch for both chains, chain forward kinematics, the lock state machine and the IK, then one atan2
+    // batch for both legs' Euler angles.
+    void run_legs(foot_lock_state<Scalar>& st, const motion_library<Scalar>& lib, const blend_weights<Scalar>& b,
+                  Scalar phase, Scalar dt, const root_transform<Scalar>& root, Scalar* ch,
+                  foot_lock_report<Scalar>& rep) const noexcept {
+        using T = scalar_traits<Scalar>;
+        leg_frame lf[2];
+        bool any = false;
+        for (std::size_t si = 0; si < 2; ++si) {
+            foot_lock_foot<Scalar>& f = st.feet[si];
+            const bool stance = blended_stance(lib, b, static_cast<int>(si), phase) >= m_options.contact_threshold;
+            if (!st.started) f.stance = stance;  // first frame: a foot already in stance locks where it is
+            if (!stance) f.blocked = false;
+            rep.stance[si] = stance;
+            if (f.mode == foot_lock_mode::free && (!stance || f.blocked)) {
+                f.stance = stance;  // nothing to do (most of the swing): the animated leg stays as it is
+                rep.mode[si] = f.mode;
+                continue;
+            }
+            lf[si].active = true;
+            any = true;
+        }
+        if (!any) return;
+
+        // Sines and cosines of both chains' rotation channels, one batch.
+        Scalar ang[2 * max_angles + detail::trig_lanes], sn[2 * max_angles + detail::trig_lanes],
+            cs[2 * max_angles + detail::trig_lanes];
+        std::size_t m = 0;
+        for (std::size_t si = 0; si < 2; ++si) {
+            if (!lf[si].active) continue;
+            lf[si].first_angle = m;
+            const leg& L = m_legs[si];
+            for (int k = 1; k < L.count; ++k) {
+                const chain_joint& c = L.joints[static_cast<std::size_t>(k)];
+                for (int i = 0; i < c.rotations; ++i) ang[m++] = ch[static_cast<std::size_t>(c.dof[i])];
+            }
+        }
+        const std::size_t mp = lanes_up(m);
+        for (std::size_t i = m; i < mp; ++i) ang[i] = Scalar(0);
+        detail::fast_sincos<Scalar>(ang, sn, cs, mp);
+        const mat3 root_rotation = root.rotation.toRotationMatrix();
+
+        // Euler angle arguments (y, x) of hip, knee, ankle (9 per leg) for one atan2 batch.
+        constexpr std::size_t euler_lanes = lanes_up(18);
+        Scalar ey[euler_lanes], ex[euler_lanes], ea[euler_lanes];
+        for (std::size_t i = 0; i < euler_lanes; ++i) ey[i] = ex[i] = Scalar(0);
+        bool any_solve = false;
+        for (std::size_t si = 0; si < 2; ++si) {
+            leg_frame& w = lf[si];
+            if (!w.active) continue;
+            const leg& L = m_legs[si];
+            chain_fk_fast(L, root_rotation, root.position, ch, cs + w.first_angle, sn + w.first_angle, w.R, w.P);
+            w.p = points(L, ch, w.R, w.P);
+            Scalar d[2];
+            const Scalar reach = m_options.max_reach * ((w.p.knee - w.p.hip).norm() + (w.p.ankle - w.p.knee).norm());
+            if (!update_state(st.feet[si], w.p, reach, dt, rep, si, d)) continue;
+            w.solve = any_solve = true;
+            const leg_points& p = w.p;
+            const mat3* R = w.R;
+
+            // IK: ankle target = animated ankle + d, kept within reach; the knee stays in its animated bend plane.
+            vec3 target(p.ankle.x() + d[0], p.ankle.y() + d[1], p.ankle.z());
+            const vec3 ht = target - p.hip;
+            if (ht.squaredNorm() > reach * reach) {
+                const Scalar dist = ht.norm();
+                if (dist > reach && dist > Scalar(0)) target = p.hip + ht * (reach / dist);
+            }
+            const vec3 axis = p.ankle - p.hip;
+            const Scalar an2 = axis.squaredNorm();
+            vec3 pole = p.knee - p.hip;
+            if (an2 > Scalar(0)) pole -= axis * (axis.dot(pole) / an2);
+            // Foot forward (toe - ankle) as a tie-breaker for a straight leg.
+            pole += Scalar(1e-3) * (p.toe - p.ankle);
+            const detail::two_bone_rotations<Scalar> ik =
+                detail::two_bone_ik_rotations<Scalar>(p.hip, p.knee, p.ankle, target, pole);
+            const mat3 thigh = detail::mul3(ik.root_delta, R[L.hip]);
+            const mat3 shin = detail::mul3(ik.mid_delta, detail::mul3(ik.root_delta, R[L.knee]));
+            const mat3 local[3] = {detail::tmul3(R[L.hip - 1], thigh), detail::tmul3(thigh, shin), detail::tmul3(shin, R[L.ankle])};
+            // to_euler_ordered's formulas, the middle angle as atan2(sin b, cos b), cos b = |row i without column k|.
+            const int idx[3] = {L.hip, L.knee, L.ankle};
+            for (std::size_t k = 0; k < 3; ++k) {
+                const chain_joint& c = L.joints[static_cast<std::size_t>(idx[k])];
+                const mat3& r = local[k];
+                const int i = c.axis[0], j = c.axis[1], kk = c.axis[2];
+                const Scalar sg = c.euler_sign;
+                const Scalar sb = sg * r(i, kk);
+                const bool regular = std::abs(sb) < Scalar(1) - Scalar(16) * T::epsilon();  // else gimbal lock: all in a
+                const std::size_t o = 9 * si + 3 * k;
+                ey[o] = regular ? -sg * r(j, kk) : sg * r(kk, j);
+                ex[o] = regular ? r(kk, kk) : r(j, j);
+                ey[o + 1] = sb;
+                ex[o + 1] = std::sqrt(r(i, i) * r(i, i) + r(i, j) * r(i, j));
+                ey[o + 2] = regular ? -sg * r(i, j) : Scalar(0);
+                ex[o + 2] = regular ? r(i, i) : Scalar(1);
+            }
+        }
+        if (!any_solve) return;
+        detail::fast_atan2<Scalar>(ey, ex, ea, euler_lanes);
+        for (std::size_t si = 0; si < 2; ++si) {
+            if (!lf[si].solve) continue;
+            const leg& L = m_legs[si];
+            const int idx[3] = {L.hip, L.knee, L.ankle};
+            for (std::size_t k = 0; k < 3; ++k) {
+                const chain_joint& c = L.joints[static_cast<std::size_t>(idx[k])];
+                const Scalar* e = ea + 9 * si + 3 * k;
+                Scalar near[3], best[3], other[3];
+                Scalar d0 = 0, d1 = 0;
+                for (std::size_t i = 0; i < 3; ++i) near[i] = ch[static_cast<std::size_t>(c.dof[i])];
+                const Scalar alt[3] = {e[0] + T::pi, T::pi - e[1], e[2] + T::pi};
+                for (std::size_t i = 0; i < 3; ++i) {
+                    best[i] = align_near(e[i], near[i]);
+                    other[i] = align_near(alt[i], near[i]);
+                    d0 += std::abs(best[i] - near[i]);
+                    d1 += std::abs(other[i] - near[i]);
+                }
+                const Scalar* pick = d1 < d0 ? other : best;
+                for (std::size_t i = 0; i < 3; ++i) ch[static_cast<std::size_t>(c.dof[i])] = pick[i];
+            }
+        }
+    }
+
+    // The lock state machine of one active foot (header comment: lock, release), from the animated leg's points.
+    // Writes the horizontal correction to apply into d; returns false when the foot ends the frame free.
+    bool update_state(foot_lock_foot<Scalar>& f, const leg_points& p, Scalar reach, Scalar dt,
+                      foot_lock_report<Scalar>& rep, std::size_t si, Scalar* d) const noexcept {
+        const bool stance = rep.stance[si];
+        const Scalar sole = m_options.sole_depth;
         if (f.mode == foot_lock_mode::locked && !stance) {
             start_release(f, foot_lock_release::stance_end);
             rep.released[si] = foot_lock_release::stance_end;
@@ -408,7 +835,7 @@ private:
             f.fade = Scalar(1);
             f.last_release = foot_lock_release::none;
         }
-        Scalar d[2] = {0, 0};
+        d[0] = d[1] = Scalar(0);
         if (f.mode == foot_lock_mode::locked) {
             // Support point: switch with hysteresis, re-anchoring so that the correction stays continuous.
             const Scalar h = m_options.support_hysteresis;
@@ -427,8 +854,8 @@ private:
             d[0] = f.anchor[0] - s.x();
             d[1] = f.anchor[1] - s.y();
             const vec3 target(p.ankle.x() + d[0], p.ankle.y() + d[1], p.ankle.z());
-            const bool too_far = std::sqrt(d[0] * d[0] + d[1] * d[1]) > m_options.max_correction;
-            const bool out_of_reach = (target - p.hip).norm() > reach;
+            const bool too_far = d[0] * d[0] + d[1] * d[1] > m_options.max_correction * m_options.max_correction;
+            const bool out_of_reach = (target - p.hip).squaredNorm() > reach * reach;
             if (too_far || out_of_reach) {
                 const foot_lock_release why = too_far ? foot_lock_release::max_correction : foot_lock_release::reach;
                 start_release(f, why);
@@ -453,34 +880,15 @@ private:
         f.stance = stance;
         rep.mode[si] = f.mode;
         rep.correction[si] = std::sqrt(d[0] * d[0] + d[1] * d[1]);
-        if (f.mode == foot_lock_mode::free) return;
+        return f.mode != foot_lock_mode::free;
+    }
 
-        // IK: ankle target = animated ankle + d, kept within reach; the knee stays in its animated bend plane.
-        vec3 target(p.ankle.x() + d[0], p.ankle.y() + d[1], p.ankle.z());
-        const vec3 ht = target - p.hip;
-        const Scalar dist = ht.norm();
-        if (dist > reach && dist > Scalar(0)) target = p.hip + ht * (reach / dist);
-        const vec3 axis = p.ankle - p.hip;
-        const Scalar an = axis.norm();
-        vec3 pole = p.knee - p.hip;
-        if (an > Scalar(0)) pole -= axis * (axis.dot(pole) / (an * an));
-        // Foot forward (toe - ankle) as a tie-breaker for a straight leg.
-        pole += Scalar(1e-3) * (p.toe - p.ankle);
-        const two_bone_ik_result<Scalar> ik = two_bone_ik<Scalar>(p.hip, p.knee, p.ankle, target, pole);
-        const mat3 rd = ik.root_delta.toRotationMatrix();
-        const mat3 md = ik.mid_delta.toRotationMatrix();
-        const mat3 thigh = rd * R[L.hip];
-        const mat3 shin = md * rd * R[L.knee];
-        const mat3& foot = R[L.ankle];
-        const mat3 local[3] = {R[L.hip - 1].transpose() * thigh, thigh.transpose() * shin, shin.transpose() * foot};
-        const int idx[3] = {L.hip, L.knee, L.ankle};
-        for (int k = 0; k < 3; ++k) {
-            const chain_joint& c = L.joints[static_cast<std::size_t>(idx[k])];
-            std::array<Scalar, 3> near{};
-            for (int i = 0; i < 3; ++i) near[static_cast<std::size_t>(i)] = ch[static_cast<std::size_t>(c.dof[i])];
-            const std::array<Scalar, 3> e = detail::euler_nearest<Scalar>(c.order, local[k], near);
-            for (int i = 0; i < 3; ++i) ch[static_cast<std::size_t>(c.dof[i])] = e[static_cast<std::size_t>(i)];
-        }
+    // `a` moved by a multiple of 2 pi to within pi of `near` (align_branch without fmod for nearby values).
+    static Scalar align_near(Scalar a, Scalar near) noexcept {
+        using T = scalar_traits<Scalar>;
+        const Scalar diff = a - near;
+        if (!(std::abs(diff) < Scalar(1e5))) return align_branch(a, near);
+        return near + (diff - T::two_pi * detail::round_small(diff * Scalar(1 / (2 * 3.14159265358979323846))));
     }
 
     const motion_library<Scalar>* m_lib = nullptr;  // not owned; must outlive the foot lock
