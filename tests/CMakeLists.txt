@@ -23,13 +23,22 @@ foreach(_src IN LISTS _loco_test_sources)
     LOCO_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
     LOCO_MOCAP_DIR_DEFAULT="${LOCO_MOCAP_DIR}")
   if(TARGET loco_tool)
+    # Tests that run the tool only need it at run time (`all` builds it before ctest runs): no build-order
+    # dependency, so the test objects compile in parallel with the tool.
     target_compile_definitions(${_target} PRIVATE LOCO_TOOL_PATH="$<TARGET_FILE:loco_tool>")
-    add_dependencies(${_target} loco_tool)
   endif()
   add_test(NAME "${_part}.${_name}" COMMAND ${_target})
   set_tests_properties("${_part}.${_name}" PROPERTIES LABELS "${_part}" TIMEOUT 600)
   set(LOCO_TEST_TARGETS "${LOCO_TEST_TARGETS};${_target}" CACHE INTERNAL "")
 endforeach()
+
+# Every test executable (and the tool they run), for builds that only want the tests, e.g. the sanitizer step of
+# .ci/run: cmake --build B --target loco_tests
+add_custom_target(loco_tests)
+add_dependencies(loco_tests ${LOCO_TEST_TARGETS})
+if(TARGET loco_tool)
+  add_dependencies(loco_tests loco_tool)
+endif()
 
 option(LOCO_HEADER_CHECK "Compile every public header alone (and count them)" ON)
 if(LOCO_HEADER_CHECK)

@@ -38,7 +38,7 @@ struct registrar {
 #define LOCO_CLI_CONCAT_(a, b) a##b
 #define LOCO_CLI_CONCAT(a, b) LOCO_CLI_CONCAT_(a, b)
 #define LOCO_CLI_COMMAND(name, synopsis, help, fn) \
-    static const ::loco_cli::registrar LOCO_CLI_CONCAT(loco_cli_registrar_, __LINE__)(::loco_cli::command{name, synopsis, help, fn})
+    static const ::loco_cli::registrar LOCO_CLI_CONCAT(loco_cli_registrar_, __COUNTER__)(::loco_cli::command{name, synopsis, help, fn})
 
 // Parsed command line: positional arguments, options with a value (--name VALUE or --name=VALUE) and flags.
 struct args {
