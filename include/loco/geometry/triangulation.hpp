@@ -1023,12 +1023,9 @@ private:
         g = std::max(1, std::min(g, D == 3 ? 64 : D == 2 ? 512 : 65536));
         m_far_n = g;
         for (int k = 0; k < D; ++k) m_far_inv[k] = hi[k] > lo[k] ? g / (hi[k] - lo[k]) : 0.0;
-        // Jump-grid buckets: one per vertex up to 4096 vertices, at least 8 per axis (small sets: a cold query then
-        // starts within about a bucket of its cell), then one per 8 vertices (large sets: the grid is built by one
-        // walk per bucket; cold queries there walk a few more steps).
-        const double buckets = nv <= 4096 ? per_vertex : std::max(4096.0, per_vertex / 8);
-        g = static_cast<int>(std::floor(std::pow(buckets, 1.0 / D)));
-        g = std::max(D == 1 ? 1 : 8, std::min(g, D == 3 ? 64 : D == 2 ? 512 : 65536));
+        // Jump-grid buckets: about one per vertex, at least 8 per axis (small sets: a cold query then starts within
+        // about a bucket of its cell).
+        g = std::max(D == 1 ? 1 : 8, g);
         m_grid_n = g;
         std::size_t total = 1;
         for (int k = 0; k < D; ++k) total *= static_cast<std::size_t>(g);
