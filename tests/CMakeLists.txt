@@ -4,18 +4,20 @@ find_package(doctest REQUIRED)
 add_library(loco_test_main OBJECT main.cpp)
 target_link_libraries(loco_test_main PRIVATE doctest::doctest loco::loco)
 
-# Every tests/<part>/test_<name>.cpp is its own executable and its own CTest test "<part>.<name>", so that a test may
-# replace global operator new (allocation counting) without affecting the others, and ctest runs them in parallel.
+# Every tests/<part>/test_<name>.cpp is its own CTest test "<part>.<name>" (label <part>), run in parallel by ctest.
+# Executables: the files of one part are compiled together as ONE translation unit (a unity build: they
+# instantiate the same templates, so this halves the CPU time of a full build) into loco_test_<part>, and each
+# test runs that executable filtered to its own file (doctest --source-file); a filter that selects no test case
+# fails the test, so a file can never be silently left out. A file that replaces the global operator new
+# (allocation counting) gets an executable of its own, loco_test_<part>_<name>, as does every file when
+# LOCO_TEST_UNITY_BUILD is OFF.
+option(LOCO_TEST_UNITY_BUILD "Compile the tests of each part as one translation unit" ON)
 file(GLOB _loco_test_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*/test_*.cpp")
 list(SORT _loco_test_sources)
 set(LOCO_TEST_TARGETS "" CACHE INTERNAL "")
-foreach(_src IN LISTS _loco_test_sources)
-  get_filename_component(_stem "${_src}" NAME_WE)
-  get_filename_component(_dir "${_src}" DIRECTORY)
-  get_filename_component(_part "${_dir}" NAME)
-  string(REGEX REPLACE "^test_" "" _name "${_stem}")
-  set(_target "loco_test_${_part}_${_name}")
-  add_executable(${_target} "${_src}" $<TARGET_OBJECTS:loco_test_main>)
+
+function(loco_add_test_executable _target)
+  add_executable(${_target} ${ARGN} $<TARGET_OBJECTS:loco_test_main>)
   target_link_libraries(${_target} PRIVATE loco::loco loco_warnings doctest::doctest)
   target_include_directories(${_target} PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
   target_compile_definitions(${_target} PRIVATE
@@ -27,9 +29,32 @@ foreach(_src IN LISTS _loco_test_sources)
     # dependency, so the test objects compile in parallel with the tool.
     target_compile_definitions(${_target} PRIVATE LOCO_TOOL_PATH="$<TARGET_FILE:loco_tool>")
   endif()
-  add_test(NAME "${_part}.${_name}" COMMAND ${_target})
-  set_tests_properties("${_part}.${_name}" PROPERTIES LABELS "${_part}" TIMEOUT 600)
   set(LOCO_TEST_TARGETS "${LOCO_TEST_TARGETS};${_target}" CACHE INTERNAL "")
+endfunction()
+
+set(_loco_test_parts "")
+foreach(_src IN LISTS _loco_test_sources)
+  get_filename_component(_stem "${_src}" NAME_WE)
+  get_filename_component(_dir "${_src}" DIRECTORY)
+  get_filename_component(_part "${_dir}" NAME)
+  string(REGEX REPLACE "^test_" "" _name "${_stem}")
+  file(STRINGS "${_src}" _replaces_new REGEX "operator new")
+  if(_replaces_new OR NOT LOCO_TEST_UNITY_BUILD)
+    loco_add_test_executable(loco_test_${_part}_${_name} "${_src}")
+    add_test(NAME "${_part}.${_name}" COMMAND loco_test_${_part}_${_name})
+  else()
+    list(APPEND _loco_test_parts ${_part})
+    list(APPEND _loco_part_sources_${_part} "${_src}")
+    add_test(NAME "${_part}.${_name}" COMMAND loco_test_${_part} "--source-file=*/${_part}/${_stem}.cpp")
+    # doctest prints "test cases: 0 |" when the filter selected nothing.
+    set_tests_properties("${_part}.${_name}" PROPERTIES FAIL_REGULAR_EXPRESSION "test cases: +0 \\|")
+  endif()
+  set_tests_properties("${_part}.${_name}" PROPERTIES LABELS "${_part}" TIMEOUT 600)
+endforeach()
+list(REMOVE_DUPLICATES _loco_test_parts)
+foreach(_part IN LISTS _loco_test_parts)
+  loco_add_test_executable(loco_test_${_part} ${_loco_part_sources_${_part}})
+  set_target_properties(loco_test_${_part} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0)
 endforeach()
 
 # Every test executable (and the tool they run), for builds that only want the tests, e.g. the sanitizer step of

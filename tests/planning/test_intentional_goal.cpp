@@ -22,7 +22,7 @@
 
 namespace {
 
-constexpr double k_pi = 3.14159265358979323846;
+constexpr double k_goal_pi = 3.14159265358979323846;
 
 // A scratch directory, removed with its files when the test program exits.
 struct scratch_dir {
@@ -81,7 +81,7 @@ std::string library_file() {
         for (double v : {0.15, 0.3, 0.45, 0.6}) o.points.push_back({v, 0, s * v});
     for (double v : {0.6, 0.9, 1.2})
         for (double deg : {25.0, 50.0})
-            for (int s : {1, -1}) o.points.push_back({v, 0, s * v * std::sin(deg * k_pi / 180)});
+            for (int s : {1, -1}) o.points.push_back({v, 0, s * v * std::sin(deg * k_goal_pi / 180)});
     const auto lib = loco_test::analytic_library<double>(o);
     path = temp_dir() + "/walker.lib";
     const auto w = loco::save_library(lib, path);
@@ -142,7 +142,7 @@ TEST_CASE("loco goal: the executed walk ends at the goal, at rest") {
         const double pos_err = std::hypot(e.x - g[3], e.y - g[4]);
         const double head_err = std::abs(loco::angle_difference(e.theta, g[5]));
         CHECK(pos_err < 0.02);
-        CHECK(head_err < 2 * k_pi / 180);
+        CHECK(head_err < 2 * k_goal_pi / 180);
         CHECK(json_number(out, "end_position_error") == doctest::Approx(pos_err).epsilon(1e-6));
         CHECK(std::abs(e.v) < 1e-9);
         CHECK(std::abs(e.omega) < 1e-9);
@@ -186,7 +186,7 @@ TEST_CASE("loco goal on the synthetic walker's library (built by loco build --sy
     const auto rows = read_trace(base + ".csv", nullptr);
     REQUIRE(!rows.empty());
     CHECK(std::hypot(rows.back().x - 4, rows.back().y + 2) < 0.02);
-    CHECK(std::abs(loco::angle_difference(rows.back().theta, -0.4636476090008061)) < 2 * k_pi / 180);
+    CHECK(std::abs(loco::angle_difference(rows.back().theta, -0.4636476090008061)) < 2 * k_goal_pi / 180);
     CHECK(json_number(out, "max_clamp") < 1e-2);
 }
 
