@@ -26,25 +26,7 @@
 #define LOCO_TEST_ASAN 1
 #endif
 
-// Allocation counting: locate() must not allocate. The replacements pair malloc with free on purpose.
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-#endif
-static std::atomic<long> g_allocations{0};
-void* operator new(std::size_t n) {
-    g_allocations.fetch_add(1, std::memory_order_relaxed);
-    if (void* p = std::malloc(n ? n : 1)) return p;
-    throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) {
-    g_allocations.fetch_add(1, std::memory_order_relaxed);
-    if (void* p = std::malloc(n ? n : 1)) return p;
-    throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+#include "support/alloc_counter.hpp"  // counting global operator new (this file is its own executable)
 
 namespace {
 
@@ -614,13 +596,13 @@ TEST_CASE("triangulation: non-finite queries are rejected; locate does not alloc
     for (auto& q : qs) q = {{1.4 * rng.uniform01() - 0.2, 1.4 * rng.uniform01() - 0.2, 1.4 * rng.uniform01() - 0.2}};
     int hint = -1;
     double acc = 0;
-    const long before = g_allocations.load();
+    const long before = loco_test::allocation_count();
     for (const auto& q : qs) {
         const auto l = tri.locate(q, hint);
         hint = l.cell;
         acc += l.weights[0] + double(l.steps);
     }
-    const long after = g_allocations.load();
+    const long after = loco_test::allocation_count();
     CHECK(after == before);
     double acc2 = 0;
     hint = -1;

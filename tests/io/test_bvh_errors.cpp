@@ -16,21 +16,7 @@
 #include <string>
 #include <vector>
 
-// Largest single allocation request seen (this executable replaces global operator new/delete, malloc-backed).
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-#endif
-static std::size_t g_largest_allocation = 0;
-void* operator new(std::size_t n) {
-    if (n > g_largest_allocation) g_largest_allocation = n;
-    if (void* p = std::malloc(n ? n : 1)) return p;
-    throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void* operator new[](std::size_t n) { return operator new(n); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+#include "support/alloc_counter.hpp"  // counting global operator new (this file is its own executable)
 
 namespace {
 
@@ -203,10 +189,15 @@ TEST_CASE("bvh: max_depth option and deep nesting without recursion") {
 
 TEST_CASE("bvh: a huge declared frame count does not allocate on the header's word") {
     // 'Frames: 10^14' with two lines: must fail as truncated, without reserving 10^14 * 9 doubles.
-    g_largest_allocation = 0;
+    loco_test::reset_largest_allocation();
     auto r = loco::read_bvh_file(corpus_dir() + "/reject_frame_count_larger_than_data.bvh");
-    CHECK(g_largest_allocation < (1u << 20));
+    CHECK(loco_test::largest_allocation() < (1u << 20));
     REQUIRE_FALSE(r.ok());
+    // The probe works: a 2 MiB request is seen.
+    loco_test::reset_largest_allocation();
+    std::vector<char> probe(2u << 20, 'x');
+    CHECK(loco_test::largest_allocation() >= (2u << 20));
+    CHECK(probe.back() == 'x');
     CHECK(r.err().message.find("truncated motion data") != std::string::npos);
 }
 

@@ -16,24 +16,7 @@
 #include <type_traits>
 #include <vector>
 
-// Counting global operator new. The replacements pair malloc with free on purpose; GCC cannot see that they replace
-// the global pair.
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-#endif
-namespace {
-std::atomic<long> g_allocations{0};
-}
-void* operator new(std::size_t n) {
-    ++g_allocations;
-    if (void* p = std::malloc(n ? n : 1)) return p;
-    throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) { return operator new(n); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+#include "support/alloc_counter.hpp"  // counting global operator new (this file is its own executable)
 
 namespace {
 
@@ -402,7 +385,7 @@ TEST_CASE("foot lock: apply() allocates nothing") {
     loco::foot_lock_state<float> fls;
     std::vector<float> ch(fx.lib.dof_count(), 0.f);
     loco::root_transform<float> root;
-    const long before = g_allocations.load();
+    const long before = loco_test::allocation_count();
     std::size_t locked = 0;
     for (int f = 0; f < 2000; ++f) {
         const float v = 0.8f + 0.5f * std::sin(0.003f * static_cast<float>(f));
@@ -410,6 +393,6 @@ TEST_CASE("foot lock: apply() allocates nothing") {
         const auto lr = fx.lock->apply(fls, rep.blend, rep.phase, 1.f / 60, root, loco::span<float>(ch));
         locked += lr.mode[0] == loco::foot_lock_mode::locked ? 1 : 0;
     }
-    CHECK(g_allocations.load() == before);
+    CHECK(loco_test::allocation_count() == before);
     CHECK(locked > 500);
 }

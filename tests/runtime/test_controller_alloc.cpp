@@ -10,29 +10,7 @@
 #include <cstdlib>
 #include <new>
 
-namespace {
-std::atomic<long> g_news{0};
-}
-
-// The replacements below pair malloc with free on purpose; GCC cannot see that they replace the global pair.
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-#endif
-
-void* operator new(std::size_t n) {
-    ++g_news;
-    if (void* p = std::malloc(n ? n : 1)) return p;
-    throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) {
-    ++g_news;
-    if (void* p = std::malloc(n ? n : 1)) return p;
-    throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+#include "support/alloc_counter.hpp"  // counting global operator new (this file is its own executable)
 
 template <class Fixture>
 long steps_allocations(Fixture& w) {
@@ -40,7 +18,7 @@ long steps_allocations(Fixture& w) {
     using Scalar = typename std::decay_t<decltype(w.channels)>::value_type;
     std::array<Scalar, 3> in{{Scalar(1), Scalar(0), Scalar(0)}};
     const double nan = std::nan("");
-    const long before = g_news.load();
+    const long before = loco_test::allocation_count();
     Eigen::internal::set_is_malloc_allowed(false);
     for (int f = 0; f < 10000; ++f) {
         if (f % 50 == 0)  // jumps, out-of-hull inputs and non-finite inputs included
@@ -49,7 +27,7 @@ long steps_allocations(Fixture& w) {
         w.step(Scalar(1) / Scalar(60), in);
     }
     Eigen::internal::set_is_malloc_allowed(true);
-    return g_news.load() - before;
+    return loco_test::allocation_count() - before;
 }
 
 TEST_CASE("controller: 10 000 steps allocate nothing (counting operator new + EIGEN_RUNTIME_NO_MALLOC)") {
@@ -70,8 +48,8 @@ TEST_CASE("controller: 10 000 steps allocate nothing (counting operator new + EI
         CHECK(steps_allocations(w) == 0);
     }
     // The counter works: an allocation is seen.
-    const long before = g_news.load();
+    const long before = loco_test::allocation_count();
     std::vector<int> probe(17, 3);
-    CHECK(g_news.load() == before + 1);
+    CHECK(loco_test::allocation_count() == before + 1);
     CHECK(probe[16] == 3);
 }

@@ -12,21 +12,7 @@
 #include <new>
 #include <vector>
 
-// The replacements pair malloc with free on purpose; GCC cannot see that they replace the global pair.
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-#endif
-static std::size_t g_allocations = 0;
-void* operator new(std::size_t n) {
-    ++g_allocations;
-    if (void* p = std::malloc(n ? n : 1)) return p;
-    throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) { return operator new(n); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+#include "support/alloc_counter.hpp"  // counting global operator new (this file is its own executable)
 
 TEST_CASE_TEMPLATE("FK, IK and Fourier evaluation allocate nothing", Scalar, float, double) {
     using iso = typename loco::scalar_traits<Scalar>::isometry3;
@@ -49,7 +35,7 @@ TEST_CASE_TEMPLATE("FK, IK and Fourier evaluation allocate nothing", Scalar, flo
     std::vector<Scalar> out(static_cast<std::size_t>(s.dof_count())), basis(17);
     Scalar checksum = 0;
 
-    const std::size_t before = g_allocations;
+    const long before = loco_test::allocation_count();
     for (int f = 0; f < 1000; ++f) {
         const Scalar phase = static_cast<Scalar>(f) / Scalar(97);
         fs.evaluate(phase, loco::span<Scalar>(out));
@@ -63,7 +49,7 @@ TEST_CASE_TEMPLATE("FK, IK and Fourier evaluation allocate nothing", Scalar, flo
                                                   world[3].translation(), tip, vec3(1, 0, 0));
         checksum += tip.x() + ik.end.x() + basis[3];
     }
-    const std::size_t after = g_allocations;
+    const long after = loco_test::allocation_count();
     CHECK(after == before);
     CHECK(std::isfinite(static_cast<double>(checksum)));
 }
