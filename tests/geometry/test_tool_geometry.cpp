@@ -13,24 +13,6 @@
 
 namespace {
 
-struct run_result {
-    int status = -1;
-    std::string out;
-};
-
-run_result run(const std::string& args) {
-    run_result r;
-    const std::string cmd = "'" + loco_test::tool_path() + "' " + args + " 2>/dev/null";
-    FILE* p = popen(cmd.c_str(), "r");
-    REQUIRE(p != nullptr);
-    char buf[4096];
-    std::size_t n;
-    while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
-    const int st = pclose(p);
-    r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-    return r;
-}
-
 std::vector<std::string> lines(const std::string& s) {
     std::vector<std::string> v;
     std::istringstream in(s);
@@ -55,7 +37,7 @@ TEST_CASE("loco delaunay / locate: formats and exit status") {
     // unit cube corners + centre, a duplicate and a comment
     const std::string pts = write_tmp("pts.txt",
                                       "# cube\n0 0 0\n1 0 0\n0 1 0\n1 1 0\n0 0 1\n1 0 1\n0 1 1\n1 1 1\n\n0.5 0.5 0.5  # centre\n1 1 1\n");
-    const auto d = run("delaunay '" + pts + "' --verify");
+    const auto d = loco_test::run_tool("delaunay '" + pts + "' --verify");
     REQUIRE(d.status == 0);
     const auto dl = lines(d.out);
     REQUIRE(!dl.empty());
@@ -79,7 +61,7 @@ TEST_CASE("loco delaunay / locate: formats and exit status") {
     CHECK(dl.back() == "# merged 9 7");
 
     const std::string qs = write_tmp("q.txt", "0.5 0.5 0.5\n0.25 0.5 0.5\n3 0.5 0.5\n");
-    const auto l = run("locate '" + pts + "' '" + qs + "'");
+    const auto l = loco_test::run_tool("locate '" + pts + "' '" + qs + "'");
     REQUIRE(l.status == 0);
     const auto ll = lines(l.out);
     REQUIRE(ll.size() == 3);
@@ -111,10 +93,10 @@ TEST_CASE("loco delaunay / locate: formats and exit status") {
     CHECK(ll[1].find("0.") != std::string::npos);
 
     const std::string bad = write_tmp("bad.txt", "0 0 0\n1 2 oops\n");
-    CHECK(run("delaunay '" + bad + "'").status == 2);
-    CHECK(run("locate '" + pts + "' '" + bad + "'").status == 2);
-    CHECK(run("delaunay /nonexistent/file").status == 2);
-    const auto b = run("bench-locate '" + pts + "' '" + qs + "' --repeat 2 --hint none");
+    CHECK(loco_test::run_tool("delaunay '" + bad + "'").status == 2);
+    CHECK(loco_test::run_tool("locate '" + pts + "' '" + bad + "'").status == 2);
+    CHECK(loco_test::run_tool("delaunay /nonexistent/file").status == 2);
+    const auto b = loco_test::run_tool("bench-locate '" + pts + "' '" + qs + "' --repeat 2 --hint none");
     REQUIRE(b.status == 0);
     CHECK(b.out.find("\"median_ns_per_query\":") != std::string::npos);
     CHECK(b.out.find("\"hint\":\"none\"") != std::string::npos);

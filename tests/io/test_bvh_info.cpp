@@ -9,31 +9,6 @@
 
 namespace {
 
-struct run_result {
-    std::vector<std::string> lines;
-    int status = -1;
-};
-
-run_result run_tool(const std::string& args) {
-    run_result r;
-    const std::string cmd = "'" + loco_test::tool_path() + "' bvh-info " + args + " 2>/dev/null";
-    std::FILE* p = ::popen(cmd.c_str(), "r");
-    REQUIRE(p != nullptr);
-    std::string line;
-    char buf[4096];
-    while (std::fgets(buf, sizeof buf, p)) {
-        line += buf;
-        if (!line.empty() && line.back() == '\n') {
-            line.pop_back();
-            r.lines.push_back(line);
-            line.clear();
-        }
-    }
-    const int st = ::pclose(p);
-    r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-    return r;
-}
-
 bool has(const std::string& s, const std::string& what) { return s.find(what) != std::string::npos; }
 
 }  // namespace
@@ -44,7 +19,7 @@ TEST_CASE("loco bvh-info: good and bad files") {
         return;
     }
     const std::string d = loco_test::data_dir() + "/bad_bvh/";
-    const auto ok = run_tool("'" + d + "accept_multiple_roots.bvh' '" + d + "accept_crlf_tabs_bom.bvh'");
+    const auto ok = loco_test::run_tool("bvh-info '" + d + "accept_multiple_roots.bvh' '" + d + "accept_crlf_tabs_bom.bvh'");
     CHECK(ok.status == 0);
     REQUIRE(ok.lines.size() == 2);
     for (const char* key : {"\"file\":", "\"joints\":3", "\"dofs\":12", "\"frames\":1", "\"frame_time\":0.04",
@@ -55,24 +30,24 @@ TEST_CASE("loco bvh-info: good and bad files") {
     CHECK(ok.lines[0].front() == '{');
     CHECK(ok.lines[0].back() == '}');
 
-    const auto bad = run_tool("'" + d + "accept_zero_frames.bvh' '" + d + "reject_nan_value.bvh'");
+    const auto bad = loco_test::run_tool("bvh-info '" + d + "accept_zero_frames.bvh' '" + d + "reject_nan_value.bvh'");
     CHECK(bad.status == 2);
     REQUIRE(bad.lines.size() == 2);
     CHECK(has(bad.lines[0], "\"frames\":0"));
     CHECK(has(bad.lines[1], "\"error\":"));
     CHECK(has(bad.lines[1], "reject_nan_value.bvh:20:12: non-finite value"));
 
-    const auto usage = run_tool("--units furlongs '" + d + "accept_zero_frames.bvh'");
+    const auto usage = loco_test::run_tool("bvh-info --units furlongs '" + d + "accept_zero_frames.bvh'");
     CHECK(usage.status == 2);
     CHECK(usage.lines.empty());
-    const auto none = run_tool("");
+    const auto none = loco_test::run_tool("bvh-info ");
     CHECK(none.status == 2);
 }
 
 TEST_CASE("loco bvh-info: real clips") {
     if (loco_test::tool_path().empty()) return;
     LOCO_REQUIRE_MOCAP(dir);
-    const auto r = run_tool("--tpose detect '" + dir + "/cmu_cgspeed/07_01.bvh' '" + dir +
+    const auto r = loco_test::run_tool("bvh-info --tpose detect '" + dir + "/cmu_cgspeed/07_01.bvh' '" + dir +
                             "/bandai/dataset-2_walk_normal_001.bvh'");
     CHECK(r.status == 0);
     REQUIRE(r.lines.size() == 2);

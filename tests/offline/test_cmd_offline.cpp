@@ -13,31 +13,6 @@
 
 namespace {
 
-struct run_result {
-    int status = -1;
-    std::vector<std::string> lines;
-};
-
-run_result run(const std::string& args) {
-    run_result r;
-    const std::string cmd = loco_test::tool_path() + " " + args + " 2>/dev/null";
-    std::FILE* p = popen(cmd.c_str(), "r");
-    REQUIRE(p != nullptr);
-    std::string cur;
-    int ch;
-    while ((ch = std::fgetc(p)) != EOF) {
-        if (ch == '\n') {
-            r.lines.push_back(cur);
-            cur.clear();
-        } else {
-            cur += static_cast<char>(ch);
-        }
-    }
-    const int st = pclose(p);
-    r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-    return r;
-}
-
 bool has_key(const std::string& json, const char* key) { return json.find(std::string("\"") + key + "\":") != std::string::npos; }
 
 // The number after "key": in a one-line JSON object.
@@ -59,7 +34,7 @@ TEST_CASE("loco build --synthetic, loco info (with the SVG), --emit-header") {
         MESSAGE("SKIPPED: the loco tool is not built");
         return;
     }
-    const run_result b = run("build -o test_cmd_offline.lib --synthetic --emit-header test_cmd_offline_lib.hpp --namespace my_lib");
+    const loco_test::tool_run b = loco_test::run_tool("build -o test_cmd_offline.lib --synthetic --emit-header test_cmd_offline_lib.hpp --namespace my_lib");
     REQUIRE(b.status == 0);
     REQUIRE(b.lines.size() == 68);
     for (const char* k : {"sample", "name", "file", "t0", "t1", "period", "v", "omega", "v_lateral", "v_forward", "backward",
@@ -68,7 +43,7 @@ TEST_CASE("loco build --synthetic, loco info (with the SVG), --emit-header") {
     CHECK(b.lines[0].find("synthetic_straight_v0.40") != std::string::npos);
     CHECK(slurp("test_cmd_offline_lib.hpp").find("namespace my_lib") != std::string::npos);
 
-    const run_result i = run("info test_cmd_offline.lib --svg test_cmd_offline.svg");
+    const loco_test::tool_run i = loco_test::run_tool("info test_cmd_offline.lib --svg test_cmd_offline.svg");
     REQUIRE(i.status == 0);
     REQUIRE(i.lines.size() == 69);
     CHECK(number(i.lines[0], "samples") == 68);
@@ -86,12 +61,12 @@ TEST_CASE("loco build --synthetic, loco info (with the SVG), --emit-header") {
     std::string bytes = slurp("test_cmd_offline.lib");
     bytes[bytes.size() / 2] = static_cast<char>(bytes[bytes.size() / 2] ^ 1);
     std::ofstream("test_cmd_offline_bad.lib", std::ios::binary) << bytes;
-    const run_result bad = run("info test_cmd_offline_bad.lib");
+    const loco_test::tool_run bad = loco_test::run_tool("info test_cmd_offline_bad.lib");
     CHECK(bad.status == 2);
     REQUIRE(!bad.lines.empty());
     CHECK(bad.lines[0].find("checksum") != std::string::npos);
-    CHECK(run("build --synthetic").status == 2);                  // no -o
-    CHECK(run("build -o x.lib --synthetic --harmonics 2.5").status == 2);
+    CHECK(loco_test::run_tool("build --synthetic").status == 2);                  // no -o
+    CHECK(loco_test::run_tool("build -o x.lib --synthetic --harmonics 2.5").status == 2);
     for (const char* f : {"test_cmd_offline.lib", "test_cmd_offline_lib.hpp", "test_cmd_offline.svg", "test_cmd_offline_bad.lib"})
         std::remove(f);
 }
@@ -104,7 +79,7 @@ TEST_CASE("loco analyze on a synthetic clip written as BVH") {
     auto c = loco::offline::synthesize_walk({0.9, 0.4, 0.15}, "cmd");
     REQUIRE(c.ok());
     REQUIRE(loco::write_bvh_file("test_cmd_offline.bvh", c->clip).ok());
-    const run_result a = run("analyze test_cmd_offline.bvh");
+    const loco_test::tool_run a = loco_test::run_tool("analyze test_cmd_offline.bvh");
     REQUIRE(a.status == 0);
     REQUIRE(a.lines.size() == 1);
     for (const char* k : {"file", "t0", "t1", "period", "v", "omega", "v_lateral", "v_forward", "pattern", "radius", "backward",
@@ -114,12 +89,12 @@ TEST_CASE("loco analyze on a synthetic clip written as BVH") {
     CHECK(number(a.lines[0], "v_lateral") == doctest::Approx(0.15).epsilon(0.1));
     CHECK(number(a.lines[0], "period") == doctest::Approx(c->period).epsilon(0.01));
     CHECK(a.lines[0].find("\"pattern\":\"arc\"") != std::string::npos);
-    const run_result all = run("analyze --all-cycles test_cmd_offline.bvh");
+    const loco_test::tool_run all = loco_test::run_tool("analyze --all-cycles test_cmd_offline.bvh");
     CHECK(all.lines.size() >= 2);
-    const run_result missing = run("analyze test_cmd_offline.bvh /nonexistent/clip.bvh");
+    const loco_test::tool_run missing = loco_test::run_tool("analyze test_cmd_offline.bvh /nonexistent/clip.bvh");
     CHECK(missing.status == 2);
     REQUIRE(missing.lines.size() == 2);
     CHECK(has_key(missing.lines[1], "error"));
-    CHECK(run("analyze --t0 1").status == 2);
+    CHECK(loco_test::run_tool("analyze --t0 1").status == 2);
     std::remove("test_cmd_offline.bvh");
 }

@@ -15,32 +15,7 @@
 
 namespace {
 
-struct run_result {
-    int status = -1;
-    std::vector<std::string> lines;
-};
-
-run_result run(const std::string& args) {
-    run_result r;
-    const std::string cmd = loco_test::tool_path() + " " + args + " 2>/dev/null";
-    std::FILE* p = popen(cmd.c_str(), "r");
-    REQUIRE(p != nullptr);
-    std::string line;
-    char buf[4096];
-    while (std::fgets(buf, sizeof buf, p)) {
-        line += buf;
-        if (!line.empty() && line.back() == '\n') {
-            line.pop_back();
-            r.lines.push_back(line);
-            line.clear();
-        }
-    }
-    const int st = pclose(p);
-    r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-    return r;
-}
-
-std::size_t count_with(const run_result& r, const std::string& needle) {
+std::size_t count_with(const loco_test::tool_run& r, const std::string& needle) {
     std::size_t n = 0;
     for (const auto& l : r.lines) n += l.find(needle) != std::string::npos ? 1 : 0;
     return n;
@@ -54,7 +29,7 @@ TEST_CASE("loco quality --synthetic: all measures, targets met, table written") 
         return;
     }
     const std::string table = "loco_test_quality_table.md";
-    const run_result r = run("quality --synthetic --check --table " + table);
+    const loco_test::tool_run r = loco_test::run_tool("quality --synthetic --check --table " + table);
     CHECK(r.status == 0);
     // 9 scripts (the corridor has two agents): 10 recordings x lock off/on, plus the pooled pair and the clips row.
     CHECK(count_with(r, "\"measure\":\"foot_slide\"") == 23);
@@ -77,8 +52,8 @@ TEST_CASE("loco quality --synthetic: all measures, targets met, table written") 
 
 TEST_CASE("loco quality: usage errors exit 2") {
     if (loco_test::tool_path().empty()) return;
-    CHECK(run("quality").status == 2);
-    CHECK(run("quality --synthetic --only nothing").status == 2);
-    CHECK(run("quality /nonexistent/library.lib").status == 2);
-    CHECK(run("quality --synthetic --fps 1").status == 2);
+    CHECK(loco_test::run_tool("quality").status == 2);
+    CHECK(loco_test::run_tool("quality --synthetic --only nothing").status == 2);
+    CHECK(loco_test::run_tool("quality /nonexistent/library.lib").status == 2);
+    CHECK(loco_test::run_tool("quality --synthetic --fps 1").status == 2);
 }

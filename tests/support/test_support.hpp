@@ -9,6 +9,8 @@
 #include <cstdlib>
 #include <string>
 #include <sys/stat.h>
+#include <sys/wait.h>
+#include <vector>
 
 namespace loco_test {
 
@@ -43,6 +45,35 @@ inline std::string tool_path() {
 #else
     return {};
 #endif
+}
+
+// What one run of the loco tool printed on stdout (stderr is discarded), whole and split into lines (a last line
+// without a newline included), and its exit status (-1 when it did not exit normally).
+struct tool_run {
+    int status = -1;
+    std::string out;
+    std::vector<std::string> lines;
+};
+
+// Runs the loco tool with `args`, a shell fragment (quote paths in it). Requires the tool (see tool_path()).
+inline tool_run run_tool(const std::string& args) {
+    tool_run r;
+    const std::string cmd = "'" + tool_path() + "' " + args + " 2>/dev/null";
+    std::FILE* p = ::popen(cmd.c_str(), "r");
+    REQUIRE(p != nullptr);
+    char buf[4096];
+    std::size_t n;
+    while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
+    const int st = ::pclose(p);
+    r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+    std::size_t begin = 0;
+    while (begin < r.out.size()) {
+        const std::size_t end = r.out.find('\n', begin);
+        r.lines.push_back(r.out.substr(begin, end == std::string::npos ? std::string::npos : end - begin));
+        if (end == std::string::npos) break;
+        begin = end + 1;
+    }
+    return r;
 }
 
 // Logs a seed so that a failing randomized test can be replayed.
