@@ -1,5 +1,5 @@
-// Foot lock cost: one controller step alone vs the same step followed by foot_lock::apply, on the synthetic
-// library (68 samples, 66 DOFs, K = 8), with an input drifting smoothly inside the hull; float and double.
+// Foot lock cost: one controller step with controller_options::foot_lock off vs on, on the synthetic library
+// (68 samples, 66 DOFs, K = 8), with an input drifting smoothly inside the hull; float and double.
 // Read items_per_second as steps per second (ns per step = 1e9 / items_per_second). The target: the lock
 // adds at most 50 % to a step.
 #include <loco/offline/synthetic_library.hpp>
@@ -22,7 +22,8 @@ template <class Scalar>
 struct setup {
     loco::motion_library<Scalar> lib;
     std::unique_ptr<loco::control_space<Scalar>> space;
-    std::unique_ptr<loco::controller<Scalar>> ctrl;
+    std::unique_ptr<loco::controller<Scalar>> ctrl;         // foot lock off
+    std::unique_ptr<loco::controller<Scalar>> ctrl_locked;  // controller_options::foot_lock on
     std::unique_ptr<loco::foot_lock<Scalar>> lock;
 
     setup() {
@@ -33,6 +34,11 @@ struct setup {
         if (!s) fail(s.err().to_string());
         space = std::make_unique<loco::control_space<Scalar>>(std::move(s).value());
         ctrl = std::make_unique<loco::controller<Scalar>>(lib, *space);
+        loco::controller_options<Scalar> co;
+        co.foot_lock = true;
+        auto c = loco::controller<Scalar>::create(lib, *space, co);
+        if (!c) fail(c.err().to_string());
+        ctrl_locked = std::make_unique<loco::controller<Scalar>>(std::move(c).value());
         auto f = loco::foot_lock<Scalar>::create(lib);
         if (!f) fail(f.err().to_string());
         lock = std::make_unique<loco::foot_lock<Scalar>>(std::move(f).value());
@@ -58,20 +64,17 @@ std::array<Scalar, 3> drift(std::size_t i) {
 template <class Scalar, bool Lock>
 void bm_step(benchmark::State& state) {
     const auto& s = setup<Scalar>::get();
+    const loco::controller<Scalar>& ctrl = Lock ? *s.ctrl_locked : *s.ctrl;
     loco::controller_context<Scalar> ctx;
-    if (!s.ctrl->resize(ctx)) setup<Scalar>::fail("resize");
-    loco::foot_lock_state<Scalar> fls;
+    if (!ctrl.resize(ctx)) setup<Scalar>::fail("resize");
     std::vector<Scalar> ch(s.lib.dof_count(), Scalar(0));
     loco::root_transform<Scalar> root;
     const Scalar dt = Scalar(1) / Scalar(60);
     std::size_t i = 0;
     std::size_t locked = 0;
     for (auto _ : state) {
-        const auto rep = s.ctrl->step(ctx, dt, drift<Scalar>(i++), loco::span<Scalar>(ch), root);
-        if constexpr (Lock) {
-            const auto lr = s.lock->apply(fls, rep.blend, rep.phase, dt, root, loco::span<Scalar>(ch));
-            locked += lr.mode[0] == loco::foot_lock_mode::locked ? 1 : 0;
-        }
+        const auto rep = ctrl.step(ctx, dt, drift<Scalar>(i++), loco::span<Scalar>(ch), root);
+        locked += rep.foot_lock.mode[0] == loco::foot_lock_mode::locked ? 1 : 0;
         benchmark::DoNotOptimize(ch.data());
         benchmark::DoNotOptimize(root);
         benchmark::ClobberMemory();

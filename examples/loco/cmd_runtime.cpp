@@ -3,7 +3,6 @@
 
 #include <loco/io/library_io.hpp>
 #include <loco/io/motion_output.hpp>
-#include <loco/offline/quality.hpp>
 #include <loco/planning/path.hpp>
 #include <loco/planning/scenarios.hpp>
 #include <loco/runtime/control_space.hpp>
@@ -210,17 +209,15 @@ bool foot_lock_option(const char* cmd, const loco_cli::args& a, bool& on, int& s
     return true;
 }
 
-// Holds stance feet in place with two-bone IK (runtime/foot_lock.hpp) on finished recordings: the lock reads only
-// what each step produced, so this gives the same frames as applying it inside the loop.
-bool apply_foot_lock_to(const char* cmd, const loco::motion_library<double>& lib,
-                        const std::vector<loco::motion_recording<double>*>& recs) {
-    auto fl = loco::foot_lock<double>::create(lib);
-    if (!fl) {
-        std::fprintf(stderr, "loco %s: foot lock: %s\n", cmd, fl.err().to_string().c_str());
-        return false;
-    }
-    for (auto* r : recs) loco::offline::apply_foot_lock(fl.value(), *r);
-    return true;
+// The controller of synth/follow/demo; with foot_lock, each step holds the stance feet in place with two-bone IK
+// (controller_options::foot_lock, runtime/foot_lock.hpp). Prints why when the library cannot be locked.
+loco::result<loco::controller<double>> make_controller(const char* cmd, const loco::motion_library<double>& lib,
+                                                      const loco::control_space<double>& space,
+                                                      loco::controller_options<double> co, bool foot_lock) {
+    co.foot_lock = foot_lock;
+    auto c = loco::controller<double>::create(lib, space, co);
+    if (!c) std::fprintf(stderr, "loco %s: foot lock: %s (--foot-lock off runs without it)\n", cmd, c.err().to_string().c_str());
+    return c;
 }
 
 int run_synth(int argc, char** argv) {
@@ -250,7 +247,9 @@ int run_synth(int argc, char** argv) {
     }
     loco::controller_options<double> co;
     co.filter.enabled = !a.has("--no-filter");
-    loco::controller<double> ctrl(lib, space.value(), co);
+    auto made = make_controller("synth", lib, space.value(), co, foot_lock);
+    if (!made) return loco_cli::exit_failure;
+    const loco::controller<double>& ctrl = made.value();
     loco::controller_context<double> ctx;
     ctrl.resize(ctx);
     loco::motion_recording<double> rec;
@@ -265,7 +264,6 @@ int run_synth(int argc, char** argv) {
         const double first = signed_fw ? std::copysign(lp::forward_speed({0, std::abs(c.v), 0, c.v_lateral}), c.v) : c.v;
         loco::record_step(ctrl, ctx, 1.0 / fps, {{first, c.omega, c.v_lateral}}, rec, t + 1.0 / fps);
     }
-    if (foot_lock && !apply_foot_lock_to("synth", lib, {&rec})) return loco_cli::exit_failure;
     loco::motion_svg_options so;
     so.title = "loco synth";
     if (!write_outputs("synth", lib, {&rec}, {a.get("-o")}, {a.get("--trace")}, a.get("--svg"), so)) return loco_cli::exit_failure;
@@ -308,7 +306,9 @@ int run_follow(int argc, char** argv) {
     }
     loco::controller_options<double> co;
     co.filter.enabled = !a.has("--no-filter");
-    loco::controller<double> ctrl(lib, space.value(), co);
+    auto made = make_controller("follow", lib, space.value(), co, foot_lock);
+    if (!made) return loco_cli::exit_failure;
+    const loco::controller<double>& ctrl = made.value();
     lp::scenario sc;
     sc.name = "follow";
     sc.agents.push_back({"walker", start, segs.value()});
@@ -322,7 +322,6 @@ int run_follow(int argc, char** argv) {
         return loco_cli::exit_failure;
     }
     auto& rec = run.value()[0];
-    if (foot_lock && !apply_foot_lock_to("follow", lib, {&rec})) return loco_cli::exit_failure;
     loco::motion_svg_options so;
     so.title = "loco follow " + a.get("--path");
     if (!write_outputs("follow", lib, {&rec}, {a.get("-o")}, {a.get("--trace")}, a.get("--svg"), so)) return loco_cli::exit_failure;
@@ -361,7 +360,9 @@ int run_demo(int argc, char** argv) {
         std::fprintf(stderr, "loco demo: %s\n", space.err().to_string().c_str());
         return loco_cli::exit_failure;
     }
-    loco::controller<double> ctrl(lib, space.value());
+    auto made = make_controller("demo", lib, space.value(), {}, foot_lock);
+    if (!made) return loco_cli::exit_failure;
+    const loco::controller<double>& ctrl = made.value();
     const lp::scenario sc = lp::corridor_scenario();
     lp::scenario_run_options ro;
     ro.fps = fps;
@@ -371,7 +372,6 @@ int run_demo(int argc, char** argv) {
         return loco_cli::exit_failure;
     }
     auto& recs = run.value();
-    if (foot_lock && !apply_foot_lock_to("demo", lib, {&recs[0], &recs[1]})) return loco_cli::exit_failure;
     const std::string p = out + "/";
     loco::motion_svg_options so;
     so.title = "loco demo: corridor scenario (paper Fig. 12), library: " +

@@ -396,3 +396,25 @@ TEST_CASE("foot lock: apply() allocates nothing") {
     CHECK(loco_test::allocation_count() == before);
     CHECK(locked > 500);
 }
+
+TEST_CASE("foot lock: a controller with options.foot_lock steps without allocating") {
+    quality_fixture<float> fx;
+    loco::controller_options<float> co;
+    co.foot_lock = true;
+    auto on = loco::controller<float>::create(fx.lib, *fx.space, co);
+    REQUIRE_MESSAGE(on.ok(), on.err().to_string());
+    loco::controller_context<float> ctx;
+    REQUIRE(on->resize(ctx));
+    std::vector<float> ch(fx.lib.dof_count(), 0.f);
+    loco::root_transform<float> root;
+    const long before = loco_test::allocation_count();
+    std::size_t locked = 0;
+    for (int f = 0; f < 2000; ++f) {
+        const float v = 0.8f + 0.5f * std::sin(0.003f * static_cast<float>(f));
+        const auto rep = on->step(ctx, 1.f / 60, {{v, 0.2f, 0.f}}, loco::span<float>(ch), root);
+        locked += rep.foot_lock.mode[0] == loco::foot_lock_mode::locked ? 1 : 0;
+        if (f == 1000) ctx.reset();
+    }
+    CHECK(loco_test::allocation_count() == before);
+    CHECK(locked > 500);
+}

@@ -133,6 +133,44 @@ TEST_CASE("loco synth + loco analyze: the synthesized motion moves as commanded 
     }
 }
 
+TEST_CASE("loco synth --foot-lock on|off: the lock (default on) changes only the leg channels; bad values are usage errors") {
+    if (loco_test::tool_path().empty()) return;
+    const std::string& lib = synthetic_library();
+    const std::string csv = tmp_dir() + "/lock_cmd.csv";
+    {
+        std::ofstream o(csv);
+        o << "t,v,omega,v_lateral\n0,1.0,0,0\n3,0.8,0.4,0\n5,0.3,0,0.3\n";
+    }
+    const std::string on = tmp_dir() + "/lock_on.bvh", off = tmp_dir() + "/lock_off.bvh", dflt = tmp_dir() + "/lock_default.bvh";
+    REQUIRE(run("synth \"" + lib + "\" --commands \"" + csv + "\" -o \"" + on + "\" --duration 7 --foot-lock on") == 0);
+    REQUIRE(run("synth \"" + lib + "\" --commands \"" + csv + "\" -o \"" + off + "\" --duration 7 --foot-lock off") == 0);
+    REQUIRE(run("synth \"" + lib + "\" --commands \"" + csv + "\" -o \"" + dflt + "\" --duration 7") == 0);
+    auto a = loco::read_bvh_file(on), b = loco::read_bvh_file(off), c = loco::read_bvh_file(dflt);
+    REQUIRE(a.ok());
+    REQUIRE(b.ok());
+    REQUIRE(c.ok());
+    CHECK(a.value().frames == c.value().frames);  // on is the default
+    REQUIRE(a.value().frames.size() == b.value().frames.size());
+    const loco::skeleton& s = a.value().skeleton;
+    std::vector<bool> leg(a.value().dof_count(), false);
+    for (const char* j : {"LeftUpLeg", "LeftLeg", "LeftFoot", "RightUpLeg", "RightLeg", "RightFoot"}) {
+        const int ji = s.find_joint(j);
+        REQUIRE(ji >= 0);
+        for (int i = 0; i < s.rotation_count(ji); ++i) leg[static_cast<std::size_t>(s.rotation_dof(ji, i))] = true;
+    }
+    std::size_t leg_changed = 0, other_changed = 0;
+    for (std::size_t f = 0; f < a.value().frame_count(); ++f)
+        for (std::size_t d = 0; d < a.value().dof_count(); ++d) {
+            const bool differs = a.value().frame(f)[d] != b.value().frame(f)[d];
+            (leg[d] ? leg_changed : other_changed) += differs ? 1 : 0;
+        }
+    MESSAGE("leg channel values changed by the lock: " << leg_changed);
+    CHECK(leg_changed > 1000);
+    CHECK(other_changed == 0);
+    CHECK(run("synth \"" + lib + "\" --commands \"" + csv + "\" -o \"" + on + "\" --foot-lock maybe") == 2);
+    CHECK(run("demo --out \"" + tmp_dir() + "/demo_bad\" --foot-lock 1") == 2);
+}
+
 TEST_CASE("loco follow, bench-step and usage errors") {
     if (loco_test::tool_path().empty()) return;
     const std::string& lib = synthetic_library();

@@ -12,6 +12,11 @@
 //             written each step; the root joint's 6 DOFs only with options.fill_root_channels (file axes, metres,
 //             radians in the root's rotation order), otherwise left untouched.
 //   root      the pelvis world transform (position in metres, orientation), always written.
+// Foot lock (options.foot_lock, off by default): after the pose is written, the stance feet are held where they
+// landed with two-bone IK (runtime/foot_lock.hpp); the legs' hip, knee and ankle channels are rewritten in the same
+// buffer and step_report::foot_lock says what was done. The lock state lives in the context (fixed size, no heap);
+// the step stays noexcept and allocation-free. The library must carry its skeleton hierarchy and two-bone legs:
+// controller::create() reports why not; the constructor then leaves the lock off (foot_lock_enabled() false).
 #ifndef LOCO_RUNTIME_CONTROLLER_HPP
 #define LOCO_RUNTIME_CONTROLLER_HPP
 
@@ -21,6 +26,7 @@
 #include <loco/core/strict_fp.hpp>
 #include <loco/runtime/blend.hpp>
 #include <loco/runtime/control_space.hpp>
+#include <loco/runtime/foot_lock.hpp>
 #include <loco/runtime/input_filter.hpp>
 #include <loco/runtime/motion_library.hpp>
 #include <loco/runtime/root_motion.hpp>
@@ -29,6 +35,8 @@
 #include <array>
 #include <cmath>
 #include <cstddef>
+#include <string>
+#include <utility>
 #include <vector>
 
 namespace loco {
@@ -37,6 +45,8 @@ template <class Scalar>
 struct controller_options {
     input_filter_options<Scalar> filter;  // on by default
     bool fill_root_channels = false;      // also write the root's 6 DOFs into the channel row (costs an Euler decomposition)
+    bool foot_lock = false;               // hold stance feet with two-bone IK after each step (runtime/foot_lock.hpp)
+    foot_lock_options<Scalar> foot_lock_settings;  // used when foot_lock is on
 };
 
 // What one step did.
@@ -52,6 +62,8 @@ struct step_report {
     Scalar period = 0;                             // T_d, s
     Scalar phase = 0;                              // phi after the step, [0, 1)
     bool wrapped = false;                          // phi passed 1 (a new cycle started) during the step
+    foot_lock_report<Scalar> foot_lock;            // what the foot lock did (applied false when it is off or
+                                                   // the step wrote no channels)
 };
 
 template <class Scalar, class Skeleton = dynamic_skeleton>
@@ -72,6 +84,7 @@ public:
         m_has_blend = false;
         m_last_input = {{0, 0, 0}};
         m_filter = input_filter<Scalar>(m_filter.options());
+        m_foot_lock.reset();
         for (std::size_t j = 0; j < m_stride; ++j) trend()[j] = Scalar(0);
     }
 
@@ -80,6 +93,8 @@ public:
     int cell() const noexcept { return m_cell; }
     const std::array<Scalar, 3>& last_input() const noexcept { return m_last_input; }
     const input_filter<Scalar>& filter() const noexcept { return m_filter; }
+    // The foot lock's per-agent state (used when the controller's options.foot_lock is on).
+    const foot_lock_state<Scalar>& foot_lock() const noexcept { return m_foot_lock; }
     bool sized() const noexcept { return m_stride != 0; }
 
     // The blended channel table of the last step (library column order, stride scalars: residual 0..5, joints 6..).
@@ -102,6 +117,7 @@ private:
     blend_weights<Scalar> m_blend;
     std::array<Scalar, 3> m_applied{{0, 0, 0}};
     input_filter<Scalar> m_filter;
+    foot_lock_state<Scalar> m_foot_lock;
     std::size_t m_stride = 0;
     Scalar* m_data = nullptr;  // 2 * stride scalars: blend output, trend accumulator
     typename Skeleton::template scratch<Scalar> m_scratch{};
@@ -122,6 +138,7 @@ public:
         m_blend = o.m_blend;
         m_applied = o.m_applied;
         m_filter = o.m_filter;
+        m_foot_lock = o.m_foot_lock;
         m_stride = o.m_stride;
         m_scratch = o.m_scratch;
         m_owned = o.m_owned;
@@ -143,11 +160,44 @@ public:
     using scalar = Scalar;
     using context = controller_context<Scalar, Skeleton>;
 
-    // Keeps references: `lib` and `space` (built from `lib`) must outlive the controller.
+    // Keeps references: `lib` and `space` (built from `lib`) must outlive the controller. With opt.foot_lock on and
+    // a library the foot lock cannot work with, the lock stays off (foot_lock_enabled() is false, foot_lock_error()
+    // says why); create() returns that error instead. Offline (may allocate when the foot lock is set up).
     controller(const motion_library<Scalar>& lib, const control_space<Scalar>& space, const controller_options<Scalar>& opt = {},
-               Skeleton skel = Skeleton{}) noexcept
+               Skeleton skel = Skeleton{})
         : m_lib(&lib), m_space(&space), m_options(opt), m_skeleton(skel), m_base(to_quat(lib.data().base_rotation)),
-          m_file_to_world(to_quat(lib.data().file_to_world)) {}
+          m_file_to_world(to_quat(lib.data().file_to_world)) {
+        if (opt.foot_lock) {
+            auto fl = loco::foot_lock<Scalar>::create(lib, opt.foot_lock_settings);
+            if (fl) {
+                m_foot_lock = std::move(fl).value();
+                m_foot_lock_on = true;
+            } else {
+                m_foot_lock_error = fl.err().to_string();
+            }
+        }
+    }
+
+    // The constructor, with the foot lock's set-up error (missing skeleton hierarchy or leg joints, bad options)
+    // returned instead of a controller whose lock is off.
+    static result<controller> create(const motion_library<Scalar>& lib, const control_space<Scalar>& space,
+                                     const controller_options<Scalar>& opt = {}, Skeleton skel = Skeleton{}) {
+        if (!opt.foot_lock) return controller(lib, space, opt, skel);
+        auto fl = loco::foot_lock<Scalar>::create(lib, opt.foot_lock_settings);
+        if (!fl) return fl.err();
+        controller_options<Scalar> without = opt;
+        without.foot_lock = false;
+        controller c(lib, space, without, skel);
+        c.m_options.foot_lock = true;
+        c.m_foot_lock = std::move(fl).value();
+        c.m_foot_lock_on = true;
+        return c;
+    }
+
+    // Whether step() applies the foot lock (options().foot_lock set and the lock could be set up).
+    bool foot_lock_enabled() const noexcept { return m_foot_lock_on; }
+    // Why the requested foot lock is off (empty when it is on or was not requested).
+    const std::string& foot_lock_error() const noexcept { return m_foot_lock_error; }
 
     const motion_library<Scalar>& library() const noexcept { return *m_lib; }
     const control_space<Scalar>& space() const noexcept { return *m_space; }
@@ -190,7 +240,8 @@ public:
     }
 
     // Like step() but evaluates only the root residual (no joint channels): phase, blend, ground pose and root
-    // transform advance exactly as in step(). For level-of-detail crowds.
+    // transform advance exactly as in step(). For level-of-detail crowds. The foot lock does not run; its state is
+    // reset, so that the next step() takes each stance foot where it then is.
     step_report<Scalar> advance(context& ctx, Scalar dt, const std::array<Scalar, 3>& input, root_transform<Scalar>& root) const noexcept {
         return run(ctx, dt, input, nullptr, root);
     }
@@ -270,7 +321,11 @@ private:
             const auto map = m_lib->joint_dof_map();
             for (std::size_t j = 0; j < map.size(); ++j)
                 channels[static_cast<std::size_t>(map[j])] = out[root_residual_channels + j];
+            if (m_foot_lock_on)
+                rep.foot_lock = m_foot_lock.apply(ctx.m_foot_lock, b, phi, dt, root, span<Scalar>(channels, m_lib->dof_count()));
             if (m_options.fill_root_channels) write_root_channels(root, span<Scalar>(channels, m_lib->dof_count()));
+        } else {
+            ctx.m_foot_lock.reset();
         }
         return rep;
     }
@@ -298,6 +353,9 @@ private:
     Skeleton m_skeleton;
     typename scalar_traits<Scalar>::quat m_base;
     typename scalar_traits<Scalar>::quat m_file_to_world;
+    loco::foot_lock<Scalar> m_foot_lock;  // immutable once built; refers to *m_lib
+    bool m_foot_lock_on = false;
+    std::string m_foot_lock_error;
 };
 
 }  // namespace loco

@@ -4,7 +4,9 @@
 // allocates nothing and is deterministic. It runs AFTER the controller's step, on the pose the step wrote into the
 // caller's buffer, and rewrites the hip, knee and ankle rotation channels of both legs in that same buffer.
 //
-// INTEGRATION (the few lines an integrator adds; `ctrl`, `ctx`, `channels`, `root` as for controller::step):
+// INTEGRATION. Usually through the controller: controller_options::foot_lock = true (controller::create reports a
+// library the lock cannot work with); the controller then owns the foot lock, the context its state, and step()
+// applies it (step_report::foot_lock). Run by hand (the same bits; for a pipeline that edits the pose in between):
 //
 //     auto fl = loco::foot_lock<Scalar>::create(library);            // once, offline (result: check fl.ok())
 //     loco::foot_lock_state<Scalar> fls;                             // per agent, next to its controller_context

@@ -1,0 +1,158 @@
+// controller_options::foot_lock: the controller applies the foot lock inside step(). Checked against the job of
+// runtime/foot_lock.hpp run by hand after a lock-off step (the same bits, the same report), the lock state kept in
+// and reset with the context, advance() forgetting the lock, and create() / the constructor on a library the lock
+// cannot work with.
+#include <loco/runtime/controller.hpp>
+#include <loco/runtime/foot_lock.hpp>
+
+#include "quality/quality_fixture.hpp"
+#include "support/test_support.hpp"
+
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <cstddef>
+#include <string>
+#include <vector>
+
+namespace {
+
+using loco_test::quality_fixture;
+
+// A mixed command at frame f (60 fps): straight, side step, curves both ways, fast straight.
+template <class Scalar>
+std::array<Scalar, 3> command(std::size_t f) {
+    const double t = static_cast<double>(f) / 60;
+    if (t < 3) return {{Scalar(1.0), Scalar(0), Scalar(0)}};
+    if (t < 5) return {{Scalar(0.3), Scalar(0), Scalar(0.3)}};
+    if (t < 7) return {{Scalar(1.3), Scalar(0.6), Scalar(0)}};
+    if (t < 9) return {{Scalar(0.8), Scalar(-0.4), Scalar(0)}};
+    return {{Scalar(1.4), Scalar(0), Scalar(0)}};
+}
+
+template <class Scalar>
+bool same_report(const loco::foot_lock_report<Scalar>& a, const loco::foot_lock_report<Scalar>& b) {
+    return a.applied == b.applied && a.mode == b.mode && a.stance == b.stance && a.correction == b.correction &&
+           a.released == b.released;
+}
+
+}  // namespace
+
+TEST_CASE_TEMPLATE("controller foot lock: step() with the option gives the bits of a lock-off step + foot_lock::apply", Scalar,
+                   float, double) {
+    quality_fixture<Scalar> fx;  // its controller: lock off; its foot lock: default options
+    loco::controller_options<Scalar> co;
+    co.foot_lock = true;
+    auto on = loco::controller<Scalar>::create(fx.lib, *fx.space, co);
+    REQUIRE_MESSAGE(on.ok(), on.err().to_string());
+    CHECK(on->foot_lock_enabled());
+    CHECK(on->foot_lock_error().empty());
+    CHECK_FALSE(fx.ctrl->foot_lock_enabled());
+
+    loco::controller_context<Scalar> ca, cb;
+    REQUIRE(fx.ctrl->resize(ca));
+    REQUIRE(on->resize(cb));
+    loco::foot_lock_state<Scalar> fls;
+    std::vector<Scalar> cha(fx.lib.dof_count(), Scalar(0)), chb(fx.lib.dof_count(), Scalar(0));
+    loco::root_transform<Scalar> ra, rb;
+    const Scalar dt = Scalar(1) / Scalar(60);
+    std::size_t locked = 0, differs_from_off = 0, mismatches = 0, report_mismatches = 0;
+    for (std::size_t f = 0; f < 720; ++f) {
+        if (f == 400) {  // a teleport: both walkers reset; the job's state is reset by hand, the context's by reset()
+            ca.reset({1, 2, 0.5});
+            cb.reset({1, 2, 0.5});
+            fls.reset();
+            CHECK_FALSE(cb.foot_lock().started);
+        }
+        const auto a = fx.ctrl->step(ca, dt, command<Scalar>(f), loco::span<Scalar>(cha), ra);
+        const std::vector<Scalar> unlocked = cha;
+        const auto la = fx.lock->apply(fls, a.blend, a.phase, dt, ra, loco::span<Scalar>(cha));
+        const auto b = on->step(cb, dt, command<Scalar>(f), loco::span<Scalar>(chb), rb);
+        CHECK_FALSE(a.foot_lock.applied);  // lock off: nothing reported
+        mismatches += cha == chb ? 0 : 1;
+        report_mismatches += same_report(la, b.foot_lock) ? 0 : 1;
+        differs_from_off += chb == unlocked ? 0 : 1;
+        locked += b.foot_lock.mode[0] == loco::foot_lock_mode::locked ? 1 : 0;
+        CHECK(ra.position == rb.position);  // the lock never moves the root
+    }
+    MESSAGE("locked left-foot frames " << locked << ", frames the lock changed " << differs_from_off);
+    CHECK(mismatches == 0);
+    CHECK(report_mismatches == 0);
+    CHECK(locked > 200);            // the option really locks...
+    CHECK(differs_from_off > 300);  // ...and really changes the pose
+    CHECK(cb.foot_lock().started);
+}
+
+TEST_CASE_TEMPLATE("controller foot lock: advance() forgets the lock; a copied context carries it", Scalar, float, double) {
+    quality_fixture<Scalar> fx;
+    loco::controller_options<Scalar> co;
+    co.foot_lock = true;
+    const loco::controller<Scalar> on(fx.lib, *fx.space, co);
+    REQUIRE(on.foot_lock_enabled());
+    loco::controller_context<Scalar> c;
+    REQUIRE(on.resize(c));
+    std::vector<Scalar> ch(fx.lib.dof_count(), Scalar(0));
+    loco::root_transform<Scalar> root;
+    const Scalar dt = Scalar(1) / Scalar(60);
+    bool any_locked = false;
+    for (std::size_t f = 0; f < 90; ++f) {
+        const auto r = on.step(c, dt, command<Scalar>(f), loco::span<Scalar>(ch), root);
+        any_locked = any_locked || r.foot_lock.mode[0] == loco::foot_lock_mode::locked ||
+                     r.foot_lock.mode[1] == loco::foot_lock_mode::locked;
+    }
+    REQUIRE(any_locked);
+    REQUIRE(c.foot_lock().started);
+    // A copy continues exactly like the original.
+    loco::controller_context<Scalar> copy(c);
+    std::vector<Scalar> ch2 = ch;
+    loco::root_transform<Scalar> root2 = root;
+    for (std::size_t f = 90; f < 150; ++f) {
+        on.step(c, dt, command<Scalar>(f), loco::span<Scalar>(ch), root);
+        on.step(copy, dt, command<Scalar>(f), loco::span<Scalar>(ch2), root2);
+    }
+    CHECK(ch == ch2);
+    // advance() writes no channels, so it cannot lock: it resets the lock state.
+    const auto adv = on.advance(c, dt, command<Scalar>(150), root);
+    CHECK_FALSE(adv.foot_lock.applied);
+    CHECK_FALSE(c.foot_lock().started);
+    CHECK(c.foot_lock().feet[0].mode == loco::foot_lock_mode::free);
+    CHECK(c.foot_lock().feet[1].mode == loco::foot_lock_mode::free);
+}
+
+TEST_CASE_TEMPLATE("controller foot lock: a library without a skeleton hierarchy: create() fails, the constructor leaves it off",
+                   Scalar, float, double) {
+    quality_fixture<Scalar> fx;
+    auto d = fx.lib.data();
+    d.skeleton.hierarchy = loco::skeleton();
+    auto bare = loco::motion_library<Scalar>::create(d);
+    REQUIRE(bare.ok());
+    auto space = loco::control_space<Scalar>::build(*bare);
+    REQUIRE(space.ok());
+    loco::controller_options<Scalar> co;
+    co.foot_lock = true;
+    auto c = loco::controller<Scalar>::create(*bare, *space, co);
+    REQUIRE_FALSE(c.ok());
+    CHECK(c.err().message.find("hierarchy") != std::string::npos);
+    // Bad options are reported too.
+    co.foot_lock_settings.max_reach = Scalar(2);
+    auto c2 = loco::controller<Scalar>::create(fx.lib, *fx.space, co);
+    REQUIRE_FALSE(c2.ok());
+    CHECK(c2.err().message.find("max_reach") != std::string::npos);
+    co.foot_lock_settings = {};
+    // The constructor keeps going without the lock, says why, and steps exactly like a lock-off controller.
+    const loco::controller<Scalar> ctor(*bare, *space, co);
+    CHECK_FALSE(ctor.foot_lock_enabled());
+    CHECK(ctor.foot_lock_error().find("hierarchy") != std::string::npos);
+    const loco::controller<Scalar> off(*bare, *space);
+    loco::controller_context<Scalar> x, y;
+    REQUIRE(ctor.resize(x));
+    REQUIRE(off.resize(y));
+    std::vector<Scalar> cx(bare->dof_count(), Scalar(0)), cy(bare->dof_count(), Scalar(0));
+    loco::root_transform<Scalar> rx, ry;
+    for (std::size_t f = 0; f < 120; ++f) {
+        const auto r = ctor.step(x, Scalar(1) / Scalar(60), command<Scalar>(f), loco::span<Scalar>(cx), rx);
+        off.step(y, Scalar(1) / Scalar(60), command<Scalar>(f), loco::span<Scalar>(cy), ry);
+        CHECK_FALSE(r.foot_lock.applied);
+    }
+    CHECK(cx == cy);
+}
