@@ -7,6 +7,8 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <limits>
+#include <vector>
 
 namespace {
 
@@ -210,6 +212,62 @@ TEST_CASE("predicates: incircle and insphere on cocircular / cospherical integer
     CHECK(zero > 0);
     CHECK(wrong_sphere > 0);
     CHECK(wrong_circle > 0);
+}
+
+TEST_CASE("predicates: the semi-static and long double insphere filters never contradict the exact sign") {
+    // Near-cospherical inputs: integer points on a sphere (scaled, +-1 jitter on the query: integer reference), and the
+    // same points divided by 3 (rounded coordinates, as a library's v / r samples: expansion reference). A filter may
+    // abstain; when it decides, its sign must be the exact one.
+    loco::splitmix64 rng(loco_test::logged_seed(0x5eed, "semi-static / long double insphere filters"));
+    std::vector<std::array<double, 3>> sphere;
+    for (int x = -25; x <= 25; ++x)
+        for (int y = -25; y <= 25; ++y) {
+            const int z2 = 625 - x * x - y * y;
+            if (z2 < 0) continue;
+            const int z = static_cast<int>(std::lround(std::sqrt(static_cast<double>(z2))));
+            if (z * z != z2) continue;
+            sphere.push_back({{double(x), double(y), double(z)}});
+            if (z) sphere.push_back({{double(x), double(y), double(-z)}});
+        }
+    REQUIRE(sphere.size() > 20);
+    int semi_decided = 0, double_decided = 0, long_decided = 0, cases = 0;
+    for (int t = 0; t < 4000; ++t) {
+        const bool rounded = (t & 1) != 0;
+        double p[5][3];
+        for (auto& q : p) {
+            const auto& s3 = sphere[rng.below(sphere.size())];
+            for (int k = 0; k < 3; ++k) {
+                const double x = s3[static_cast<std::size_t>(k)];
+                q[k] = rounded ? x / 3.0 : x * 3001.0;
+            }
+        }
+        if (!rounded && t % 4 == 0) p[4][rng.below(3)] += static_cast<double>(static_cast<int>(rng.below(3)) - 1);
+        const int o = rounded ? orient3d(p[0], p[1], p[2], p[3]) : orient3d_int(p[0], p[1], p[2], p[3]);
+        if (o == 0) continue;
+        if (o < 0)
+            for (int k = 0; k < 3; ++k) std::swap(p[0][k], p[1][k]);
+        double det = 0, permanent = 0;
+        const bool by_double = detail::insphere_filter(p[0], p[1], p[2], p[3], p[4], det, &permanent);
+        const int exact = rounded ? -detail::insphere_exact_shewchuk(p[0], p[1], p[2], p[3], p[4], permanent)
+                                  : insphere_int(p[0], p[1], p[2], p[3], p[4]);
+        ++cases;
+        double_decided += by_double ? 1 : 0;
+        if (detail::insphere_filter_semi(p[0], p[1], p[2], p[3], p[4], det)) {
+            ++semi_decided;
+            REQUIRE(-s(det) == exact);
+        }
+        int ls = 0;
+        if (detail::insphere_filter_long(p[0], p[1], p[2], p[3], p[4], ls)) {
+            ++long_decided;
+            REQUIRE(-ls == exact);
+        }
+        REQUIRE(insphere(p[0], p[1], p[2], p[3], p[4]) == exact);
+    }
+    MESSAGE(cases << " cases: semi-static filter decided " << semi_decided << ", Shewchuk's double filter "
+                  << double_decided << ", the long double filter " << long_decided);
+    CHECK(semi_decided <= double_decided);  // looser by construction
+    if (std::numeric_limits<long double>::digits > std::numeric_limits<double>::digits)
+        CHECK(long_decided > double_decided);
 }
 
 TEST_CASE("predicates: non-representable differences take the general exact stage") {

@@ -23,6 +23,9 @@
 // points. A tie (cospherical / cocircular points) is therefore broken consistently for the whole triangulation, which
 // is then the Delaunay triangulation of the points (no point strictly inside any circumsphere) with no flat cell.
 //
+// insphere has one more filter between the double filter and the exact stages: the same determinant in long double
+// (x87 extended precision on x86-64) with Shewchuk's bound for that precision, which settles most nearly (but not
+// exactly) cospherical inputs, such as library samples with rounded coordinates.
 // When the filter cannot decide orient3d / insphere and the call's coordinates fit a common fixed-point frame (all
 // within 61 binary orders of magnitude: points of comparable scale, integer grids, library samples), the sign is
 // computed exactly in integer arithmetic (int64, int128 or 64-bit-limb integers, by the size of the differences)
@@ -37,6 +40,7 @@
 
 #include <loco/core/strict_fp.hpp>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstddef>
@@ -600,6 +604,83 @@ inline bool insphere_filter(const double* a, const double* b, const double* c, c
     if (permanent_out) *permanent_out = permanent;
     return det > bound || -det > bound;
 }
+// Semi-static variant of insphere_filter: the same determinant, with a cheaper, looser bound. Every term of
+// Shewchuk's permanent is at most 6 MX MY MZ lift_i (MX = max_i |x_i - e_x| etc., over the computed differences),
+// so the permanent is at most 24 MX MY MZ max_i lift_i; both sides are sums and products of non-negative rounded
+// values (at most 14 roundings in all, each monotone), so K = 24 A (1 + 1e-12) times the rounded product bounds
+// Shewchuk's A * permanent. A false return only means "not decided here": callers fall back to insphere_filter and
+// the exact stages.
+inline bool insphere_filter_semi(const double* a, const double* b, const double* c, const double* d, const double* e,
+                                 double& det) noexcept {
+    const double aex = a[0] - e[0], bex = b[0] - e[0], cex = c[0] - e[0], dex = d[0] - e[0];
+    const double aey = a[1] - e[1], bey = b[1] - e[1], cey = c[1] - e[1], dey = d[1] - e[1];
+    const double aez = a[2] - e[2], bez = b[2] - e[2], cez = c[2] - e[2], dez = d[2] - e[2];
+    const double ab = aex * bey - bex * aey;
+    const double bc = bex * cey - cex * bey;
+    const double cd = cex * dey - dex * cey;
+    const double da = dex * aey - aex * dey;
+    const double ac = aex * cey - cex * aey;
+    const double bd = bex * dey - dex * bey;
+    const double abc = aez * bc - bez * ac + cez * ab;
+    const double bcd = bez * cd - cez * bd + dez * bc;
+    const double cda = cez * da + dez * ac + aez * cd;
+    const double dab = dez * ab + aez * bd + bez * da;
+    const double alift = aex * aex + aey * aey + aez * aez;
+    const double blift = bex * bex + bey * bey + bez * bez;
+    const double clift = cex * cex + cey * cey + cez * cez;
+    const double dlift = dex * dex + dey * dey + dez * dez;
+    det = (dlift * abc - clift * dab) + (blift * cda - alift * bcd);
+    auto max4 = [](double p, double q, double r, double s) noexcept {
+        return std::max(std::max(std::fabs(p), std::fabs(q)), std::max(std::fabs(r), std::fabs(s)));
+    };
+    const double mx = max4(aex, bex, cex, dex), my = max4(aey, bey, cey, dey), mz = max4(aez, bez, cez, dez);
+    const double ml = max4(alift, blift, clift, dlift);
+    constexpr double k = 24.0 * k_isp_bound_a * (1.0 + 1e-12);
+    const double bound = k * (((mx * my) * mz) * ml);
+    return det > bound || -det > bound;
+}
+// The same filter evaluated in long double (x87 extended precision on x86-64: a 64-bit significand, so differences
+// of doubles within 11 binary orders of magnitude are exact and the bound is 2^11 times tighter). Shewchuk's bound A
+// = (16 + 224 u) u holds for any binary floating-point format with round-to-nearest and unit roundoff u (here
+// epsilon / 2 of long double; where long double is double this is the double filter again, still correct). It
+// settles most nearly-but-not-exactly cospherical inputs (e.g. library samples whose coordinates were rounded) for a
+// fraction of the exact stages' cost; exactly cospherical ones still need them.
+inline bool insphere_filter_long(const double* a, const double* b, const double* c, const double* d, const double* e,
+                                 int& sign) noexcept {
+    using L = long double;
+    const L ex = e[0], ey = e[1], ez = e[2];
+    const L aex = a[0] - ex, bex = b[0] - ex, cex = c[0] - ex, dex = d[0] - ex;
+    const L aey = a[1] - ey, bey = b[1] - ey, cey = c[1] - ey, dey = d[1] - ey;
+    const L aez = a[2] - ez, bez = b[2] - ez, cez = c[2] - ez, dez = d[2] - ez;
+    const L aexbey = aex * bey, bexaey = bex * aey, ab = aexbey - bexaey;
+    const L bexcey = bex * cey, cexbey = cex * bey, bc = bexcey - cexbey;
+    const L cexdey = cex * dey, dexcey = dex * cey, cd = cexdey - dexcey;
+    const L dexaey = dex * aey, aexdey = aex * dey, da = dexaey - aexdey;
+    const L aexcey = aex * cey, cexaey = cex * aey, ac = aexcey - cexaey;
+    const L bexdey = bex * dey, dexbey = dex * bey, bd = bexdey - dexbey;
+    const L abc = aez * bc - bez * ac + cez * ab;
+    const L bcd = bez * cd - cez * bd + dez * bc;
+    const L cda = cez * da + dez * ac + aez * cd;
+    const L dab = dez * ab + aez * bd + bez * da;
+    const L alift = aex * aex + aey * aey + aez * aez;
+    const L blift = bex * bex + bey * bey + bez * bez;
+    const L clift = cex * cex + cey * cey + cez * cez;
+    const L dlift = dex * dex + dey * dey + dez * dez;
+    const L det = (dlift * abc - clift * dab) + (blift * cda - alift * bcd);
+    const L az = std::fabs(aez), bz = std::fabs(bez), cz = std::fabs(cez), dz = std::fabs(dez);
+    const L p_ab = std::fabs(aexbey) + std::fabs(bexaey), p_bc = std::fabs(bexcey) + std::fabs(cexbey);
+    const L p_cd = std::fabs(cexdey) + std::fabs(dexcey), p_da = std::fabs(dexaey) + std::fabs(aexdey);
+    const L p_ac = std::fabs(aexcey) + std::fabs(cexaey), p_bd = std::fabs(bexdey) + std::fabs(dexbey);
+    const L permanent = (p_cd * bz + p_bd * cz + p_bc * dz) * alift + (p_da * cz + p_ac * dz + p_cd * az) * blift +
+                        (p_ab * dz + p_bd * az + p_da * bz) * clift + (p_bc * az + p_ac * bz + p_ab * cz) * dlift;
+    constexpr L u = std::numeric_limits<L>::epsilon() / 2;
+    constexpr L bound_a = (16 + 224 * u) * u;
+    const L bound = bound_a * permanent;
+    if (det > bound) sign = 1;
+    else if (-det > bound) sign = -1;
+    else return false;
+    return true;
+}
 // The insphere determinant (relative to e) of the differences x, y, z, in the arithmetic of E (exact for expansions).
 template <class E>
 auto insphere_det(const E (&x)[4], const E (&y)[4], const E (&z)[4]) {
@@ -686,6 +767,8 @@ inline int incircle(const double* a, const double* b, const double* c, const dou
 inline int insphere(const double* a, const double* b, const double* c, const double* d, const double* e) {
     double det, permanent;
     if (detail::insphere_filter(a, b, c, d, e, det, &permanent)) return -detail::sgn(det);
+    int ls = 0;
+    if (detail::insphere_filter_long(a, b, c, d, e, ls)) return -ls;
 #if defined(LOCO_GEOMETRY_FIXED_STAGE)
     bool fixed_ok;
     const int fs = detail::insphere_fixed_shewchuk(a, b, c, d, e, fixed_ok);

@@ -17,9 +17,11 @@
 //   * Cospherical / cocircular ties are broken by a symbolic perturbation (predicates.hpp), so every cell has
 //     non-zero volume and the result is a Delaunay triangulation (no vertex strictly inside any circumsphere).
 //   * Spatial sorting: BRIO rounds (Amenta, Choi, Rote 2003; each point joins a round at random, SplitMix64), each
-//     round in Hilbert order (fewer than 256 points: one round in random order); each point is located by a walk
-//     from the previous insertion and inserted by a conflict-region search (per-cell marks, no sets) whose new cells
-//     are linked by turning around their ridges through the dead conflict cells (no hashing).
+//     round in Hilbert order (keys just fine enough to separate the points; fewer than 256 points: one round in
+//     random order); each point is located by a walk from the previous insertion and inserted by a conflict-region
+//     search (per-cell marks, no sets; semi-static in-sphere filter first) whose new cells are linked through a small
+//     table of directed cavity-boundary edges (3D; lower dimensions and huge cavities: by turning around their
+//     ridges through the dead conflict cells).
 //
 // Locate (per frame: noexcept, no allocation, deterministic): a visibility walk from `hint` (the cell of the previous
 // location, or -1 for "none": then a start cell is taken from a uniform jump grid built with the triangulation, whose
@@ -626,21 +628,19 @@ private:
         return found == D + 1;
     }
 
-    // Hilbert index of a point quantized to 16 bits per axis (Skilling, "Programming the Hilbert curve", 2004).
+    // Hilbert index of a point quantized to `bits` <= 16 bits per axis (Skilling, "Programming the Hilbert curve",
+    // 2004), the inverse-undo loop written without branches.
     template <int D>
-    static std::uint64_t hilbert_key(std::uint32_t (&x)[D]) noexcept {
-        constexpr int bits = 16;
+    static std::uint64_t hilbert_key(std::uint32_t (&x)[D], int bits) noexcept {
         const std::uint32_t m = 1u << (bits - 1);
         for (std::uint32_t q = m; q > 1; q >>= 1) {
             const std::uint32_t p = q - 1;
             for (int i = 0; i < D; ++i) {
-                if (x[i] & q) {
-                    x[0] ^= p;
-                } else {
-                    const std::uint32_t t = (x[0] ^ x[i]) & p;
-                    x[0] ^= t;
-                    x[i] ^= t;
-                }
+                // x[i] & q: x[0] ^= p; else swap the low bits of x[0] and x[i] (t = 0 when i == 0)
+                const std::uint32_t set = 0u - ((x[i] & q) != 0 ? 1u : 0u);
+                const std::uint32_t t = (x[0] ^ x[i]) & p & ~set;
+                x[0] ^= (p & set) | t;
+                x[i] ^= t;
             }
         }
         for (int i = 1; i < D; ++i) x[i] ^= x[i - 1];
@@ -670,7 +670,11 @@ private:
             for (std::size_t i = ord.size() - 1; i > 0; --i) std::swap(ord[i], ord[rng0.below(i + 1)]);
             return ord;
         }
-        const double top = 65535.0;
+        // Quantization: 2^(D bits) >= 16 * points (at least 4, at most 16 bits per axis): finer keys would only order
+        // points that share a cell of that lattice, which are rare and near each other anyway.
+        int bits = 4;
+        while (bits < 16 && (std::size_t{1} << (D * bits)) < 16 * ord.size()) ++bits;
+        const double top = static_cast<double>((1u << bits) - 1);
         double lo[3], sc[3];
         for (int k = 0; k < D; ++k) {
             lo[k] = m_pts[0][idx(k)];
@@ -698,13 +702,18 @@ private:
                 const std::uint64_t r = rng.next() | (std::uint64_t{1} << levels);
                 while (!((r >> level) & 1u)) ++level;
             }
-            keyed[i] = {(static_cast<std::uint64_t>(levels - level) << 48) | hilbert_key<D>(x), ord[i]};
+            keyed[i] = {(static_cast<std::uint64_t>(levels - level) << 48) | hilbert_key<D>(x, bits), ord[i]};
         }
         std::sort(keyed.begin(), keyed.end());
         for (std::size_t i = 0; i < keyed.size(); ++i) ord[i] = keyed[i].second;
         return ord;
     }
 
+    struct edge_slot {
+        int u, w, c, j;  // directed edge u -> w (vertex ids, -1 = infinite vertex; u = k_empty_slot: free) of new
+                         // cell c, facet j; w = k_empty_slot once matched
+    };
+    static constexpr int k_empty_slot = -2;
     // Build-time workspace.
     struct workspace {
         // Per cell: 0 untested, 1 in conflict, 2 tested and not in conflict. Reset as the insertion ends
@@ -713,18 +722,78 @@ private:
         std::vector<int> stack, conflict, free_cells;
         std::vector<std::pair<int, int>> boundary;  // (conflict cell, facet index)
         std::vector<int> created;                   // new cell of each boundary facet, same order
+        // D = 3 star linking (link_star3): open-addressing table of directed cavity-boundary edges and the slots
+        // written during the current insertion.
+        std::vector<edge_slot> edge;
+        std::vector<int> edge_used;
         splitmix64 rng;
     };
+
+    // Links the new cells of one D = 3 insertion to each other (their facets through the new vertex). The cavity
+    // boundary is a triangulated sphere: new cell N (built on boundary facet (c, i), N.v[i] = the new vertex) meets,
+    // across its facet j != i, the new cell on the other boundary triangle holding the edge of N's two remaining
+    // vertices. Oriented: with (j, i, a, b) an even permutation, N owns the directed edge N.v[a] -> N.v[b] and its
+    // neighbour the reverse one (adjacent cells induce opposite orientations on their common facet), so a small
+    // open-addressing table of directed edges finds every neighbour: each edge first looks for its reverse (found:
+    // both cells are linked; else the edge is stored until its reverse comes), and the stored slots are emptied
+    // again at the end. Returns false when the cavity has more than k_star_max boundary facets or (never for a
+    // valid cavity) an edge is left without its reverse: the caller then turns around ridges for the facets still
+    // unlinked (links set here are correct).
+    static constexpr std::size_t k_star_max = 160, k_star_slots = 1024;
+    static std::uint32_t edge_hash(int u, int w) noexcept {
+        return (static_cast<std::uint32_t>(u) * 0x9E3779B1u + static_cast<std::uint32_t>(w) * 0x85EBCA77u) >> 22;
+    }
+    bool link_star3(workspace& ws) {
+        // k_ab[i][j]: (a, b) with {a, b} = {0..3} \ {i, j} and (j, i, a, b) even.
+        static constexpr int k_ab[4][4][2] = {{{0, 0}, {3, 2}, {1, 3}, {2, 1}},
+                                              {{2, 3}, {0, 0}, {3, 0}, {0, 2}},
+                                              {{3, 1}, {0, 3}, {0, 0}, {1, 0}},
+                                              {{1, 2}, {2, 0}, {0, 1}, {0, 0}}};
+        const std::size_t nb = ws.boundary.size();
+        if (nb > k_star_max) return false;
+        constexpr std::uint32_t mask = k_star_slots - 1;
+        edge_slot* tab = ws.edge.data();
+        int* used = ws.edge_used.data();
+        int nu = 0, open = 0;
+        for (std::size_t b = 0; b < nb; ++b) {
+            const int nc = ws.created[b], i = ws.boundary[b].second;
+            cell& N = m_cells[idx(nc)];
+            for (int j = 0; j < 4; ++j) {
+                if (j == i) continue;
+                const int u = N.v[k_ab[i][j][0]], w = N.v[k_ab[i][j][1]];
+                std::uint32_t h = edge_hash(w, u);
+                while (tab[h].u != k_empty_slot && !(tab[h].u == w && tab[h].w == u)) h = (h + 1) & mask;
+                if (tab[h].u != k_empty_slot) {  // the reverse edge: its cell is the neighbour
+                    N.n[j] = tab[h].c;
+                    m_cells[idx(tab[h].c)].n[tab[h].j] = nc;
+                    tab[h].w = k_empty_slot;  // matched (u stays set: probe chains through this slot go on)
+                    --open;
+                    continue;
+                }
+                h = edge_hash(u, w);
+                while (tab[h].u != k_empty_slot) h = (h + 1) & mask;
+                tab[h] = edge_slot{u, w, nc, j};
+                used[nu++] = static_cast<int>(h);
+                ++open;
+            }
+        }
+        for (int k = 0; k < nu; ++k) tab[used[k]].u = k_empty_slot;
+        return open == 0;
+    }
 
     template <int D>
     bool in_conflict(int c, int p) const {
         const cell& C = m_cells[idx(c)];
+        if constexpr (D == 3) {  // finite cell (no vertex id < 0): the semi-static filter inline, then Shewchuk's
+            if ((C.v[0] | C.v[1] | C.v[2] | C.v[3]) >= 0) {
+                double det;
+                const double *a = P(C.v[0]), *b = P(C.v[1]), *cc = P(C.v[2]), *d = P(C.v[3]), *e = P(p);
+                if (detail::insphere_filter_semi(a, b, cc, d, e, det)) return det < 0;
+                if (detail::insphere_filter(a, b, cc, d, e, det)) return det < 0;
+            }
+        }
         const int k = inf_pos<D>(C);
         if (k < 0) {
-            if constexpr (D == 3) {  // the filter inline; the exact stages and the perturbation only when needed
-                double det;
-                if (detail::insphere_filter(P(C.v[0]), P(C.v[1]), P(C.v[2]), P(C.v[3]), P(p), det)) return det < 0;
-            }
             const double* pts[D + 2];
             int ids[D + 2];
             for (int i = 0; i <= D; ++i) pts[i] = P(C.v[i]), ids[i] = C.v[i];
@@ -760,6 +829,32 @@ private:
             }
         }
         int prev = -1;
+        if constexpr (D == 3) {
+            // All four orientations at once with the semi-static bound; among the facets q is certainly beyond, one
+            // at random; when there is none, the undecided facets are settled exactly.
+            double o[4];
+            for (;;) {
+                const cell& C = m_cells[idx(c)];
+                if ((C.v[0] | C.v[1] | C.v[2] | C.v[3]) < 0) return c;
+                const double b = orient_all3_semi(C, q, o);
+                int cand[4], nc = 0, und[4], nu = 0;
+                for (int i = 0; i < 4; ++i) {
+                    if (C.n[i] == prev) continue;
+                    if (o[i] < -b) cand[nc++] = i;
+                    else if (!(o[i] > b)) und[nu++] = i;
+                }
+                int next = -1;
+                if (nc > 0) {
+                    next = C.n[cand[nc > 1 ? rng.below(static_cast<std::uint64_t>(nc)) : 0]];
+                } else {
+                    for (int u = 0; u < nu && next < 0; ++u)
+                        if (orient_with<D>(C, und[u], q) < 0) next = C.n[und[u]];
+                }
+                if (next < 0) return c;
+                prev = c;
+                c = next;
+            }
+        }
         for (;;) {
             const cell& C = m_cells[idx(c)];
             if (C.v[0] == k_inf || C.v[1] == k_inf || (D >= 2 && C.v[2] == k_inf) || (D >= 3 && C.v[3] == k_inf))
@@ -793,6 +888,9 @@ private:
         while (!ws.stack.empty()) {
             const int c = ws.stack.back();
             ws.stack.pop_back();
+            // The untested neighbours first, then their tests (independent of each other: their loads overlap),
+            // then the verdicts.
+            int cand[D + 1], cand_i[D + 1], nc = 0;
             for (int i = 0; i <= D; ++i) {
                 const int nb = m_cells[idx(c)].n[i];
                 const std::uint8_t m = ws.mark[idx(nb)];
@@ -801,13 +899,20 @@ private:
                     ws.boundary.emplace_back(c, i);
                     continue;
                 }
-                if (in_conflict<D>(nb, p)) {
+                cand[nc] = nb;
+                cand_i[nc++] = i;
+            }
+            bool hit[D + 1];
+            for (int k = 0; k < nc; ++k) hit[k] = in_conflict<D>(cand[k], p);
+            for (int k = 0; k < nc; ++k) {
+                const int nb = cand[k];
+                if (hit[k]) {
                     ws.mark[idx(nb)] = s_in;
                     ws.stack.push_back(nb);
                     ws.conflict.push_back(nb);
                 } else {
                     ws.mark[idx(nb)] = s_out;
-                    ws.boundary.emplace_back(c, i);
+                    ws.boundary.emplace_back(c, cand_i[k]);
                 }
             }
         }
@@ -841,7 +946,10 @@ private:
             for (int t = 1; t <= D; ++t) r += (U.v[t] == v) ? t : 0;
             return r;
         };
-        for (std::size_t b = 0; b < ws.boundary.size(); ++b) {
+        bool linked = false;
+        if constexpr (D == 3) linked = link_star3(ws);
+        if (linked) last = ws.created.back();
+        for (std::size_t b = 0; !linked && b < ws.boundary.size(); ++b) {
             const int c = ws.boundary[b].first, i = ws.boundary[b].second, nc = ws.created[b];
             for (int j = 0; j <= D; ++j) {
                 if (j == i || m_cells[idx(nc)].n[j] >= 0) continue;
@@ -919,6 +1027,10 @@ private:
         workspace ws;
         ws.rng = splitmix64(m_options.seed ^ 0x5bd1e995ull);
         ws.mark.assign(m_cells.size(), std::uint8_t{0});
+        if constexpr (D == 3) {
+            ws.edge.assign(k_star_slots, edge_slot{k_empty_slot, k_empty_slot, 0, 0});
+            ws.edge_used.assign(3 * k_star_max, 0);
+        }
         std::vector<int> ord = insertion_order<D>(s);
         renumber<D>(s, ord);  // vertex ids in insertion order: coordinates of consecutive insertions are adjacent
         m_cells.reserve(m_pts.size() * (D == 3 ? 7 : D == 2 ? 2 : 1) + 16);
@@ -962,6 +1074,10 @@ private:
 
     template <int D>
     void compact() {
+        if constexpr (D == 3) {
+            compact3();
+            return;
+        }
         std::vector<int> remap(m_cells.size(), -1);
         int next = 0;
         for (std::size_t c = 0; c < m_cells.size(); ++c)
@@ -978,6 +1094,60 @@ private:
             out[idx(remap[c])] = x;
         }
         m_cells.swap(out);
+    }
+
+    // compact() for D = 3 in place, touching only the cells that move: finite cells keep their slots except those
+    // beyond the final finite count, which fill the holes (dead or infinite slots) below it; infinite cells follow
+    // in slot order. Every link to a moved cell is found through the moved cell's own neighbours (links are
+    // symmetric) and rewritten before anything moves, so all ids read are old ones.
+    void compact3() {
+        const std::size_t total = m_cells.size();
+        auto dead = [&](std::size_t c) noexcept { return m_cells[c].v[0] == -2; };
+        auto finite = [&](std::size_t c) noexcept {
+            const cell& C = m_cells[c];
+            return (C.v[0] | C.v[1] | C.v[2] | C.v[3]) >= 0;
+        };
+        std::size_t nf = 0;
+        for (std::size_t c = 0; c < total; ++c) nf += finite(c) ? 1u : 0u;
+        std::vector<int> holes, movers, infinite_cells;
+        for (std::size_t c = 0; c < total; ++c) {
+            if (dead(c)) {
+                if (c < nf) holes.push_back(static_cast<int>(c));
+            } else if (!finite(c)) {
+                infinite_cells.push_back(static_cast<int>(c));
+                if (c < nf) holes.push_back(static_cast<int>(c));
+            } else if (c >= nf) {
+                movers.push_back(static_cast<int>(c));
+            }
+        }
+        // old id -> new id of every moved cell (movers into holes in order, infinite cells after the finite ones)
+        std::vector<std::pair<int, int>> moved;
+        moved.reserve(movers.size() + infinite_cells.size());
+        for (std::size_t k = 0; k < movers.size(); ++k) moved.emplace_back(movers[k], holes[k]);
+        for (std::size_t k = 0; k < infinite_cells.size(); ++k)
+            moved.emplace_back(infinite_cells[k], static_cast<int>(nf + k));
+        struct fix {
+            int cell, slot, value;
+        };
+        std::vector<fix> fixes;
+        fixes.reserve(4 * moved.size());
+        for (const auto& mv : moved) {
+            const cell& X = m_cells[idx(mv.first)];
+            for (int k = 0; k < 4; ++k) {
+                const cell& Y = m_cells[idx(X.n[k])];
+                int j = 0;
+                while (j < 3 && Y.n[j] != mv.first) ++j;  // always found: links are symmetric
+                fixes.push_back(fix{X.n[k], j, mv.second});
+            }
+        }
+        for (const auto& f : fixes) m_cells[idx(f.cell)].n[f.slot] = f.value;
+        std::vector<cell> inf_copy;
+        inf_copy.reserve(infinite_cells.size());
+        for (int c : infinite_cells) inf_copy.push_back(m_cells[idx(c)]);
+        for (std::size_t k = 0; k < movers.size(); ++k) m_cells[idx(holes[k])] = m_cells[idx(movers[k])];
+        m_cells.resize(nf + inf_copy.size());
+        for (std::size_t k = 0; k < inf_copy.size(); ++k) m_cells[nf + k] = inf_copy[k];
+        m_finite = nf;
     }
 
     // Start cell for a cold query near q (grid construction): the visibility walk of locate with the semi-static
