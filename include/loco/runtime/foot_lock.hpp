@@ -364,49 +364,77 @@ EIGEN_ALWAYS_INLINE Eigen::Matrix<Scalar, 3, 3> rotation_between(const Eigen::Ma
 // quaternions: the same knee and ankle placement (law of cosines for the knee's distance x along the hip -> target
 // line, h = sqrt(l1^2 - x^2) for its height towards the pole side), the same degenerate cases (identity deltas).
 // Arranged for a short chain of dependent square roots and divisions: the pole side is taken from
-// pole d^2 - t (t.pole) (no normalised direction needed first), and the lengths the two rotations need are known
-// in closed form (|new thigh| = sqrt(x^2 + h^2), |new shin| = sqrt((dc - x)^2 + h^2), the bend plane axes orthonormal).
+// pole d^2 - t (t.pole) (no normalised direction needed first), and the lengths the two rotations need are the bone
+// lengths: |new thigh|^2 = x^2 + h^2 = l1^2 and |new shin|^2 = (dc - x)^2 + h^2 = dc^2 - 2 dc x + l1^2 = l2^2 (the
+// bend plane axes are orthonormal), so each rotation's |u| |v| is l^2, known before the IK starts.
 template <class Scalar>
 struct two_bone_rotations {
     Eigen::Matrix<Scalar, 3, 3> root_delta = Eigen::Matrix<Scalar, 3, 3>::Identity();  // about the hip
     Eigen::Matrix<Scalar, 3, 3> mid_delta = Eigen::Matrix<Scalar, 3, 3>::Identity();   // about the new knee
 };
+// Bone lengths of a two-bone chain (m) and their squares; constant for a leg without position channels.
 template <class Scalar>
-two_bone_rotations<Scalar> two_bone_ik_rotations(const Eigen::Matrix<Scalar, 3, 1>& a, const Eigen::Matrix<Scalar, 3, 1>& b,
-                                                 const Eigen::Matrix<Scalar, 3, 1>& c,
-                                                 const Eigen::Matrix<Scalar, 3, 1>& target,
-                                                 const Eigen::Matrix<Scalar, 3, 1>& pole) noexcept {
+struct two_bone_lengths {
+    Scalar l1 = 0, l2 = 0, l1s = 0, l2s = 0;
+    static two_bone_lengths from_squares(Scalar l1s, Scalar l2s) noexcept {
+        two_bone_lengths r;
+        r.l1s = l1s;
+        r.l2s = l2s;
+        r.l1 = std::sqrt(l1s);
+        r.l2 = std::sqrt(l2s);
+        return r;
+    }
+};
+// The chain a (root) -> b (mid) -> c (end) with bone lengths `len` (|b - a|, |c - b| up to round-off).
+template <class Scalar>
+EIGEN_ALWAYS_INLINE two_bone_rotations<Scalar> two_bone_ik_rotations(const Eigen::Matrix<Scalar, 3, 1>& a,
+                                                                     const Eigen::Matrix<Scalar, 3, 1>& b,
+                                                                     const Eigen::Matrix<Scalar, 3, 1>& c,
+                                                                     const Eigen::Matrix<Scalar, 3, 1>& target,
+                                                                     const Eigen::Matrix<Scalar, 3, 1>& pole,
+                                                                     const two_bone_lengths<Scalar>& len) noexcept {
     using vec3 = Eigen::Matrix<Scalar, 3, 1>;
     two_bone_rotations<Scalar> res;
     const vec3 u1 = b - a, u2 = c - b, tt = target - a;
-    const Scalar l1s = u1.squaredNorm(), l2s = u2.squaredNorm(), d2 = tt.squaredNorm();
-    const Scalar l1 = std::sqrt(l1s), l2 = std::sqrt(l2s), d = std::sqrt(d2);
+    const Scalar l1 = len.l1, l2 = len.l2, l1s = len.l1s, l2s = len.l2s;
+    const Scalar d2 = tt.squaredNorm();
+    const Scalar d = std::sqrt(d2);
     const Scalar tiny = scalar_traits<Scalar>::length_tolerance();
     if (!(l1 > tiny) || !(l2 > tiny) || !(d > tiny) || !std::isfinite(d)) return res;
     const Scalar inv_d = Scalar(1) / d;
     const Scalar dmax = l1 + l2, dmin = std::abs(l1 - l2);
     const Scalar dc = std::min(std::max(d, dmin), dmax);
     // Side = the pole perpendicular to the target direction, here scaled by d^2; fall back to the current knee side.
-    vec3 side = pole * d2 - tt * tt.dot(pole);
-    Scalar sn = side.norm();
-    if (sn <= tiny * (Scalar(1) + pole.norm()) * d2) {
+    const Scalar tp = tt.dot(pole);
+    vec3 side = pole * d2 - tt * tp;
+    Scalar sn2 = side.squaredNorm();
+    const Scalar pn2 = pole.squaredNorm();
+    if (!(sn2 > tiny * tiny * (Scalar(1) + pn2) * d2 * d2)) {
         side = u1 * d2 - tt * tt.dot(u1);
-        sn = side.norm();
-        if (sn <= tiny * d2) {
+        sn2 = side.squaredNorm();
+        if (!(sn2 > tiny * tiny * d2 * d2)) {
             side = tt.unitOrthogonal();
-            sn = Scalar(1);
+            sn2 = Scalar(1);
         }
     }
-    const Scalar inv_sn = Scalar(1) / sn;
+    const Scalar inv_sn = Scalar(1) / std::sqrt(sn2);
     const Scalar x = (dc * dc + l1s - l2s) / (Scalar(2) * dc);
-    const Scalar h2 = std::max(l1s - x * x, Scalar(0));
-    const Scalar h = std::sqrt(h2);
+    const Scalar h = std::sqrt(std::max(l1s - x * x, Scalar(0)));
     const Scalar ax = x * inv_d, ah = h * inv_sn, ac = dc * inv_d;
     const vec3 new_u1 = tt * ax + side * ah;
     const vec3 new_u2 = tt * ac - new_u1;
-    res.root_delta = rotation_between<Scalar>(u1, new_u1, l1 * std::sqrt(x * x + h2));
-    res.mid_delta = rotation_between<Scalar>(mv3(res.root_delta, u2), new_u2, l2 * std::sqrt((dc - x) * (dc - x) + h2));
+    res.root_delta = rotation_between<Scalar>(u1, new_u1, l1s);
+    res.mid_delta = rotation_between<Scalar>(mv3(res.root_delta, u2), new_u2, l2s);
     return res;
+}
+// The same with the bone lengths measured on the chain.
+template <class Scalar>
+two_bone_rotations<Scalar> two_bone_ik_rotations(const Eigen::Matrix<Scalar, 3, 1>& a, const Eigen::Matrix<Scalar, 3, 1>& b,
+                                                 const Eigen::Matrix<Scalar, 3, 1>& c,
+                                                 const Eigen::Matrix<Scalar, 3, 1>& target,
+                                                 const Eigen::Matrix<Scalar, 3, 1>& pole) noexcept {
+    return two_bone_ik_rotations<Scalar>(a, b, c, target, pole,
+                                         two_bone_lengths<Scalar>::from_squares((b - a).squaredNorm(), (c - b).squaredNorm()));
 }
 }  // namespace detail
 
@@ -514,6 +542,10 @@ public:
             L.hip = n - 3;
             L.knee = n - 2;
             L.ankle = n - 1;
+            const chain_joint& kj = L.joints[static_cast<std::size_t>(L.knee)];
+            const chain_joint& aj = L.joints[static_cast<std::size_t>(L.ankle)];
+            L.fixed_lengths = !kj.has_position && !aj.has_position;
+            L.lengths = detail::two_bone_lengths<Scalar>::from_squares(kj.offset.squaredNorm(), aj.offset.squaredNorm());
             L.toe_offset = s.offset(j4[3]).template cast<Scalar>();
             for (int a = 0; a < 3; ++a) L.toe_position_dof[a] = s.position_dof(j4[3], a);
             L.heel_offset = heel_proxy_offset(s, j4[3], static_cast<double>(options.sole_depth)).template cast<Scalar>();
@@ -569,6 +601,8 @@ private:
         vec3 toe_offset = vec3::Zero();
         int toe_position_dof[3] = {-1, -1, -1};
         vec3 heel_offset = vec3::Zero();
+        bool fixed_lengths = true;                 // thigh and shin have no position channels: lengths below
+        detail::two_bone_lengths<Scalar> lengths;  // |knee offset|, |ankle offset| (m)
     };
 
     static vec3 local_translation(const chain_joint& c, const Scalar* ch) noexcept {
@@ -740,25 +774,39 @@ private:
         Scalar ey[euler_lanes], ex[euler_lanes], ea[euler_lanes];
         for (std::size_t i = 0; i < euler_lanes; ++i) ey[i] = ex[i] = Scalar(0);
         bool any_solve = false;
+        // The stages below run over both legs in turn (FK, then the lock state, then the IK, then the new local
+        // rotations), so that the two legs' independent dependency chains overlap in the processor.
         for (std::size_t si = 0; si < 2; ++si) {
             leg_frame& w = lf[si];
             if (!w.active) continue;
             const leg& L = m_legs[si];
             chain_fk_fast(L, root_rotation, root.position, ch, cs + w.first_angle, sn + w.first_angle, w.R, w.P);
             w.p = points(L, ch, w.R, w.P);
-            Scalar d[2];
-            const Scalar reach = m_options.max_reach * ((w.p.knee - w.p.hip).norm() + (w.p.ankle - w.p.knee).norm());
-            if (!update_state(st.feet[si], w.p, reach, dt, rep, si, d)) continue;
+        }
+        detail::two_bone_lengths<Scalar> len[2];
+        Scalar reach[2] = {0, 0}, d[2][2] = {{0, 0}, {0, 0}};
+        for (std::size_t si = 0; si < 2; ++si) {
+            leg_frame& w = lf[si];
+            if (!w.active) continue;
+            const leg& L = m_legs[si];
+            len[si] = L.fixed_lengths ? L.lengths
+                                      : detail::two_bone_lengths<Scalar>::from_squares((w.p.knee - w.p.hip).squaredNorm(),
+                                                                                      (w.p.ankle - w.p.knee).squaredNorm());
+            reach[si] = m_options.max_reach * (len[si].l1 + len[si].l2);
+            if (!update_state(st.feet[si], w.p, reach[si], dt, rep, si, d[si])) continue;
             w.solve = any_solve = true;
-            const leg_points& p = w.p;
-            const mat3* R = w.R;
-
+        }
+        if (!any_solve) return;
+        detail::two_bone_rotations<Scalar> iks[2];
+        for (std::size_t si = 0; si < 2; ++si) {
+            if (!lf[si].solve) continue;
+            const leg_points& p = lf[si].p;
             // IK: ankle target = animated ankle + d, kept within reach; the knee stays in its animated bend plane.
-            vec3 target(p.ankle.x() + d[0], p.ankle.y() + d[1], p.ankle.z());
+            vec3 target(p.ankle.x() + d[si][0], p.ankle.y() + d[si][1], p.ankle.z());
             const vec3 ht = target - p.hip;
-            if (ht.squaredNorm() > reach * reach) {
+            if (ht.squaredNorm() > reach[si] * reach[si]) {
                 const Scalar dist = ht.norm();
-                if (dist > reach && dist > Scalar(0)) target = p.hip + ht * (reach / dist);
+                if (dist > reach[si] && dist > Scalar(0)) target = p.hip + ht * (reach[si] / dist);
             }
             const vec3 axis = p.ankle - p.hip;
             const Scalar an2 = axis.squaredNorm();
@@ -766,8 +814,13 @@ private:
             if (an2 > Scalar(0)) pole -= axis * (axis.dot(pole) / an2);
             // Foot forward (toe - ankle) as a tie-breaker for a straight leg.
             pole += Scalar(1e-3) * (p.toe - p.ankle);
-            const detail::two_bone_rotations<Scalar> ik =
-                detail::two_bone_ik_rotations<Scalar>(p.hip, p.knee, p.ankle, target, pole);
+            iks[si] = detail::two_bone_ik_rotations<Scalar>(p.hip, p.knee, p.ankle, target, pole, len[si]);
+        }
+        for (std::size_t si = 0; si < 2; ++si) {
+            if (!lf[si].solve) continue;
+            const leg& L = m_legs[si];
+            const mat3* R = lf[si].R;
+            const detail::two_bone_rotations<Scalar>& ik = iks[si];
             const mat3 thigh = detail::mul3(ik.root_delta, R[L.hip]);
             const mat3 shin = detail::mul3(ik.mid_delta, detail::mul3(ik.root_delta, R[L.knee]));
             const mat3 local[3] = {detail::tmul3(R[L.hip - 1], thigh), detail::tmul3(thigh, shin), detail::tmul3(shin, R[L.ankle])};
@@ -789,7 +842,6 @@ private:
                 ex[o + 2] = regular ? r(i, i) : Scalar(1);
             }
         }
-        if (!any_solve) return;
         detail::fast_atan2<Scalar>(ey, ex, ea, euler_lanes);
         for (std::size_t si = 0; si < 2; ++si) {
             if (!lf[si].solve) continue;
