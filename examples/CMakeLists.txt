@@ -24,6 +24,8 @@ endforeach()
 # The examples are run by the tests (labels "examples"): the embed and crowd programs on a library written by
 # `loco build --synthetic`. Only in builds that also build the tests.
 if(LOCO_BUILD_TESTS)
+  # Each example passes only when it exits with 0 and its output matches (tests/support/run_and_match.cmake).
+  set(_run_and_match "${PROJECT_SOURCE_DIR}/tests/support/run_and_match.cmake")
   set(_example_lib "${CMAKE_CURRENT_BINARY_DIR}/example_synthetic.loco")
   add_test(NAME examples.synthetic_library COMMAND loco_tool build --synthetic -o "${_example_lib}")
   set_tests_properties(examples.synthetic_library PROPERTIES FIXTURES_SETUP loco_example_library LABELS examples)
@@ -34,13 +36,14 @@ if(LOCO_BUILD_TESTS)
     LABELS examples)
   if(TARGET loco_embed)
     # 600 frames of the joystick loop; the last report line is printed at t = 8 s.
-    add_test(NAME examples.embed COMMAND loco_embed "${_example_lib}")
-    set_tests_properties(examples.embed PROPERTIES FIXTURES_REQUIRED loco_example_library LABELS examples
-      PASS_REGULAR_EXPRESSION "t= 8\\.0 s  pelvis \\([ 0-9.-]+, [ 0-9.-]+, [ 0-9.]+\\)  phase [0-9.]+  [a-z_]+")
+    add_test(NAME examples.embed COMMAND "${CMAKE_COMMAND}" "-DEXE=$<TARGET_FILE:loco_embed>" "-DARGS=${_example_lib}"
+      "-DPATTERN=t= 8\\.0 s  pelvis \\([ 0-9.-]+, [ 0-9.-]+, [ 0-9.]+\\)  phase [0-9.]+  [a-z_]+" -P "${_run_and_match}")
+    set_tests_properties(examples.embed PROPERTIES FIXTURES_REQUIRED loco_example_library LABELS examples)
   endif()
   if(TARGET loco_crowd_example)
-    add_test(NAME examples.crowd COMMAND loco_crowd_example "${_example_lib_float}" --agents 300 --seconds 1 --threads 2)
-    set_tests_properties(examples.crowd PROPERTIES FIXTURES_REQUIRED loco_example_library_float LABELS examples
-      PASS_REGULAR_EXPRESSION "300 agents x 60 frames .* M agent-steps/s")
+    add_test(NAME examples.crowd COMMAND "${CMAKE_COMMAND}" "-DEXE=$<TARGET_FILE:loco_crowd_example>"
+      "-DARGS=${_example_lib_float};--agents;300;--seconds;1;--threads;2"
+      "-DPATTERN=300 agents x 60 frames .* M agent-steps/s" -P "${_run_and_match}")
+    set_tests_properties(examples.crowd PROPERTIES FIXTURES_REQUIRED loco_example_library_float LABELS examples)
   endif()
 endif()

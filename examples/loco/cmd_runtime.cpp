@@ -390,13 +390,20 @@ int run_demo(int argc, char** argv) {
 
 template <class Scalar>
 int bench_step(const loco::motion_library<Scalar>& lib, std::size_t agents, std::size_t steps, const char* scalar_name,
-               const std::string& file) {
+               const std::string& file, bool foot_lock) {
     auto space = make_space(lib);
     if (!space) {
         std::fprintf(stderr, "loco bench-step: %s\n", space.err().to_string().c_str());
         return loco_cli::exit_failure;
     }
-    loco::controller<Scalar> ctrl(lib, space.value());
+    loco::controller_options<Scalar> co;
+    co.foot_lock = foot_lock;
+    auto made = loco::controller<Scalar>::create(lib, space.value(), co);
+    if (!made) {
+        std::fprintf(stderr, "loco bench-step: foot lock: %s\n", made.err().to_string().c_str());
+        return loco_cli::exit_failure;
+    }
+    const loco::controller<Scalar>& ctrl = made.value();
     loco::crowd<Scalar> crowd(ctrl);
     crowd.resize(agents);
     // Smoothly drifting inputs inside the hull: each agent moves between two random samples' points.
@@ -431,7 +438,8 @@ int bench_step(const loco::motion_library<Scalar>& lib, std::size_t agents, std:
     }
     std::sort(per_round.begin(), per_round.end());
     loco_cli::json_object j;
-    j.add("library", file).add("scalar", scalar_name).add("agents", static_cast<unsigned long>(agents));
+    j.add("library", file).add("scalar", scalar_name).add("foot_lock", foot_lock ? "on" : "off");
+    j.add("agents", static_cast<unsigned long>(agents));
     j.add("steps", static_cast<unsigned long>(per * rounds)).add("samples", static_cast<unsigned long>(n));
     j.add("dofs", static_cast<unsigned long>(lib.dof_count())).add("harmonics", lib.harmonics());
     j.add("ns_per_agent_step_median", per_round[rounds / 2]).add("ns_per_agent_step_min", per_round.front());
@@ -441,8 +449,10 @@ int bench_step(const loco::motion_library<Scalar>& lib, std::size_t agents, std:
 }
 
 int run_bench_step(int argc, char** argv) {
-    auto a = loco_cli::parse_args(argc, argv, {"--agents", "--steps", "--scalar"}, {});
+    auto a = loco_cli::parse_args(argc, argv, {"--agents", "--steps", "--scalar", "--foot-lock"}, {});
     if (!a.error.empty()) return loco_cli::usage_error("bench-step", a.error);
+    const std::string fl = a.get("--foot-lock", "off");
+    if (fl != "on" && fl != "off") return loco_cli::usage_error("bench-step", "--foot-lock takes on or off, got '" + fl + "'");
     if (a.positional.size() != 1) return loco_cli::usage_error("bench-step", "expected one library file");
     const double agents = a.get_number("--agents", 1000), steps = a.get_number("--steps", 700);
     const std::string scalar = a.get("--scalar", "float");
@@ -452,11 +462,11 @@ int run_bench_step(int argc, char** argv) {
     if (scalar == "float") {
         loco::motion_library<float> lib;
         if (!load_as<float>("bench-step", a.positional[0], lib, status)) return status;
-        return bench_step(lib, static_cast<std::size_t>(agents), static_cast<std::size_t>(steps), "float", a.positional[0]);
+        return bench_step(lib, static_cast<std::size_t>(agents), static_cast<std::size_t>(steps), "float", a.positional[0], fl == "on");
     }
     loco::motion_library<double> lib;
     if (!load_as<double>("bench-step", a.positional[0], lib, status)) return status;
-    return bench_step(lib, static_cast<std::size_t>(agents), static_cast<std::size_t>(steps), "double", a.positional[0]);
+    return bench_step(lib, static_cast<std::size_t>(agents), static_cast<std::size_t>(steps), "double", a.positional[0], fl == "on");
 }
 
 }  // namespace
@@ -495,7 +505,8 @@ LOCO_CLI_COMMAND("demo", "demo [--out DIR] [--library LIB] [--fps F] [--foot-loc
                  "  --foot-lock on|off  hold stance feet with two-bone IK; default on",
                  run_demo);
 
-LOCO_CLI_COMMAND("bench-step", "bench-step LIB [--agents N] [--steps M] [--scalar float|double]",
+LOCO_CLI_COMMAND("bench-step", "bench-step LIB [--agents N] [--steps M] [--scalar float|double] [--foot-lock on|off]",
                  "time controller steps of N agents (default 1000) for M steps (default 700) with smoothly drifting inputs\n"
-                 "  inside the hull; prints one JSON line with ns_per_agent_step_median (7 rounds) and agent_steps_per_second",
+                 "  inside the hull; --foot-lock on times the steps with controller_options::foot_lock (default off);\n"
+                 "  prints one JSON line with ns_per_agent_step_median (7 rounds) and agent_steps_per_second",
                  run_bench_step);

@@ -168,6 +168,11 @@ TEST_CASE("loco synth --foot-lock on|off: the lock (default on) changes only the
     CHECK(leg_changed > 1000);
     CHECK(other_changed == 0);
     CHECK(run("synth \"" + lib + "\" --commands \"" + csv + "\" -o \"" + on + "\" --foot-lock maybe") == 2);
+    std::string out;
+    REQUIRE(run("bench-step \"" + lib + "\" --agents 20 --steps 70 --foot-lock on", &out) == 0);
+    CHECK(out.find("\"foot_lock\":\"on\"") != std::string::npos);
+    CHECK(json_number(out, "ns_per_agent_step_median") > 0);
+    CHECK(run("bench-step \"" + lib + "\" --foot-lock yes") == 2);
     CHECK(run("demo --out \"" + tmp_dir() + "/demo_bad\" --foot-lock 1") == 2);
 }
 
