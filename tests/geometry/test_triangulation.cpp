@@ -574,6 +574,28 @@ TEST_CASE("triangulation: dimension 0 and duplicates") {
         CHECK(r.err().code == loco::error_code::invalid_argument);
         CHECK(r.err().message.find("equal") != std::string::npos);
     }
+    SUBCASE("large sets (radix-sorted duplicate detection): merged pairs against a map of the points") {
+        auto pts = random_cube(3000, loco_test::logged_seed(19, "large duplicates"));
+        loco::splitmix64 rng(20);
+        for (int i = 0; i < 1500; ++i) {
+            const V3 q = pts[rng.below(pts.size())];  // a copy of an input point or of an earlier copy
+            pts.push_back(q);
+            if (i % 7 == 0) {  // -0 and +0 are equal points
+                pts.push_back({{-0.0, q[1], q[2]}});
+                pts.push_back({{0.0, q[1], q[2]}});
+            }
+        }
+        std::map<V3, int> first;  // operator< on doubles: -0 and +0 are the same key
+        std::vector<std::pair<int, int>> expect;
+        for (std::size_t i = 0; i < pts.size(); ++i) {
+            const auto it = first.emplace(pts[i], int(i)).first;
+            if (it->second != int(i)) expect.emplace_back(int(i), it->second);
+        }
+        const auto tri = build_ok<double>(pts);
+        CHECK(tri.vertex_count() == first.size());
+        CHECK(tri.merged() == expect);
+        CHECK(tri.verify().ok());
+    }
     SUBCASE("bad input") {
         const std::vector<V3> none;
         CHECK_FALSE(triangulation<double>::build(loco::span<const V3>(none.data(), 0)).ok());

@@ -381,15 +381,29 @@ private:
             return h;
         };
         std::vector<std::pair<std::uint64_t, int>> order(n);
-        for (std::size_t i = 0; i < n; ++i) order[i] = {coord_hash(in[i]), static_cast<int>(i)};
-        std::sort(order.begin(), order.end(), [&](const std::pair<std::uint64_t, int>& a,
-                                                  const std::pair<std::uint64_t, int>& b) {
+        auto by_point = [&](const std::pair<std::uint64_t, int>& a, const std::pair<std::uint64_t, int>& b) {
             if (a.first != b.first) return a.first < b.first;
             const auto& pa = in[idx(a.second)];
             const auto& pb = in[idx(b.second)];
             if (pa != pb) return pa < pb;
             return a.second < b.second;
-        });
+        };
+        if (n < k_radix_min) {
+            for (std::size_t i = 0; i < n; ++i) order[i] = {coord_hash(in[i]), static_cast<int>(i)};
+            std::sort(order.begin(), order.end(), by_point);
+        } else {
+            // Large sets: a stable radix sort on the top 33 bits of the hash (index order within equal keys), then
+            // each run of equal keys (equal points, rare collisions) sorted by point and index.
+            for (std::size_t i = 0; i < n; ++i) order[i] = {coord_hash(in[i]) >> 31, static_cast<int>(i)};
+            radix_sort(order, 33);
+            for (std::size_t s0 = 0, s1 = 0; s0 < n; s0 = s1) {
+                for (s1 = s0 + 1; s1 < n && order[s1].first == order[s0].first; ++s1) {
+                }
+                if (s1 - s0 > 1)
+                    std::sort(order.begin() + static_cast<std::ptrdiff_t>(s0),
+                              order.begin() + static_cast<std::ptrdiff_t>(s1), by_point);
+            }
+        }
         std::vector<int> rep(n);
         for (std::size_t s = 0; s < n; ++s) {
             const int i = order[s].second;
@@ -628,6 +642,29 @@ private:
         return found == D + 1;
     }
 
+    // Stable LSD radix sort of (key, value) pairs by the low key_bits bits of the key (11-bit digits; a digit that
+    // is the same for every key is skipped).
+    static constexpr std::size_t k_radix_min = 2048;
+    static void radix_sort(std::vector<std::pair<std::uint64_t, int>>& a, int key_bits) {
+        constexpr int r = 11;
+        constexpr std::uint64_t mask = (std::uint64_t{1} << r) - 1;
+        std::vector<std::pair<std::uint64_t, int>> tmp(a.size());
+        std::vector<std::size_t> count(std::size_t{1} << r);
+        for (int shift = 0; shift < key_bits; shift += r) {
+            std::fill(count.begin(), count.end(), std::size_t{0});
+            for (const auto& e : a) ++count[idx(static_cast<int>((e.first >> shift) & mask))];
+            if (std::find(count.begin(), count.end(), a.size()) != count.end()) continue;
+            std::size_t sum = 0;
+            for (auto& c : count) {
+                const std::size_t t = c;
+                c = sum;
+                sum += t;
+            }
+            for (const auto& e : a) tmp[count[idx(static_cast<int>((e.first >> shift) & mask))]++] = e;
+            a.swap(tmp);
+        }
+    }
+
     // Hilbert index of a point quantized to `bits` <= 16 bits per axis (Skilling, "Programming the Hilbert curve",
     // 2004), the inverse-undo loop written without branches.
     template <int D>
@@ -704,7 +741,8 @@ private:
             }
             keyed[i] = {(static_cast<std::uint64_t>(levels - level) << 48) | hilbert_key<D>(x, bits), ord[i]};
         }
-        std::sort(keyed.begin(), keyed.end());
+        if (keyed.size() < k_radix_min) std::sort(keyed.begin(), keyed.end());
+        else radix_sort(keyed, 48 + 6);  // ties stay in vertex order, as std::sort of the pairs would leave them
         for (std::size_t i = 0; i < keyed.size(); ++i) ord[i] = keyed[i].second;
         return ord;
     }
@@ -720,7 +758,8 @@ private:
         // (out cells in pass 1, conflict cells when their slot is reused), so no epoch is needed.
         std::vector<std::uint8_t> mark;
         std::vector<int> stack, conflict, free_cells;
-        std::vector<std::pair<int, int>> boundary;  // (conflict cell, facet index)
+        std::vector<std::pair<int, int>> boundary;  // (conflict cell, facet index): the first nbf entries
+        std::size_t nbf = 0;
         std::vector<int> created;                   // new cell of each boundary facet, same order
         // D = 3 star linking (link_star3): open-addressing table of directed cavity-boundary edges and the slots
         // written during the current insertion.
@@ -749,36 +788,42 @@ private:
                                               {{2, 3}, {0, 0}, {3, 0}, {0, 2}},
                                               {{3, 1}, {0, 3}, {0, 0}, {1, 0}},
                                               {{1, 2}, {2, 0}, {0, 1}, {0, 0}}};
-        const std::size_t nb = ws.boundary.size();
+        const std::size_t nb = ws.nbf;
         if (nb > k_star_max) return false;
         constexpr std::uint32_t mask = k_star_slots - 1;
         edge_slot* tab = ws.edge.data();
         int* used = ws.edge_used.data();
-        int nu = 0, open = 0;
-        for (std::size_t b = 0; b < nb; ++b) {
+        int nu = 0;
+        for (std::size_t b = 0; b < nb; ++b) {  // every directed edge in
+            const int nc = ws.created[b], i = ws.boundary[b].second;
+            const cell& N = m_cells[idx(nc)];
+            for (int j = 0; j < 4; ++j) {
+                if (j == i) continue;
+                const int u = N.v[k_ab[i][j][0]], w = N.v[k_ab[i][j][1]];
+                std::uint32_t h = edge_hash(u, w);
+                while (tab[h].u != k_empty_slot) h = (h + 1) & mask;
+                tab[h] = edge_slot{u, w, nc, j};
+                used[nu++] = static_cast<int>(h);
+            }
+        }
+        bool ok = true;
+        for (std::size_t b = 0; b < nb && ok; ++b) {  // each cell finds its neighbours through the reverse edges
             const int nc = ws.created[b], i = ws.boundary[b].second;
             cell& N = m_cells[idx(nc)];
             for (int j = 0; j < 4; ++j) {
                 if (j == i) continue;
                 const int u = N.v[k_ab[i][j][0]], w = N.v[k_ab[i][j][1]];
                 std::uint32_t h = edge_hash(w, u);
-                while (tab[h].u != k_empty_slot && !(tab[h].u == w && tab[h].w == u)) h = (h + 1) & mask;
-                if (tab[h].u != k_empty_slot) {  // the reverse edge: its cell is the neighbour
-                    N.n[j] = tab[h].c;
-                    m_cells[idx(tab[h].c)].n[tab[h].j] = nc;
-                    tab[h].w = k_empty_slot;  // matched (u stays set: probe chains through this slot go on)
-                    --open;
-                    continue;
+                while (!(tab[h].u == w && tab[h].w == u) && tab[h].u != k_empty_slot) h = (h + 1) & mask;
+                if (tab[h].u == k_empty_slot) {
+                    ok = false;
+                    break;
                 }
-                h = edge_hash(u, w);
-                while (tab[h].u != k_empty_slot) h = (h + 1) & mask;
-                tab[h] = edge_slot{u, w, nc, j};
-                used[nu++] = static_cast<int>(h);
-                ++open;
+                N.n[j] = tab[h].c;
             }
         }
         for (int k = 0; k < nu; ++k) tab[used[k]].u = k_empty_slot;
-        return open == 0;
+        return ok;
     }
 
     template <int D>
@@ -881,13 +926,14 @@ private:
         constexpr std::uint8_t s_in = 1, s_out = 2;
         ws.stack.clear();
         ws.conflict.clear();
-        ws.boundary.clear();
+        ws.nbf = 0;
         ws.stack.push_back(c0);
         ws.conflict.push_back(c0);
         ws.mark[idx(c0)] = s_in;
         while (!ws.stack.empty()) {
             const int c = ws.stack.back();
             ws.stack.pop_back();
+            if (ws.boundary.size() < ws.nbf + 4) ws.boundary.resize(2 * ws.boundary.size() + 64);
             // The untested neighbours first, then their tests (independent of each other: their loads overlap),
             // then the verdicts.
             int cand[D + 1], cand_i[D + 1], nc = 0;
@@ -896,7 +942,7 @@ private:
                 const std::uint8_t m = ws.mark[idx(nb)];
                 if (m == s_in) continue;
                 if (m == s_out) {
-                    ws.boundary.emplace_back(c, i);
+                    ws.boundary[ws.nbf++] = {c, i};
                     continue;
                 }
                 cand[nc] = nb;
@@ -912,7 +958,7 @@ private:
                     ws.conflict.push_back(nb);
                 } else {
                     ws.mark[idx(nb)] = s_out;
-                    ws.boundary.emplace_back(c, cand_i[k]);
+                    ws.boundary[ws.nbf++] = {c, cand_i[k]};
                 }
             }
         }
@@ -920,7 +966,8 @@ private:
         // the dead conflict cell c keeps the new cell's id, encoded as -2 - id, in n[i] (CGAL's "create_star" in
         // two passes; the encoding tells a boundary facet from a conflict neighbour without the marks).
         ws.created.clear();
-        for (const auto& bf : ws.boundary) {
+        for (std::size_t b = 0; b < ws.nbf; ++b) {
+            const auto& bf = ws.boundary[b];
             const int c = bf.first, i = bf.second;
             const int nc = new_cell(ws);
             ws.mark[idx(nc)] = 0;
@@ -949,7 +996,7 @@ private:
         bool linked = false;
         if constexpr (D == 3) linked = link_star3(ws);
         if (linked) last = ws.created.back();
-        for (std::size_t b = 0; !linked && b < ws.boundary.size(); ++b) {
+        for (std::size_t b = 0; !linked && b < ws.nbf; ++b) {
             const int c = ws.boundary[b].first, i = ws.boundary[b].second, nc = ws.created[b];
             for (int j = 0; j <= D; ++j) {
                 if (j == i || m_cells[idx(nc)].n[j] >= 0) continue;
