@@ -378,6 +378,17 @@ TEST_CASE_TEMPLATE("foot lock: the trig-free two-bone IK rotations agree with sk
     CHECK(worst_end < tol);
 }
 
+// 2000 float steps of a slowly varying walk with a gentle curve; `step(frame, v)` runs one frame and returns whether
+// the left foot is locked. Checks that no frame allocates and that the lock was really exercised.
+template <class Step>
+void check_no_allocation(Step step) {
+    const long before = loco_test::allocation_count();
+    std::size_t locked = 0;
+    for (int f = 0; f < 2000; ++f) locked += step(f, 0.8f + 0.5f * std::sin(0.003f * static_cast<float>(f))) ? 1 : 0;
+    CHECK(loco_test::allocation_count() == before);
+    CHECK(locked > 500);
+}
+
 TEST_CASE("foot lock: apply() allocates nothing") {
     quality_fixture<float> fx;
     loco::controller_context<float> ctx;
@@ -385,16 +396,11 @@ TEST_CASE("foot lock: apply() allocates nothing") {
     loco::foot_lock_state<float> fls;
     std::vector<float> ch(fx.lib.dof_count(), 0.f);
     loco::root_transform<float> root;
-    const long before = loco_test::allocation_count();
-    std::size_t locked = 0;
-    for (int f = 0; f < 2000; ++f) {
-        const float v = 0.8f + 0.5f * std::sin(0.003f * static_cast<float>(f));
+    check_no_allocation([&](int, float v) {
         const auto rep = fx.ctrl->step(ctx, 1.f / 60, {{v, 0.2f, 0.f}}, loco::span<float>(ch), root);
-        const auto lr = fx.lock->apply(fls, rep.blend, rep.phase, 1.f / 60, root, loco::span<float>(ch));
-        locked += lr.mode[0] == loco::foot_lock_mode::locked ? 1 : 0;
-    }
-    CHECK(loco_test::allocation_count() == before);
-    CHECK(locked > 500);
+        return fx.lock->apply(fls, rep.blend, rep.phase, 1.f / 60, root, loco::span<float>(ch)).mode[0] ==
+               loco::foot_lock_mode::locked;
+    });
 }
 
 TEST_CASE("foot lock: a controller with options.foot_lock steps without allocating") {
@@ -407,14 +413,9 @@ TEST_CASE("foot lock: a controller with options.foot_lock steps without allocati
     REQUIRE(on->resize(ctx));
     std::vector<float> ch(fx.lib.dof_count(), 0.f);
     loco::root_transform<float> root;
-    const long before = loco_test::allocation_count();
-    std::size_t locked = 0;
-    for (int f = 0; f < 2000; ++f) {
-        const float v = 0.8f + 0.5f * std::sin(0.003f * static_cast<float>(f));
-        const auto rep = on->step(ctx, 1.f / 60, {{v, 0.2f, 0.f}}, loco::span<float>(ch), root);
-        locked += rep.foot_lock.mode[0] == loco::foot_lock_mode::locked ? 1 : 0;
+    check_no_allocation([&](int f, float v) {
         if (f == 1000) ctx.reset();
-    }
-    CHECK(loco_test::allocation_count() == before);
-    CHECK(locked > 500);
+        return on->step(ctx, 1.f / 60, {{v, 0.2f, 0.f}}, loco::span<float>(ch), root).foot_lock.mode[0] ==
+               loco::foot_lock_mode::locked;
+    });
 }

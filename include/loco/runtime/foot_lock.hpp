@@ -361,12 +361,8 @@ EIGEN_ALWAYS_INLINE Eigen::Matrix<Scalar, 3, 3> rotation_between(const Eigen::Ma
 }
 
 // two_bone_ik (skeleton/kinematics.hpp) with the deltas as rotation matrices built without trigonometry and without
-// quaternions: the same knee and ankle placement (law of cosines for the knee's distance x along the hip -> target
-// line, h = sqrt(l1^2 - x^2) for its height towards the pole side), the same degenerate cases (identity deltas).
-// Arranged for a short chain of dependent square roots and divisions: the pole side is taken from
-// pole d^2 - t (t.pole) (no normalised direction needed first), and the lengths the two rotations need are the bone
-// lengths: |new thigh|^2 = x^2 + h^2 = l1^2 and |new shin|^2 = (dc - x)^2 + h^2 = dc^2 - 2 dc x + l1^2 = l2^2 (the
-// bend plane axes are orthonormal), so each rotation's |u| |v| is l^2, known before the IK starts.
+// quaternions, on the same placement (place_two_bone: the same knee and ankle, the same degenerate cases, identity
+// deltas). The new bones keep the old lengths, so each rotation's |u| |v| is l^2, known before the IK starts.
 template <class Scalar>
 struct two_bone_rotations {
     Eigen::Matrix<Scalar, 3, 3> root_delta = Eigen::Matrix<Scalar, 3, 3>::Identity();  // about the hip
@@ -393,38 +389,12 @@ EIGEN_ALWAYS_INLINE two_bone_rotations<Scalar> two_bone_ik_rotations(const Eigen
                                                                      const Eigen::Matrix<Scalar, 3, 1>& target,
                                                                      const Eigen::Matrix<Scalar, 3, 1>& pole,
                                                                      const two_bone_lengths<Scalar>& len) noexcept {
-    using vec3 = Eigen::Matrix<Scalar, 3, 1>;
     two_bone_rotations<Scalar> res;
-    const vec3 u1 = b - a, u2 = c - b, tt = target - a;
-    const Scalar l1 = len.l1, l2 = len.l2, l1s = len.l1s, l2s = len.l2s;
-    const Scalar d2 = tt.squaredNorm();
-    const Scalar d = std::sqrt(d2);
-    const Scalar tiny = scalar_traits<Scalar>::length_tolerance();
-    if (!(l1 > tiny) || !(l2 > tiny) || !(d > tiny) || !std::isfinite(d)) return res;
-    const Scalar inv_d = Scalar(1) / d;
-    const Scalar dmax = l1 + l2, dmin = std::abs(l1 - l2);
-    const Scalar dc = std::min(std::max(d, dmin), dmax);
-    // Side = the pole perpendicular to the target direction, here scaled by d^2; fall back to the current knee side.
-    const Scalar tp = tt.dot(pole);
-    vec3 side = pole * d2 - tt * tp;
-    Scalar sn2 = side.squaredNorm();
-    const Scalar pn2 = pole.squaredNorm();
-    if (!(sn2 > tiny * tiny * (Scalar(1) + pn2) * d2 * d2)) {
-        side = u1 * d2 - tt * tt.dot(u1);
-        sn2 = side.squaredNorm();
-        if (!(sn2 > tiny * tiny * d2 * d2)) {
-            side = tt.unitOrthogonal();
-            sn2 = Scalar(1);
-        }
-    }
-    const Scalar inv_sn = Scalar(1) / std::sqrt(sn2);
-    const Scalar x = (dc * dc + l1s - l2s) / (Scalar(2) * dc);
-    const Scalar h = std::sqrt(std::max(l1s - x * x, Scalar(0)));
-    const Scalar ax = x * inv_d, ah = h * inv_sn, ac = dc * inv_d;
-    const vec3 new_u1 = tt * ax + side * ah;
-    const vec3 new_u2 = tt * ac - new_u1;
-    res.root_delta = rotation_between<Scalar>(u1, new_u1, l1s);
-    res.mid_delta = rotation_between<Scalar>(mv3(res.root_delta, u2), new_u2, l2s);
+    const Eigen::Matrix<Scalar, 3, 1> u1 = b - a;
+    const two_bone_placement<Scalar> p = place_two_bone<Scalar>(u1, target - a, pole, len.l1, len.l2);
+    if (!p.valid) return res;
+    res.root_delta = rotation_between<Scalar>(u1, p.upper, len.l1s);
+    res.mid_delta = rotation_between<Scalar>(mv3(res.root_delta, Eigen::Matrix<Scalar, 3, 1>(c - b)), p.lower, len.l2s);
     return res;
 }
 // The same with the bone lengths measured on the chain.

@@ -140,6 +140,58 @@ void joint_positions(span<const typename scalar_traits<Scalar>::isometry3> world
 // line from a to the target (chain fully stretched, or folded). The knee ends in the plane spanned by (target - a)
 // and the pole direction, on the pole side. Degenerate input (zero-length bone, target at a, pole parallel to the
 // chain) falls back to the current bend plane; `reached` is false when the target was not reached exactly.
+// The geometry of a two-bone solve, shared by two_bone_ik (quaternion deltas) and the foot lock (runtime/foot_lock.hpp,
+// matrix deltas): the new bone vectors for the chain with bone lengths l1 = |b - a|, l2 = |c - b| (m), given
+// upper = b - a, to_target = target - a and the pole. The knee's distance along the target line comes from the law of
+// cosines, x = (dc^2 + l1^2 - l2^2) / (2 dc) with dc the reach clamped to [|l1 - l2|, l1 + l2], its height
+// h = sqrt(l1^2 - x^2) towards the pole side. Arranged for a short chain of dependent square roots and divisions:
+// the pole side is taken as pole d^2 - t (t.pole), t = to_target (no normalised direction first). The new bones have
+// the old lengths: |new upper|^2 = x^2 + h^2 = l1^2, |new lower|^2 = (dc - x)^2 + h^2 = l2^2.
+template <class Scalar>
+struct two_bone_placement {
+    Eigen::Matrix<Scalar, 3, 1> upper = Eigen::Matrix<Scalar, 3, 1>::Zero();  // new b - a
+    Eigen::Matrix<Scalar, 3, 1> lower = Eigen::Matrix<Scalar, 3, 1>::Zero();  // new c - new b
+    bool valid = false;    // false: degenerate input (zero-length bone, target at a, non-finite): leave the chain
+    bool reached = false;  // |to_target| within [|l1 - l2|, l1 + l2]: the new c is on the target
+};
+
+template <class Scalar>
+EIGEN_ALWAYS_INLINE two_bone_placement<Scalar> place_two_bone(const Eigen::Matrix<Scalar, 3, 1>& upper,
+                                                              const Eigen::Matrix<Scalar, 3, 1>& to_target,
+                                                              const Eigen::Matrix<Scalar, 3, 1>& pole, Scalar l1,
+                                                              Scalar l2) noexcept {
+    using vec3 = Eigen::Matrix<Scalar, 3, 1>;
+    two_bone_placement<Scalar> res;
+    const vec3& tt = to_target;
+    const Scalar d2 = tt.squaredNorm();
+    const Scalar d = std::sqrt(d2);
+    const Scalar tiny = scalar_traits<Scalar>::length_tolerance();
+    if (!(l1 > tiny) || !(l2 > tiny) || !(d > tiny) || !std::isfinite(d)) return res;
+    const Scalar inv_d = Scalar(1) / d;
+    const Scalar dmax = l1 + l2, dmin = std::abs(l1 - l2);
+    const Scalar dc = std::min(std::max(d, dmin), dmax);
+    // Side = the pole perpendicular to the target direction, scaled by d^2; fall back to the current knee side,
+    // then to any perpendicular.
+    vec3 side = pole * d2 - tt * tt.dot(pole);
+    Scalar sn2 = side.squaredNorm();
+    if (!(sn2 > tiny * tiny * (Scalar(1) + pole.squaredNorm()) * d2 * d2)) {
+        side = upper * d2 - tt * tt.dot(upper);
+        sn2 = side.squaredNorm();
+        if (!(sn2 > tiny * tiny * d2 * d2)) {
+            side = tt.unitOrthogonal();
+            sn2 = Scalar(1);
+        }
+    }
+    const Scalar inv_sn = Scalar(1) / std::sqrt(sn2);
+    const Scalar x = (dc * dc + l1 * l1 - l2 * l2) / (Scalar(2) * dc);
+    const Scalar h = std::sqrt(std::max(l1 * l1 - x * x, Scalar(0)));
+    res.upper = tt * (x * inv_d) + side * (h * inv_sn);
+    res.lower = tt * (dc * inv_d) - res.upper;
+    res.valid = true;
+    res.reached = d >= dmin && d <= dmax;
+    return res;
+}
+
 template <class Scalar>
 struct two_bone_ik_result {
     Eigen::Quaternion<Scalar> root_delta = Eigen::Quaternion<Scalar>::Identity();  // applied about a
@@ -154,44 +206,17 @@ two_bone_ik_result<Scalar> two_bone_ik(const Eigen::Matrix<Scalar, 3, 1>& a, con
                                        const Eigen::Matrix<Scalar, 3, 1>& c,
                                        const Eigen::Matrix<Scalar, 3, 1>& target,
                                        const Eigen::Matrix<Scalar, 3, 1>& pole) noexcept {
-    using vec3 = Eigen::Matrix<Scalar, 3, 1>;
-    using T = scalar_traits<Scalar>;
     two_bone_ik_result<Scalar> res;
     res.mid = b;
     res.end = c;
-    const Scalar l1 = (b - a).norm();
-    const Scalar l2 = (c - b).norm();
-    const vec3 to_target = target - a;
-    Scalar d = to_target.norm();
-    const Scalar tiny = T::length_tolerance();
-    if (!(l1 > tiny) || !(l2 > tiny) || !(d > tiny) || !std::isfinite(d)) return res;
-    const vec3 dir = to_target / d;
-    // Clamp the reach to [|l1 - l2|, l1 + l2].
-    const Scalar dmax = l1 + l2;
-    const Scalar dmin = std::abs(l1 - l2);
-    const Scalar dc = std::min(std::max(d, dmin), dmax);
-    // Bend plane normal side: the pole projected perpendicular to dir; fall back to the current knee side.
-    vec3 side = pole - dir * dir.dot(pole);
-    if (side.norm() <= tiny * (Scalar(1) + pole.norm())) {
-        side = (b - a) - dir * dir.dot(b - a);
-        if (side.norm() <= tiny) {
-            // Any perpendicular.
-            side = dir.unitOrthogonal();
-        }
-    }
-    side.normalize();
-    // Law of cosines: distance along dir of the knee and its height towards `side`.
-    const Scalar x = (dc * dc + l1 * l1 - l2 * l2) / (Scalar(2) * dc);
-    const Scalar h = std::sqrt(std::max(l1 * l1 - x * x, Scalar(0)));
-    const vec3 new_b = a + dir * x + side * h;
-    const vec3 new_c = a + dir * dc;
-    res.root_delta = rotation_between<Scalar>(b - a, new_b - a);
-    // After root_delta, the lower bone points along root_delta * (c - b); rotate it onto new_c - new_b.
-    const vec3 lower_after_root = res.root_delta * (c - b);
-    res.mid_delta = rotation_between<Scalar>(lower_after_root, new_c - new_b);
-    res.mid = new_b;
-    res.end = new_c;
-    res.reached = d >= dmin && d <= dmax;
+    const two_bone_placement<Scalar> p = place_two_bone<Scalar>(b - a, target - a, pole, (b - a).norm(), (c - b).norm());
+    if (!p.valid) return res;
+    res.root_delta = rotation_between<Scalar>(b - a, p.upper);
+    // After root_delta, the lower bone points along root_delta * (c - b); rotate it onto the new lower bone.
+    res.mid_delta = rotation_between<Scalar>(res.root_delta * (c - b), p.lower);
+    res.mid = a + p.upper;
+    res.end = res.mid + p.lower;
+    res.reached = p.reached;
     return res;
 }
 
