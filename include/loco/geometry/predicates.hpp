@@ -23,9 +23,10 @@
 // points. A tie (cospherical / cocircular points) is therefore broken consistently for the whole triangulation, which
 // is then the Delaunay triangulation of the points (no point strictly inside any circumsphere) with no flat cell.
 //
-// insphere has one more filter between the double filter and the exact stages: the same determinant in long double
-// (x87 extended precision on x86-64) with Shewchuk's bound for that precision, which settles most nearly (but not
-// exactly) cospherical inputs, such as library samples with rounded coordinates.
+// insphere has one more filter between the double filter and the costlier exact stages: the same determinant in long
+// double (x87 extended precision on x86-64) with Shewchuk's bound for that precision, which settles most nearly (but
+// not exactly) cospherical inputs, such as library samples with rounded coordinates. Inputs whose fixed-point
+// differences are small (below 2^24: integer grids) skip it and go straight to the cheap 64/128-bit integer stage.
 // When the filter cannot decide orient3d / insphere and the call's coordinates fit a common fixed-point frame (all
 // within 61 binary orders of magnitude: points of comparable scale, integer grids, library samples), the sign is
 // computed exactly in integer arithmetic (int64, int128 or 64-bit-limb integers, by the size of the differences)
@@ -411,13 +412,11 @@ inline int orient3d_fixed_shewchuk(const double* a, const double* b, const doubl
     return wint_sign(det);
 }
 
-// Shewchuk-orientation insphere determinant (relative to e), exactly; ok as above.
-inline int insphere_fixed_shewchuk(const double* a, const double* b, const double* c, const double* d,
-                                   const double* e, bool& ok) noexcept {
-    const double* p[5] = {a, b, c, d, e};
-    std::int64_t x[4], y[4], z[4], big = 0;
-    ok = fixed_differences(p, 5, x, y, z, big);
-    if (!ok) return 0;
+// Below this bound on the differences the fixed-point insphere needs no more than 128-bit integers (cheap).
+constexpr std::int64_t k_insphere_fixed_cheap = std::int64_t{1} << 24;
+// Shewchuk-orientation insphere determinant of the fixed-point differences x, y, z (relative to e; |.| <= big).
+inline int insphere_fixed_differences(const std::int64_t* x, const std::int64_t* y, const std::int64_t* z,
+                                      std::int64_t big) noexcept {
     if (big < (std::int64_t{1} << 10)) {  // every intermediate below 72 |d|^5 < 2^57: int64
         const std::int64_t ab = x[0] * y[1] - x[1] * y[0], bc = x[1] * y[2] - x[2] * y[1];
         const std::int64_t cd = x[2] * y[3] - x[3] * y[2], da = x[3] * y[0] - x[0] * y[3];
@@ -440,7 +439,7 @@ inline int insphere_fixed_shewchuk(const double* a, const double* b, const doubl
     for (int i = 0; i < 4; ++i)
         l[i] = static_cast<fixed_i128>(x[i]) * x[i] + static_cast<fixed_i128>(y[i]) * y[i] +
                static_cast<fixed_i128>(z[i]) * z[i];
-    if (big < (std::int64_t{1} << 24)) {  // 72 |d|^5 < 2^127: int128
+    if (big < k_insphere_fixed_cheap) {  // 72 |d|^5 < 2^127: int128
         const fixed_i128 abc = z[0] * bc - z[1] * ac + z[2] * ab;
         const fixed_i128 bcd = z[1] * cd - z[2] * bd + z[3] * bc;
         const fixed_i128 cda = z[2] * da + z[3] * ac + z[0] * cd;
@@ -461,6 +460,15 @@ inline int insphere_fixed_shewchuk(const double* a, const double* b, const doubl
     const wint<5> det = wint_add(wint_sub(wint_mul<5>(wl[3], abc), wint_mul<5>(wl[2], dab)),
                                  wint_sub(wint_mul<5>(wl[1], cda), wint_mul<5>(wl[0], bcd)));  // < 72 |d|^5 < 2^317
     return wint_sign(det);
+}
+// Shewchuk-orientation insphere determinant (relative to e), exactly; ok as above.
+inline int insphere_fixed_shewchuk(const double* a, const double* b, const double* c, const double* d,
+                                   const double* e, bool& ok) noexcept {
+    const double* p[5] = {a, b, c, d, e};
+    std::int64_t x[4], y[4], z[4], big = 0;
+    ok = fixed_differences(p, 5, x, y, z, big);
+    if (!ok) return 0;
+    return insphere_fixed_differences(x, y, z, big);
 }
 #endif  // __SIZEOF_INT128__
 
@@ -767,12 +775,18 @@ inline int incircle(const double* a, const double* b, const double* c, const dou
 inline int insphere(const double* a, const double* b, const double* c, const double* d, const double* e) {
     double det, permanent;
     if (detail::insphere_filter(a, b, c, d, e, det, &permanent)) return -detail::sgn(det);
+    // Exact in 64/128-bit integers when the coordinates share a narrow fixed-point frame (integer grids: cheapest),
+    // else the long double filter, then the wide fixed-point or expansion stages.
+#if defined(LOCO_GEOMETRY_FIXED_STAGE)
+    const double* p[5] = {a, b, c, d, e};
+    std::int64_t x[4], y[4], z[4], big = 0;
+    const bool framed = detail::fixed_differences(p, 5, x, y, z, big);
+    if (framed && big < detail::k_insphere_fixed_cheap) return -detail::insphere_fixed_differences(x, y, z, big);
+#endif
     int ls = 0;
     if (detail::insphere_filter_long(a, b, c, d, e, ls)) return -ls;
 #if defined(LOCO_GEOMETRY_FIXED_STAGE)
-    bool fixed_ok;
-    const int fs = detail::insphere_fixed_shewchuk(a, b, c, d, e, fixed_ok);
-    if (fixed_ok) return -fs;
+    if (framed) return -detail::insphere_fixed_differences(x, y, z, big);
 #endif
     return -detail::insphere_exact_shewchuk(a, b, c, d, e, permanent);
 }

@@ -829,12 +829,11 @@ private:
     template <int D>
     bool in_conflict(int c, int p) const {
         const cell& C = m_cells[idx(c)];
-        if constexpr (D == 3) {  // finite cell (no vertex id < 0): the semi-static filter inline, then Shewchuk's
+        if constexpr (D == 3) {  // finite cell (no vertex id < 0): the semi-static filter inline (insphere, called by
+                                 // in_sphere_sos below, starts with Shewchuk's filter)
             if ((C.v[0] | C.v[1] | C.v[2] | C.v[3]) >= 0) {
                 double det;
-                const double *a = P(C.v[0]), *b = P(C.v[1]), *cc = P(C.v[2]), *d = P(C.v[3]), *e = P(p);
-                if (detail::insphere_filter_semi(a, b, cc, d, e, det)) return det < 0;
-                if (detail::insphere_filter(a, b, cc, d, e, det)) return det < 0;
+                if (detail::insphere_filter_semi(P(C.v[0]), P(C.v[1]), P(C.v[2]), P(C.v[3]), P(p), det)) return det < 0;
             }
         }
         const int k = inf_pos<D>(C);
