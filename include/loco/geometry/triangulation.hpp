@@ -783,11 +783,13 @@ private:
         return (static_cast<std::uint32_t>(u) * 0x9E3779B1u + static_cast<std::uint32_t>(w) * 0x85EBCA77u) >> 22;
     }
     bool link_star3(workspace& ws) {
-        // k_ab[i][j]: (a, b) with {a, b} = {0..3} \ {i, j} and (j, i, a, b) even.
-        static constexpr int k_ab[4][4][2] = {{{0, 0}, {3, 2}, {1, 3}, {2, 1}},
-                                              {{2, 3}, {0, 0}, {3, 0}, {0, 2}},
-                                              {{3, 1}, {0, 3}, {0, 0}, {1, 0}},
-                                              {{1, 2}, {2, 0}, {0, 1}, {0, 0}}};
+        // For the t-th facet j != i of a new cell (j = k_j[i][t]): (a, b) = k_ab[i][t] with {a, b} = {0..3} \ {i, j}
+        // and (j, i, a, b) even (fixed trip counts: a branch on j == i mispredicts, the new vertex's slot i varies).
+        static constexpr int k_j[4][3] = {{1, 2, 3}, {0, 2, 3}, {0, 1, 3}, {0, 1, 2}};
+        static constexpr int k_ab[4][3][2] = {{{3, 2}, {1, 3}, {2, 1}},
+                                              {{2, 3}, {3, 0}, {0, 2}},
+                                              {{3, 1}, {0, 3}, {1, 0}},
+                                              {{1, 2}, {2, 0}, {0, 1}}};
         const std::size_t nb = ws.nbf;
         if (nb > k_star_max) return false;
         constexpr std::uint32_t mask = k_star_slots - 1;
@@ -797,12 +799,11 @@ private:
         for (std::size_t b = 0; b < nb; ++b) {  // every directed edge in
             const int nc = ws.created[b], i = ws.boundary[b].second;
             const cell& N = m_cells[idx(nc)];
-            for (int j = 0; j < 4; ++j) {
-                if (j == i) continue;
-                const int u = N.v[k_ab[i][j][0]], w = N.v[k_ab[i][j][1]];
+            for (int t = 0; t < 3; ++t) {
+                const int u = N.v[k_ab[i][t][0]], w = N.v[k_ab[i][t][1]];
                 std::uint32_t h = edge_hash(u, w);
                 while (tab[h].u != k_empty_slot) h = (h + 1) & mask;
-                tab[h] = edge_slot{u, w, nc, j};
+                tab[h] = edge_slot{u, w, nc, k_j[i][t]};
                 used[nu++] = static_cast<int>(h);
             }
         }
@@ -810,16 +811,15 @@ private:
         for (std::size_t b = 0; b < nb && ok; ++b) {  // each cell finds its neighbours through the reverse edges
             const int nc = ws.created[b], i = ws.boundary[b].second;
             cell& N = m_cells[idx(nc)];
-            for (int j = 0; j < 4; ++j) {
-                if (j == i) continue;
-                const int u = N.v[k_ab[i][j][0]], w = N.v[k_ab[i][j][1]];
+            for (int t = 0; t < 3; ++t) {
+                const int u = N.v[k_ab[i][t][0]], w = N.v[k_ab[i][t][1]];
                 std::uint32_t h = edge_hash(w, u);
                 while (!(tab[h].u == w && tab[h].w == u) && tab[h].u != k_empty_slot) h = (h + 1) & mask;
                 if (tab[h].u == k_empty_slot) {
                     ok = false;
                     break;
                 }
-                N.n[j] = tab[h].c;
+                N.n[k_j[i][t]] = tab[h].c;
             }
         }
         for (int k = 0; k < nu; ++k) tab[used[k]].u = k_empty_slot;
