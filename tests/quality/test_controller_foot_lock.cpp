@@ -1,7 +1,7 @@
 // controller_options::foot_lock: the controller applies the foot lock inside step(). Checked against the job of
 // runtime/foot_lock.hpp run by hand after a lock-off step (the same bits, the same report), the lock state kept in
-// and reset with the context, advance() forgetting the lock, and create() / the constructor on a library the lock
-// cannot work with.
+// and reset with the context, advance() between steps (level of detail) keeping feet locked and releases going, and
+// create() / the constructor on a library the lock cannot work with.
 #include <loco/runtime/controller.hpp>
 #include <loco/runtime/foot_lock.hpp>
 
@@ -10,6 +10,8 @@
 
 #include <doctest/doctest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstddef>
 #include <string>
@@ -83,7 +85,8 @@ TEST_CASE_TEMPLATE("controller foot lock: step() with the option gives the bits 
     CHECK(cb.foot_lock().started);
 }
 
-TEST_CASE_TEMPLATE("controller foot lock: advance() forgets the lock; a copied context carries it", Scalar, float, double) {
+TEST_CASE_TEMPLATE("controller foot lock: a copied context carries the lock; with advance() between steps feet stay locked",
+                   Scalar, float, double) {
     quality_fixture<Scalar> fx;
     loco::controller_options<Scalar> co;
     co.foot_lock = true;
@@ -94,29 +97,61 @@ TEST_CASE_TEMPLATE("controller foot lock: advance() forgets the lock; a copied c
     std::vector<Scalar> ch(fx.lib.dof_count(), Scalar(0));
     loco::root_transform<Scalar> root;
     const Scalar dt = Scalar(1) / Scalar(60);
-    bool any_locked = false;
-    for (std::size_t f = 0; f < 90; ++f) {
-        const auto r = on.step(c, dt, command<Scalar>(f), loco::span<Scalar>(ch), root);
-        any_locked = any_locked || r.foot_lock.mode[0] == loco::foot_lock_mode::locked ||
-                     r.foot_lock.mode[1] == loco::foot_lock_mode::locked;
-    }
-    REQUIRE(any_locked);
+    for (std::size_t f = 0; f < 90; ++f) on.step(c, dt, command<Scalar>(f), loco::span<Scalar>(ch), root);
     REQUIRE(c.foot_lock().started);
     // A copy continues exactly like the original.
-    loco::controller_context<Scalar> copy(c);
-    std::vector<Scalar> ch2 = ch;
-    loco::root_transform<Scalar> root2 = root;
-    for (std::size_t f = 90; f < 150; ++f) {
-        on.step(c, dt, command<Scalar>(f), loco::span<Scalar>(ch), root);
-        on.step(copy, dt, command<Scalar>(f), loco::span<Scalar>(ch2), root2);
+    {
+        loco::controller_context<Scalar> copy(c);
+        std::vector<Scalar> ch1 = ch, ch2 = ch;
+        loco::root_transform<Scalar> r1 = root, r2 = root;
+        for (std::size_t f = 90; f < 150; ++f) {
+            on.step(c, dt, command<Scalar>(f), loco::span<Scalar>(ch1), r1);
+            on.step(copy, dt, command<Scalar>(f), loco::span<Scalar>(ch2), r2);
+        }
+        CHECK(ch1 == ch2);
+        ch = ch1;
+        root = r1;
     }
-    CHECK(ch == ch2);
-    // advance() writes no channels, so it cannot lock: it resets the lock state.
-    const auto adv = on.advance(c, dt, command<Scalar>(150), root);
-    CHECK_FALSE(adv.foot_lock.applied);
-    CHECK_FALSE(c.foot_lock().started);
-    CHECK(c.foot_lock().feet[0].mode == loco::foot_lock_mode::free);
-    CHECK(c.foot_lock().feet[1].mode == loco::foot_lock_mode::free);
+    // Level of detail: a pose every second frame (advance() in between, as crowd::set_pose_interval(2) does). A foot
+    // locked at two consecutive pose frames stays on its anchor; stances that end between pose frames still release.
+    const double tol = 1e-3;  // m
+    double worst = 0;
+    std::size_t held = 0, releases_in_advance = 0;
+    std::array<bool, 2> was_locked{{false, false}};
+    for (std::size_t f = 150; f < 720; ++f) {
+        if (f % 2 == 1) {
+            const auto before = c.foot_lock();
+            const auto r = on.advance(c, dt, command<Scalar>(f), root);
+            CHECK_FALSE(r.foot_lock.applied);
+            for (std::size_t si = 0; si < 2; ++si)
+                if (before.feet[si].mode == loco::foot_lock_mode::locked && c.foot_lock().feet[si].mode != loco::foot_lock_mode::locked) {
+                    ++releases_in_advance;
+                    CHECK(c.foot_lock().feet[si].mode == loco::foot_lock_mode::releasing);
+                    CHECK(c.foot_lock().feet[si].last_release == loco::foot_lock_release::stance_end);
+                }
+            continue;
+        }
+        const auto before = c.foot_lock();
+        const auto r = on.step(c, dt, command<Scalar>(f), loco::span<Scalar>(ch), root);
+        REQUIRE(r.foot_lock.applied);
+        for (std::size_t si = 0; si < 2; ++si) {
+            const auto& ft = c.foot_lock().feet[si];
+            const bool locked = r.foot_lock.mode[si] == loco::foot_lock_mode::locked;
+            if (locked && was_locked[si] && before.feet[si].mode == loco::foot_lock_mode::locked &&
+                before.feet[si].toe_support == ft.toe_support) {
+                const auto p = fx.lock->foot_points(static_cast<int>(si), root, loco::span<const Scalar>(ch));
+                const auto& sp = ft.toe_support ? p.toe : p.heel;
+                worst = std::max(worst, std::hypot(static_cast<double>(sp.x() - ft.anchor[0]), static_cast<double>(sp.y() - ft.anchor[1])));
+                ++held;
+            }
+            was_locked[si] = locked;
+        }
+    }
+    MESSAGE("pose every 2nd frame: " << held << " held foot frames, worst " << worst << " m from the anchor, "
+                                     << releases_in_advance << " releases started in advance()");
+    CHECK(held > 100);
+    CHECK(worst < tol);
+    CHECK(releases_in_advance > 2);
 }
 
 TEST_CASE_TEMPLATE("controller foot lock: a library without a skeleton hierarchy: create() fails, the constructor leaves it off",

@@ -240,8 +240,9 @@ public:
     }
 
     // Like step() but evaluates only the root residual (no joint channels): phase, blend, ground pose and root
-    // transform advance exactly as in step(). For level-of-detail crowds. The foot lock does not run; its state is
-    // reset, so that the next step() takes each stance foot where it then is.
+    // transform advance exactly as in step(). For level-of-detail crowds. With the foot lock on, its stance
+    // bookkeeping advances (foot_lock::skip: releases start and fade) but no foot is locked without a pose; the next
+    // step() takes each newly planted foot where it then is.
     step_report<Scalar> advance(context& ctx, Scalar dt, const std::array<Scalar, 3>& input, root_transform<Scalar>& root) const noexcept {
         return run(ctx, dt, input, nullptr, root);
     }
@@ -324,8 +325,8 @@ private:
             if (m_foot_lock_on)
                 rep.foot_lock = m_foot_lock.apply(ctx.m_foot_lock, b, phi, dt, root, span<Scalar>(channels, m_lib->dof_count()));
             if (m_options.fill_root_channels) write_root_channels(root, span<Scalar>(channels, m_lib->dof_count()));
-        } else {
-            ctx.m_foot_lock.reset();
+        } else if (m_foot_lock_on) {
+            m_foot_lock.skip(ctx.m_foot_lock, b, phi, dt);
         }
         return rep;
     }

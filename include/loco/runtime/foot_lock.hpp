@@ -552,6 +552,24 @@ public:
         return rep;
     }
 
+    // A frame without a pose (controller::advance, level-of-detail crowds): the stance bookkeeping advances with the
+    // step's blend and phase; a lock whose stance ended starts its release and a release fades on by dt, so that the
+    // next apply() continues from the right state; no lock is taken (there is no pose to take the anchor from: the
+    // next apply() takes it where the foot then is). Writes nothing else. noexcept, no allocation.
+    void skip(foot_lock_state<Scalar>& st, const blend_weights<Scalar>& b, Scalar phase, Scalar dt) const noexcept {
+        if (!m_lib || !std::isfinite(phase) || !std::isfinite(dt)) return;
+        if (dt < Scalar(0)) dt = Scalar(0);
+        for (std::size_t si = 0; si < 2; ++si) {
+            foot_lock_foot<Scalar>& f = st.feet[si];
+            const bool stance = blended_stance(*m_lib, b, static_cast<int>(si), phase) >= m_options.contact_threshold;
+            if (!stance) f.blocked = false;
+            if (f.mode == foot_lock_mode::locked && !stance) start_release(f, foot_lock_release::stance_end);
+            if (f.mode == foot_lock_mode::releasing) advance_release(f, dt, f.applied);
+            f.stance = stance;
+        }
+        st.started = true;
+    }
+
 private:
     struct chain_joint {
         vec3 offset = vec3::Zero();
@@ -886,25 +904,28 @@ private:
                 rep.released[si] = why;
             }
         }
-        if (f.mode == foot_lock_mode::releasing) {
-            f.release_elapsed += dt;
-            f.fade = m_options.release_time > Scalar(0)
-                         ? Scalar(1) - detail::smoothstep01(f.release_elapsed / m_options.release_time)
-                         : Scalar(0);
-            d[0] = f.offset[0] * f.fade;
-            d[1] = f.offset[1] * f.fade;
-            if (!(f.fade > Scalar(0))) {
-                f.mode = foot_lock_mode::free;
-                f.fade = Scalar(0);
-                d[0] = d[1] = Scalar(0);
-            }
-        }
+        if (f.mode == foot_lock_mode::releasing) advance_release(f, dt, d);
         f.applied[0] = d[0];
         f.applied[1] = d[1];
         f.stance = stance;
         rep.mode[si] = f.mode;
         rep.correction[si] = std::sqrt(d[0] * d[0] + d[1] * d[1]);
         return f.mode != foot_lock_mode::free;
+    }
+
+    // A release fades on by dt (smoothstep over options.release_time); d = the correction still applied. The foot
+    // is free when the fade reaches 0.
+    void advance_release(foot_lock_foot<Scalar>& f, Scalar dt, Scalar* d) const noexcept {
+        f.release_elapsed += dt;
+        f.fade = m_options.release_time > Scalar(0) ? Scalar(1) - detail::smoothstep01(f.release_elapsed / m_options.release_time)
+                                                   : Scalar(0);
+        d[0] = f.offset[0] * f.fade;
+        d[1] = f.offset[1] * f.fade;
+        if (!(f.fade > Scalar(0))) {
+            f.mode = foot_lock_mode::free;
+            f.fade = Scalar(0);
+            d[0] = d[1] = Scalar(0);
+        }
     }
 
     // `a` moved by a multiple of 2 pi to within pi of `near` (align_branch without fmod for nearby values).
