@@ -581,33 +581,46 @@ inline int incircle_exact(const double* a, const double* b, const double* c, con
     return incircle_from(adx, ady, bdx, bdy, cdx, cdy);
 }
 
+// Shewchuk's insphere determinant (relative to e) and its permanent, evaluated in the arithmetic type T (double for
+// insphere_filter, long double for insphere_filter_long): the differences are formed in T from the double inputs,
+// then every product and sum is one rounded T operation, in the order Shewchuk's error bound A assumes.
+template <class T>
+inline void insphere_det_permanent(const double* a, const double* b, const double* c, const double* d, const double* e,
+                                   T& det, T& permanent) noexcept {
+    const T ex = static_cast<T>(e[0]), ey = static_cast<T>(e[1]), ez = static_cast<T>(e[2]);
+    const T aex = static_cast<T>(a[0]) - ex, bex = static_cast<T>(b[0]) - ex;
+    const T cex = static_cast<T>(c[0]) - ex, dex = static_cast<T>(d[0]) - ex;
+    const T aey = static_cast<T>(a[1]) - ey, bey = static_cast<T>(b[1]) - ey;
+    const T cey = static_cast<T>(c[1]) - ey, dey = static_cast<T>(d[1]) - ey;
+    const T aez = static_cast<T>(a[2]) - ez, bez = static_cast<T>(b[2]) - ez;
+    const T cez = static_cast<T>(c[2]) - ez, dez = static_cast<T>(d[2]) - ez;
+    const T aexbey = aex * bey, bexaey = bex * aey, ab = aexbey - bexaey;
+    const T bexcey = bex * cey, cexbey = cex * bey, bc = bexcey - cexbey;
+    const T cexdey = cex * dey, dexcey = dex * cey, cd = cexdey - dexcey;
+    const T dexaey = dex * aey, aexdey = aex * dey, da = dexaey - aexdey;
+    const T aexcey = aex * cey, cexaey = cex * aey, ac = aexcey - cexaey;
+    const T bexdey = bex * dey, dexbey = dex * bey, bd = bexdey - dexbey;
+    const T abc = aez * bc - bez * ac + cez * ab;
+    const T bcd = bez * cd - cez * bd + dez * bc;
+    const T cda = cez * da + dez * ac + aez * cd;
+    const T dab = dez * ab + aez * bd + bez * da;
+    const T alift = aex * aex + aey * aey + aez * aez;
+    const T blift = bex * bex + bey * bey + bez * bez;
+    const T clift = cex * cex + cey * cey + cez * cez;
+    const T dlift = dex * dex + dey * dey + dez * dez;
+    det = (dlift * abc - clift * dab) + (blift * cda - alift * bcd);
+    const T az = std::fabs(aez), bz = std::fabs(bez), cz = std::fabs(cez), dz = std::fabs(dez);
+    const T p_ab = std::fabs(aexbey) + std::fabs(bexaey), p_bc = std::fabs(bexcey) + std::fabs(cexbey);
+    const T p_cd = std::fabs(cexdey) + std::fabs(dexcey), p_da = std::fabs(dexaey) + std::fabs(aexdey);
+    const T p_ac = std::fabs(aexcey) + std::fabs(cexaey), p_bd = std::fabs(bexdey) + std::fabs(dexbey);
+    permanent = (p_cd * bz + p_bd * cz + p_bc * dz) * alift + (p_da * cz + p_ac * dz + p_cd * az) * blift +
+                (p_ab * dz + p_bd * az + p_da * bz) * clift + (p_bc * az + p_ac * bz + p_ab * cz) * dlift;
+}
 // Shewchuk's insphere (relative to e). For loco-positive a, b, c, d (Shewchuk-negative) it is < 0 iff e inside.
 inline bool insphere_filter(const double* a, const double* b, const double* c, const double* d, const double* e,
                             double& det, double* permanent_out = nullptr) noexcept {
-    const double aex = a[0] - e[0], bex = b[0] - e[0], cex = c[0] - e[0], dex = d[0] - e[0];
-    const double aey = a[1] - e[1], bey = b[1] - e[1], cey = c[1] - e[1], dey = d[1] - e[1];
-    const double aez = a[2] - e[2], bez = b[2] - e[2], cez = c[2] - e[2], dez = d[2] - e[2];
-    const double aexbey = aex * bey, bexaey = bex * aey, ab = aexbey - bexaey;
-    const double bexcey = bex * cey, cexbey = cex * bey, bc = bexcey - cexbey;
-    const double cexdey = cex * dey, dexcey = dex * cey, cd = cexdey - dexcey;
-    const double dexaey = dex * aey, aexdey = aex * dey, da = dexaey - aexdey;
-    const double aexcey = aex * cey, cexaey = cex * aey, ac = aexcey - cexaey;
-    const double bexdey = bex * dey, dexbey = dex * bey, bd = bexdey - dexbey;
-    const double abc = aez * bc - bez * ac + cez * ab;
-    const double bcd = bez * cd - cez * bd + dez * bc;
-    const double cda = cez * da + dez * ac + aez * cd;
-    const double dab = dez * ab + aez * bd + bez * da;
-    const double alift = aex * aex + aey * aey + aez * aez;
-    const double blift = bex * bex + bey * bey + bez * bez;
-    const double clift = cex * cex + cey * cey + cez * cez;
-    const double dlift = dex * dex + dey * dey + dez * dez;
-    det = (dlift * abc - clift * dab) + (blift * cda - alift * bcd);
-    const double az = std::fabs(aez), bz = std::fabs(bez), cz = std::fabs(cez), dz = std::fabs(dez);
-    const double p_ab = std::fabs(aexbey) + std::fabs(bexaey), p_bc = std::fabs(bexcey) + std::fabs(cexbey);
-    const double p_cd = std::fabs(cexdey) + std::fabs(dexcey), p_da = std::fabs(dexaey) + std::fabs(aexdey);
-    const double p_ac = std::fabs(aexcey) + std::fabs(cexaey), p_bd = std::fabs(bexdey) + std::fabs(dexbey);
-    const double permanent = (p_cd * bz + p_bd * cz + p_bc * dz) * alift + (p_da * cz + p_ac * dz + p_cd * az) * blift +
-                             (p_ab * dz + p_bd * az + p_da * bz) * clift + (p_bc * az + p_ac * bz + p_ab * cz) * dlift;
+    double permanent;
+    insphere_det_permanent(a, b, c, d, e, det, permanent);
     const double bound = k_isp_bound_a * permanent;
     if (permanent_out) *permanent_out = permanent;
     return det > bound || -det > bound;
@@ -656,31 +669,8 @@ inline bool insphere_filter_semi(const double* a, const double* b, const double*
 inline bool insphere_filter_long(const double* a, const double* b, const double* c, const double* d, const double* e,
                                  int& sign) noexcept {
     using L = long double;
-    const L ex = e[0], ey = e[1], ez = e[2];
-    const L aex = a[0] - ex, bex = b[0] - ex, cex = c[0] - ex, dex = d[0] - ex;
-    const L aey = a[1] - ey, bey = b[1] - ey, cey = c[1] - ey, dey = d[1] - ey;
-    const L aez = a[2] - ez, bez = b[2] - ez, cez = c[2] - ez, dez = d[2] - ez;
-    const L aexbey = aex * bey, bexaey = bex * aey, ab = aexbey - bexaey;
-    const L bexcey = bex * cey, cexbey = cex * bey, bc = bexcey - cexbey;
-    const L cexdey = cex * dey, dexcey = dex * cey, cd = cexdey - dexcey;
-    const L dexaey = dex * aey, aexdey = aex * dey, da = dexaey - aexdey;
-    const L aexcey = aex * cey, cexaey = cex * aey, ac = aexcey - cexaey;
-    const L bexdey = bex * dey, dexbey = dex * bey, bd = bexdey - dexbey;
-    const L abc = aez * bc - bez * ac + cez * ab;
-    const L bcd = bez * cd - cez * bd + dez * bc;
-    const L cda = cez * da + dez * ac + aez * cd;
-    const L dab = dez * ab + aez * bd + bez * da;
-    const L alift = aex * aex + aey * aey + aez * aez;
-    const L blift = bex * bex + bey * bey + bez * bez;
-    const L clift = cex * cex + cey * cey + cez * cez;
-    const L dlift = dex * dex + dey * dey + dez * dez;
-    const L det = (dlift * abc - clift * dab) + (blift * cda - alift * bcd);
-    const L az = std::fabs(aez), bz = std::fabs(bez), cz = std::fabs(cez), dz = std::fabs(dez);
-    const L p_ab = std::fabs(aexbey) + std::fabs(bexaey), p_bc = std::fabs(bexcey) + std::fabs(cexbey);
-    const L p_cd = std::fabs(cexdey) + std::fabs(dexcey), p_da = std::fabs(dexaey) + std::fabs(aexdey);
-    const L p_ac = std::fabs(aexcey) + std::fabs(cexaey), p_bd = std::fabs(bexdey) + std::fabs(dexbey);
-    const L permanent = (p_cd * bz + p_bd * cz + p_bc * dz) * alift + (p_da * cz + p_ac * dz + p_cd * az) * blift +
-                        (p_ab * dz + p_bd * az + p_da * bz) * clift + (p_bc * az + p_ac * bz + p_ab * cz) * dlift;
+    L det, permanent;
+    insphere_det_permanent(a, b, c, d, e, det, permanent);
     constexpr L u = std::numeric_limits<L>::epsilon() / 2;
     constexpr L bound_a = (16 + 224 * u) * u;
     const L bound = bound_a * permanent;
