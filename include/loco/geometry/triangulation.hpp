@@ -772,6 +772,11 @@ private:
         // written during the current insertion.
         std::vector<edge_slot> edge;
         std::vector<int> edge_used;
+        // Small vertex sets (at most k_pair_max vertices): the directed edges indexed directly by their vertex pair
+        // instead (entry (u + 1) * pair_stride + w + 1: the new cell owning u -> w, -1 = none; no hashing, no
+        // probing); empty when the hash table is used.
+        std::vector<int> pair;
+        std::size_t pair_stride = 0;
         splitmix64 rng;
     };
 
@@ -789,6 +794,7 @@ private:
     static std::uint32_t edge_hash(int u, int w) noexcept {
         return (static_cast<std::uint32_t>(u) * 0x9E3779B1u + static_cast<std::uint32_t>(w) * 0x85EBCA77u) >> 22;
     }
+    static constexpr std::size_t k_pair_max = 128;  // (128 + 1)^2 ints: 66 KB at most
     bool link_star3(workspace& ws) {
         // For the t-th facet j != i of a new cell (j = k_j[i][t]): (a, b) = k_ab[i][t] with {a, b} = {0..3} \ {i, j}
         // and (j, i, a, b) even (fixed trip counts: a branch on j == i mispredicts, the new vertex's slot i varies).
@@ -799,6 +805,39 @@ private:
                                               {{1, 2}, {2, 0}, {0, 1}}};
         const std::size_t nb = ws.nbf;
         if (nb > k_star_max) return false;
+        if (!ws.pair.empty()) {  // direct pair table: same two passes
+            int* tab = ws.pair.data();
+            int* used = ws.edge_used.data();
+            const std::size_t st = ws.pair_stride;
+            auto slot = [st](int u, int w) noexcept {
+                return static_cast<std::size_t>(u + 1) * st + static_cast<std::size_t>(w + 1);
+            };
+            int nu = 0;
+            for (std::size_t b = 0; b < nb; ++b) {
+                const int nc = ws.created[b], i = ws.boundary[b].second;
+                const cell& N = m_cells[idx(nc)];
+                for (int t = 0; t < 3; ++t) {
+                    const std::size_t h = slot(N.v[k_ab[i][t][0]], N.v[k_ab[i][t][1]]);
+                    tab[h] = nc;
+                    used[nu++] = static_cast<int>(h);
+                }
+            }
+            bool ok = true;
+            for (std::size_t b = 0; b < nb && ok; ++b) {
+                const int nc = ws.created[b], i = ws.boundary[b].second;
+                cell& N = m_cells[idx(nc)];
+                for (int t = 0; t < 3; ++t) {
+                    const int m = tab[slot(N.v[k_ab[i][t][1]], N.v[k_ab[i][t][0]])];
+                    if (m < 0) {
+                        ok = false;
+                        break;
+                    }
+                    N.n[k_j[i][t]] = m;
+                }
+            }
+            for (int k = 0; k < nu; ++k) tab[used[k]] = -1;
+            return ok;
+        }
         constexpr std::uint32_t mask = k_star_slots - 1;
         edge_slot* tab = ws.edge.data();
         int* used = ws.edge_used.data();
@@ -1086,7 +1125,12 @@ private:
         ws.boundary.resize(256);
         ws.mark.assign(m_cells.size(), std::uint8_t{0});
         if constexpr (D == 3) {
-            ws.edge.assign(k_star_slots, edge_slot{k_empty_slot, k_empty_slot, 0, 0});
+            if (m_pts.size() <= k_pair_max) {
+                ws.pair_stride = m_pts.size() + 1;
+                ws.pair.assign(ws.pair_stride * ws.pair_stride, -1);
+            } else {
+                ws.edge.assign(k_star_slots, edge_slot{k_empty_slot, k_empty_slot, 0, 0});
+            }
             ws.edge_used.assign(3 * k_star_max, 0);
         }
         std::vector<int> ord = insertion_order<D>(s);
