@@ -26,7 +26,8 @@
 // insphere has one more filter between the double filter and the costlier exact stages: the same determinant in long
 // double (x87 extended precision on x86-64) with Shewchuk's bound for that precision, which settles most nearly (but
 // not exactly) cospherical inputs, such as library samples with rounded coordinates. Inputs whose fixed-point
-// differences are small (below 2^24: integer grids) skip it and go straight to the cheap 64/128-bit integer stage.
+// differences are small (below 2^24: integer grids) and whose double determinant is exactly 0 skip it and go straight
+// to the cheap 64/128-bit integer stage.
 // When the filter cannot decide orient3d / insphere and the call's coordinates fit a common fixed-point frame (all
 // within 61 binary orders of magnitude: points of comparable scale, integer grids, library samples), the sign is
 // computed exactly in integer arithmetic (int64, int128 or 64-bit-limb integers, by the size of the differences)
@@ -766,15 +767,21 @@ inline int insphere(const double* a, const double* b, const double* c, const dou
     double det, permanent;
     if (detail::insphere_filter(a, b, c, d, e, det, &permanent)) return -detail::sgn(det);
     // Exact in 64/128-bit integers when the coordinates share a narrow fixed-point frame (integer grids: cheapest),
-    // else the long double filter, then the wide fixed-point or expansion stages.
+    // else the long double filter, then the wide fixed-point or expansion stages. A double determinant that is not
+    // exactly 0 (nearly but not exactly cospherical, e.g. library samples with rounded coordinates such as v / 3)
+    // tries the long double filter before the fixed-point framing, which it then mostly does not need; an exact 0
+    // (small integer coordinates, exactly cospherical: the grid) keeps the cheap integer stage first. Only the cost
+    // depends on this order: every stage is exact or certified.
+    int ls = 0;
+    const bool long_first = det != 0;
+    if (long_first && detail::insphere_filter_long(a, b, c, d, e, ls)) return -ls;
 #if defined(LOCO_GEOMETRY_FIXED_STAGE)
     const double* p[5] = {a, b, c, d, e};
     std::int64_t x[4], y[4], z[4], big = 0;
     const bool framed = detail::fixed_differences(p, 5, x, y, z, big);
     if (framed && big < detail::k_insphere_fixed_cheap) return -detail::insphere_fixed_differences(x, y, z, big);
 #endif
-    int ls = 0;
-    if (detail::insphere_filter_long(a, b, c, d, e, ls)) return -ls;
+    if (!long_first && detail::insphere_filter_long(a, b, c, d, e, ls)) return -ls;
 #if defined(LOCO_GEOMETRY_FIXED_STAGE)
     if (framed) return -detail::insphere_fixed_differences(x, y, z, big);
 #endif
