@@ -378,6 +378,94 @@ TEST_CASE_TEMPLATE("foot lock: the trig-free two-bone IK rotations agree with sk
     CHECK(worst_end < tol);
 }
 
+TEST_CASE_TEMPLATE("foot lock: the lane-batched Euler angles (euler_args + euler_nearest_batch) agree with euler_nearest",
+                   Scalar, float, double) {
+    using mat3 = typename loco::scalar_traits<Scalar>::mat3;
+    using T = loco::scalar_traits<Scalar>;
+    namespace d = loco::detail;
+    constexpr std::size_t L = d::euler_slot;
+    std::mt19937_64 rng(loco_test::logged_seed(1214, "euler batch"));
+    std::uniform_real_distribution<double> ang(-3.14159, 3.14159), mid(-1.52, 1.52), noise(-0.3, 0.3);
+    std::uniform_int_distribution<int> turns(-2, 2), coin(0, 3);
+    const int orders[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
+    auto rotation = [](const int* ax, const Scalar* e) {
+        mat3 r = mat3::Identity();
+        for (int q = 0; q < 3; ++q) loco::detail::post_rotate_axis(r, ax[q], e[q]);
+        return r;
+    };
+    double worst_ref = 0, worst_rot = 0;
+    int alternatives = 0, gimbal = 0, compared = 0;
+    for (int trial = 0; trial < 400; ++trial) {
+        Scalar y[3 * L], x[3 * L], n[3 * L], sn[3 * L], cn[3 * L], out[3 * L];
+        mat3 r[L];
+        int code[L];
+        bool comparable[L];
+        for (std::size_t l = 0; l < L; ++l) {
+            const int* ax = orders[(trial + static_cast<int>(l)) % 6];
+            code[l] = 9 * ax[0] + 3 * ax[1] + ax[2];
+            // r = A^T B with B = A R(e): A a random rotation, e random; some at (or next to) gimbal lock.
+            const int kind = coin(rng);
+            Scalar e[3] = {static_cast<Scalar>(ang(rng)), static_cast<Scalar>(mid(rng)), static_cast<Scalar>(ang(rng))};
+            if (kind == 0 && l == 7) e[1] = static_cast<Scalar>((trial % 2 ? 1 : -1) * T::half_pi);
+            const Scalar ea[3] = {static_cast<Scalar>(ang(rng)), static_cast<Scalar>(ang(rng)), static_cast<Scalar>(ang(rng))};
+            const int xyz[3] = {0, 1, 2};
+            const mat3 A = rotation(xyz, ea);
+            const mat3 B = A * rotation(ax, e);
+            r[l] = A.transpose() * B;
+            d::euler_args<Scalar>(code[l], A, B, y, x, l);
+            // Animated angles near the principal solution or near the alternative, a few turns away.
+            const bool near_alt = kind == 1;
+            const Scalar base[3] = {near_alt ? e[0] + T::pi : e[0], near_alt ? T::pi - e[1] : e[1],
+                                    near_alt ? e[2] + T::pi : e[2]};
+            std::array<Scalar, 3> nv{};
+            for (std::size_t q = 0; q < 3; ++q) {
+                nv[q] = static_cast<Scalar>(static_cast<double>(base[q]) + 2 * 3.14159265358979323846 * turns(rng) + noise(rng));
+                n[q * L + l] = nv[q];
+                sn[q * L + l] = std::sin(nv[q]);
+                cn[q * L + l] = std::cos(nv[q]);
+            }
+            // The reference (C library asin/atan2) where the choice is not a near tie and not at gimbal lock.
+            const char order[4] = {static_cast<char>('X' + ax[0]), static_cast<char>('X' + ax[1]), static_cast<char>('X' + ax[2]), 0};
+            const auto ref = d::euler_nearest<Scalar>(order, r[l], nv);
+            comparable[l] = std::abs(std::abs(static_cast<double>(e[1])) - T::half_pi) > 0.05;
+            if (comparable[l]) {
+                const auto p = loco::to_euler_ordered<Scalar>(order, r[l]);
+                double dp = 0, da = 0;  // distances of the two solutions (reference rule)
+                const Scalar alt[3] = {p[0] + T::pi, T::pi - p[1], p[2] + T::pi};
+                for (std::size_t q = 0; q < 3; ++q) {
+                    dp += std::abs(static_cast<double>(loco::align_branch(p[q], nv[q]) - nv[q]));
+                    da += std::abs(static_cast<double>(loco::align_branch(alt[q], nv[q]) - nv[q]));
+                }
+                comparable[l] = std::abs(dp - da) > 1e-3;
+                if (comparable[l]) alternatives += da < dp ? 1 : 0;
+            }
+            for (std::size_t q = 0; q < 3; ++q) out[q * L + l] = ref[q];  // overwritten below
+        }
+        Scalar refs[3 * L];
+        for (std::size_t i = 0; i < 3 * L; ++i) refs[i] = out[i];
+        d::euler_nearest_batch<Scalar>(y, x, n, sn, cn, out);
+        for (std::size_t l = 0; l < L; ++l) {
+            const int ax[3] = {code[l] / 9, (code[l] / 3) % 3, code[l] % 3};
+            const Scalar e[3] = {out[l], out[L + l], out[2 * L + l]};
+            worst_rot = std::max(worst_rot, static_cast<double>((rotation(ax, e) - r[l]).cwiseAbs().maxCoeff()));
+            if (std::abs(std::abs(std::remainder(static_cast<double>(e[1]), T::two_pi)) - T::half_pi) < 1e-3) ++gimbal;
+            if (!comparable[l]) continue;
+            ++compared;
+            for (std::size_t q = 0; q < 3; ++q)
+                worst_ref = std::max(worst_ref, std::abs(static_cast<double>(out[q * L + l] - refs[q * L + l])) /
+                                                    (1 + std::abs(static_cast<double>(refs[q * L + l]))));
+        }
+    }
+    const double eps = static_cast<double>(T::epsilon());
+    MESSAGE("vs euler_nearest: " << worst_ref / eps << " eps (relative), rebuilt rotation " << worst_rot / eps << " eps; "
+                                 << compared << " compared, " << alternatives << " alternatives, " << gimbal << " at gimbal lock");
+    CHECK(compared > 2000);
+    CHECK(alternatives > 400);
+    CHECK(gimbal > 20);
+    CHECK(worst_ref < 64 * eps);
+    CHECK(worst_rot < 64 * eps);
+}
+
 // 2000 float steps of a slowly varying walk with a gentle curve; `step(frame, v)` runs one frame and returns whether
 // the left foot is locked. Checks that no frame allocates and that the lock was really exercised.
 template <class Step>

@@ -302,6 +302,80 @@ void fast_atan2(const Scalar* y, const Scalar* x, Scalar* a, std::size_t n) noex
         }
 }
 
+// Lanes of the Euler batch: joint lane l's slot q (0: first, 1: middle, 2: last angle of R = R_i(a) R_j(b) R_k(c))
+// is at [q * trig_lanes + l]; a frame's six joints (two legs x hip, knee, ankle) fit one lane block.
+constexpr std::size_t euler_slot = trig_lanes;
+
+// For each lane: (y_q, x_q) are the atan2 arguments of the principal solution (a, b, c) (|b| <= pi/2); n_q the
+// animated angles, sn_q / cn_q their sines and cosines. Writes to out_q the solution nearest n: each angle on the
+// 2 pi branch nearest n_q, the principal solution or the alternative (a + pi, pi - b, c + pi), whichever has the
+// smaller sum of |out_q - n_q| (euler_nearest's rule). The angle relative to n_q comes straight from atan2 of the
+// argument rotated by -n_q: delta = atan2(y cn - x sn, x cn + y sn) in [-pi, pi], out = n + delta, so no branch
+// alignment is needed; the alternative's offsets are delta -+ pi for a and c and pi - 2 n_b - delta_b (wrapped)
+// for b. y and x are overwritten (the rotated arguments). Branch-free lane loops; 3 trig_lanes scalars each.
+template <class Scalar>
+void euler_nearest_batch(Scalar* y, Scalar* x, const Scalar* n, const Scalar* sn, const Scalar* cn, Scalar* out) noexcept {
+    using T = scalar_traits<Scalar>;
+    constexpr std::size_t L = euler_slot;
+    for (std::size_t l = 0; l < 3 * L; ++l) {
+        const Scalar yy = y[l], xx = x[l];
+        y[l] = yy * cn[l] - xx * sn[l];
+        x[l] = xx * cn[l] + yy * sn[l];
+    }
+    Scalar dl[3 * L];
+    fast_atan2<Scalar>(y, x, dl, 3 * L);
+    constexpr Scalar inv_two_pi = Scalar(0.159154943091895335768883763372514362);
+    for (std::size_t l = 0; l < L; ++l) {
+        const Scalar da = dl[l], db = dl[L + l], dc = dl[2 * L + l];
+        const Scalar d0 = std::abs(da) + std::abs(db) + std::abs(dc);
+        const Scalar aa = da > Scalar(0) ? da - T::pi : da + T::pi;
+        const Scalar ac = dc > Scalar(0) ? dc - T::pi : dc + T::pi;
+        const Scalar t = T::pi - Scalar(2) * n[L + l] - db;
+        const Scalar ab = t - T::two_pi * round_small(t * inv_two_pi);
+        const Scalar d1 = std::abs(aa) + std::abs(ab) + std::abs(ac);
+        const bool alt = d1 < d0;
+        out[l] = n[l] + (alt ? aa : da);
+        out[L + l] = n[L + l] + (alt ? ab : db);
+        out[2 * L + l] = n[2 * L + l] + (alt ? ac : dc);
+    }
+}
+
+// The atan2 arguments of the principal Euler angles of r = A^T B in the order R_I(a) R_J(b) R_K(c)
+// (to_euler_ordered's formulas; the middle angle as atan2(sin b, cos b) with cos b = |row I without column K|;
+// gimbal lock: everything in a), into lane l of the slots of euler_nearest_batch. The axes are known at compile
+// time, so only the seven entries of r the formulas read are formed, in registers. order_code = 9 i + 3 j + k.
+template <class Scalar, int I, int J, int K>
+EIGEN_ALWAYS_INLINE void euler_args_fixed(const Scalar* A, const Scalar* B, Scalar* y, Scalar* x, std::size_t l) noexcept {
+    using T = scalar_traits<Scalar>;
+    constexpr Scalar sg = ((J - I + 3) % 3 == 1) ? Scalar(1) : Scalar(-1);  // R(I, K) = sg sin b
+    constexpr std::size_t L8 = euler_slot;
+    const auto r = [A, B](int i, int j) {
+        return A[3 * i] * B[3 * j] + A[3 * i + 1] * B[3 * j + 1] + A[3 * i + 2] * B[3 * j + 2];
+    };
+    const Scalar sb = sg * r(I, K), rii = r(I, I), rij = r(I, J);
+    const bool regular = std::abs(sb) < Scalar(1) - Scalar(16) * T::epsilon();
+    y[l] = regular ? -sg * r(J, K) : sg * r(K, J);
+    x[l] = regular ? r(K, K) : r(J, J);
+    y[L8 + l] = sb;
+    x[L8 + l] = std::sqrt(rii * rii + rij * rij);
+    y[2 * L8 + l] = regular ? -sg * rij : Scalar(0);
+    x[2 * L8 + l] = regular ? rii : Scalar(1);
+}
+template <class Scalar>
+void euler_args(int order_code, const Eigen::Matrix<Scalar, 3, 3>& a, const Eigen::Matrix<Scalar, 3, 3>& b, Scalar* y,
+                Scalar* x, std::size_t l) noexcept {
+    const Scalar* A = a.data();
+    const Scalar* B = b.data();
+    switch (order_code) {  // 9 axis[0] + 3 axis[1] + axis[2]; create() admits only these six
+        case 5: euler_args_fixed<Scalar, 0, 1, 2>(A, B, y, x, l); break;
+        case 7: euler_args_fixed<Scalar, 0, 2, 1>(A, B, y, x, l); break;
+        case 11: euler_args_fixed<Scalar, 1, 0, 2>(A, B, y, x, l); break;
+        case 15: euler_args_fixed<Scalar, 1, 2, 0>(A, B, y, x, l); break;
+        case 19: euler_args_fixed<Scalar, 2, 0, 1>(A, B, y, x, l); break;
+        default: euler_args_fixed<Scalar, 2, 1, 0>(A, B, y, x, l); break;
+    }
+}
+
 // 3x3 products on the column-major storage, always inlined (the per-frame path's few matrix products).
 template <class Scalar>
 EIGEN_ALWAYS_INLINE Eigen::Matrix<Scalar, 3, 3> mul3(const Eigen::Matrix<Scalar, 3, 3>& a,
@@ -489,6 +563,7 @@ public:
                                                                "' is longer than " + std::to_string(max_chain) + " joints");
             leg& L = fl.m_legs[static_cast<std::size_t>(side)];
             L.count = n;
+            std::size_t angles = 0;
             for (int k = 0; k < n; ++k) {
                 const int j = path[n - 1 - k];
                 chain_joint& c = L.joints[static_cast<std::size_t>(k)];
@@ -498,6 +573,8 @@ public:
                     c.has_position = c.has_position || c.position_dof[a] >= 0;
                 }
                 c.rotations = s.rotation_count(j);
+                c.angle_offset = k == 0 ? 0 : angles;
+                if (k > 0) angles += static_cast<std::size_t>(c.rotations);
                 for (int i = 0; i < c.rotations; ++i) {
                     c.axis[i] = s.rotation_axis(j, i);
                     c.dof[i] = s.rotation_dof(j, i);
@@ -581,6 +658,7 @@ private:
         Scalar euler_sign = 1;      // parity of the axis order (hip, knee, ankle)
         bool has_position = false;  // some position channel replaces a component of the offset
         int order_code = -1;        // 9 axis[0] + 3 axis[1] + axis[2] for three rotations, else -1
+        std::size_t angle_offset = 0;  // offset of this joint's rotation channels among the chain's (root excluded)
     };
     struct leg {
         std::array<chain_joint, max_chain> joints{};
@@ -720,7 +798,6 @@ private:
     void run_legs(foot_lock_state<Scalar>& st, const motion_library<Scalar>& lib, const blend_weights<Scalar>& b,
                   Scalar phase, Scalar dt, const root_transform<Scalar>& root, Scalar* ch,
                   foot_lock_report<Scalar>& rep) const noexcept {
-        using T = scalar_traits<Scalar>;
         leg_frame lf[2];
         bool any = false;
         for (std::size_t si = 0; si < 2; ++si) {
@@ -757,10 +834,6 @@ private:
         detail::fast_sincos<Scalar>(ang, sn, cs, mp);
         const mat3 root_rotation = root.rotation.toRotationMatrix();
 
-        // Euler angle arguments (y, x) of hip, knee, ankle (9 per leg) for one atan2 batch.
-        constexpr std::size_t euler_lanes = lanes_up(18);
-        Scalar ey[euler_lanes], ex[euler_lanes], ea[euler_lanes];
-        for (std::size_t i = 0; i < euler_lanes; ++i) ey[i] = ex[i] = Scalar(0);
         bool any_solve = false;
         // The stages below run over both legs in turn (FK, then the lock state, then the IK, then the new local
         // rotations), so that the two legs' independent dependency chains overlap in the processor.
@@ -804,6 +877,15 @@ private:
             pole += Scalar(1e-3) * (p.toe - p.ankle);
             iks[si] = detail::two_bone_ik_rotations<Scalar>(p.hip, p.knee, p.ankle, target, pole, len[si]);
         }
+        // New local rotations of hip, knee and ankle (A^T B each) -> the atan2 arguments of their Euler angles, one
+        // joint lane each (detail::euler_nearest_batch: lane 3 leg + joint), with the animated angles as the branch
+        // reference; one batch for both legs.
+        constexpr std::size_t L8 = detail::euler_slot;
+        Scalar ey[3 * L8], ex[3 * L8], near[3 * L8], nsn[3 * L8], ncs[3 * L8], out[3 * L8];
+        for (std::size_t i = 0; i < 3 * L8; ++i) {
+            ey[i] = near[i] = nsn[i] = Scalar(0);
+            ex[i] = ncs[i] = Scalar(1);
+        }
         for (std::size_t si = 0; si < 2; ++si) {
             if (!lf[si].solve) continue;
             const leg& L = m_legs[si];
@@ -811,48 +893,33 @@ private:
             const detail::two_bone_rotations<Scalar>& ik = iks[si];
             const mat3 thigh = detail::mul3(ik.root_delta, R[L.hip]);
             const mat3 shin = detail::mul3(ik.mid_delta, detail::mul3(ik.root_delta, R[L.knee]));
-            const mat3 local[3] = {detail::tmul3(R[L.hip - 1], thigh), detail::tmul3(thigh, shin), detail::tmul3(shin, R[L.ankle])};
-            // to_euler_ordered's formulas, the middle angle as atan2(sin b, cos b), cos b = |row i without column k|.
+            const mat3* a3[3] = {&R[L.hip - 1], &thigh, &shin};
+            const mat3* b3[3] = {&thigh, &shin, &R[L.ankle]};
             const int idx[3] = {L.hip, L.knee, L.ankle};
             for (std::size_t k = 0; k < 3; ++k) {
                 const chain_joint& c = L.joints[static_cast<std::size_t>(idx[k])];
-                const mat3& r = local[k];
-                const int i = c.axis[0], j = c.axis[1], kk = c.axis[2];
-                const Scalar sg = c.euler_sign;
-                const Scalar sb = sg * r(i, kk);
-                const bool regular = std::abs(sb) < Scalar(1) - Scalar(16) * T::epsilon();  // else gimbal lock: all in a
-                const std::size_t o = 9 * si + 3 * k;
-                ey[o] = regular ? -sg * r(j, kk) : sg * r(kk, j);
-                ex[o] = regular ? r(kk, kk) : r(j, j);
-                ey[o + 1] = sb;
-                ex[o + 1] = std::sqrt(r(i, i) * r(i, i) + r(i, j) * r(i, j));
-                ey[o + 2] = regular ? -sg * r(i, j) : Scalar(0);
-                ex[o + 2] = regular ? r(i, i) : Scalar(1);
+                const std::size_t lane = 3 * si + k;
+                detail::euler_args<Scalar>(c.order_code, *a3[k], *b3[k], ey, ex, lane);
+                const std::size_t first = lf[si].first_angle + c.angle_offset;
+                for (std::size_t q = 0; q < 3; ++q) {
+                    near[q * L8 + lane] = ang[first + q];
+                    nsn[q * L8 + lane] = sn[first + q];
+                    ncs[q * L8 + lane] = cs[first + q];
+                }
             }
         }
-        detail::fast_atan2<Scalar>(ey, ex, ea, euler_lanes);
+        detail::euler_nearest_batch<Scalar>(ey, ex, near, nsn, ncs, out);
         for (std::size_t si = 0; si < 2; ++si) {
             if (!lf[si].solve) continue;
             const leg& L = m_legs[si];
             const int idx[3] = {L.hip, L.knee, L.ankle};
             for (std::size_t k = 0; k < 3; ++k) {
                 const chain_joint& c = L.joints[static_cast<std::size_t>(idx[k])];
-                const Scalar* e = ea + 9 * si + 3 * k;
-                Scalar near[3], best[3], other[3];
-                Scalar d0 = 0, d1 = 0;
-                for (std::size_t i = 0; i < 3; ++i) near[i] = ch[static_cast<std::size_t>(c.dof[i])];
-                const Scalar alt[3] = {e[0] + T::pi, T::pi - e[1], e[2] + T::pi};
-                for (std::size_t i = 0; i < 3; ++i) {
-                    best[i] = align_near(e[i], near[i]);
-                    other[i] = align_near(alt[i], near[i]);
-                    d0 += std::abs(best[i] - near[i]);
-                    d1 += std::abs(other[i] - near[i]);
-                }
-                const Scalar* pick = d1 < d0 ? other : best;
-                for (std::size_t i = 0; i < 3; ++i) ch[static_cast<std::size_t>(c.dof[i])] = pick[i];
+                for (std::size_t q = 0; q < 3; ++q) ch[static_cast<std::size_t>(c.dof[q])] = out[q * L8 + 3 * si + k];
             }
         }
     }
+
 
     // The lock state machine of one active foot (header comment: lock, release), from the animated leg's points.
     // Writes the horizontal correction to apply into d; returns false when the foot ends the frame free.
