@@ -7,6 +7,7 @@
 
 #include <doctest/doctest.h>
 
+#include <array>
 #include <atomic>
 #include <cmath>
 #include <cstdlib>
@@ -30,6 +31,7 @@ struct locked_run {
     std::vector<loco::root_transform<Scalar>> root;
     std::vector<loco::foot_lock_report<Scalar>> report;
     std::vector<loco::foot_lock_state<Scalar>> state;  // after the frame
+    std::vector<std::array<bool, 2>> stance_ref;       // blended_stance() >= threshold (the reference stance test)
 };
 
 struct segment {
@@ -54,6 +56,9 @@ locked_run<Scalar> run_locked(const quality_fixture<Scalar>& fx, const std::vect
             if (s.t <= t) c = s;
         const auto rep = fx.ctrl->step(ctx, dt, {{Scalar(c.v), Scalar(c.omega), Scalar(c.v_lateral)}}, loco::span<Scalar>(ch), root);
         r.off.push_back(ch);
+        const Scalar thr = fx.lock->options().contact_threshold;
+        r.stance_ref.push_back({{loco::blended_stance(fx.lib, rep.blend, 0, rep.phase) >= thr,
+                                 loco::blended_stance(fx.lib, rep.blend, 1, rep.phase) >= thr}});
         r.report.push_back(fx.lock->apply(fls, rep.blend, rep.phase, dt, root, loco::span<Scalar>(ch)));
         r.on.push_back(ch);
         r.root.push_back(root);
@@ -142,6 +147,21 @@ TEST_CASE_TEMPLATE("foot lock: the locked foot holds still during stance", Scala
     CHECK(worst_rigid < 1e-4);
     CHECK(worst_flat_ankle < 1e-3);
     CHECK(anim_slide > 0.05);  // the unlocked motion does slide: the check above is not vacuous
+}
+
+TEST_CASE_TEMPLATE("foot lock: the per-frame stance test (flat table) agrees with blended_stance", Scalar, float, double) {
+    quality_fixture<Scalar> fx;
+    const auto r = run_locked(fx, k_mixed, 11.0);
+    std::size_t mismatches = 0, in_stance = 0;
+    for (std::size_t f = 0; f < r.report.size(); ++f)
+        for (std::size_t s = 0; s < 2; ++s) {
+            mismatches += r.report[f].stance[s] != r.stance_ref[f][s] ? 1 : 0;
+            in_stance += r.stance_ref[f][s] ? 1 : 0;
+        }
+    MESSAGE(r.report.size() << " frames, " << in_stance << " foot-frames in stance");
+    CHECK(mismatches == 0);
+    CHECK(in_stance > r.report.size() / 2);      // both outcomes occur: the comparison is not vacuous
+    CHECK(in_stance < 2 * r.report.size() - 50);
 }
 
 TEST_CASE_TEMPLATE("foot lock: no joint angle jumps at lock or release", Scalar, float, double) {

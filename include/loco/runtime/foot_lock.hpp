@@ -75,6 +75,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <string>
+#include <vector>
 
 namespace loco {
 
@@ -597,6 +598,17 @@ public:
             for (int a = 0; a < 3; ++a) L.toe_position_dof[a] = s.position_dof(j4[3], a);
             L.heel_offset = heel_proxy_offset(s, j4[3], static_cast<double>(options.sole_depth)).template cast<Scalar>();
         }
+        std::size_t slots = 1;
+        for (std::size_t i = 0; i < lib.sample_count(); ++i)
+            for (const auto& foot : lib.sample(i).contacts) slots = std::max(slots, foot.size());
+        fl.m_stance_slots = slots;
+        phase_interval<Scalar> none;
+        none.start = none.end = Scalar(2);
+        fl.m_stance.assign(lib.sample_count() * 2 * slots, none);
+        for (std::size_t i = 0; i < lib.sample_count(); ++i)
+            for (std::size_t f = 0; f < 2; ++f)
+                for (std::size_t k = 0; k < lib.sample(i).contacts[f].size(); ++k)
+                    fl.m_stance[(i * 2 + f) * slots + k] = lib.sample(i).contacts[f][k];
         return fl;
     }
 
@@ -623,7 +635,7 @@ public:
         if (!m_lib || channels.size() < m_dofs || !std::isfinite(phase) || !std::isfinite(dt) || !root.position.allFinite())
             return rep;
         if (dt < Scalar(0)) dt = Scalar(0);
-        run_legs(st, *m_lib, b, phase, dt, root, channels.data(), rep);
+        run_legs(st, b, phase, dt, root, channels.data(), rep);
         st.started = true;
         rep.applied = true;
         return rep;
@@ -636,9 +648,11 @@ public:
     void skip(foot_lock_state<Scalar>& st, const blend_weights<Scalar>& b, Scalar phase, Scalar dt) const noexcept {
         if (!m_lib || !std::isfinite(phase) || !std::isfinite(dt)) return;
         if (dt < Scalar(0)) dt = Scalar(0);
+        bool stance_now[2];
+        stance_both(b, phase, stance_now);
         for (std::size_t si = 0; si < 2; ++si) {
             foot_lock_foot<Scalar>& f = st.feet[si];
-            const bool stance = blended_stance(*m_lib, b, static_cast<int>(si), phase) >= m_options.contact_threshold;
+            const bool stance = stance_now[si];
             if (!stance) f.blocked = false;
             if (f.mode == foot_lock_mode::locked && !stance) start_release(f, foot_lock_release::stance_end);
             if (f.mode == foot_lock_mode::releasing) advance_release(f, dt, f.applied);
@@ -706,6 +720,25 @@ private:
         p.toe = P[L.ankle] + detail::mv3(R[L.ankle], toe_translation(L, ch));
         p.heel = P[L.ankle] + detail::mv3(R[L.ankle], L.heel_offset);
         return p;
+    }
+
+    // blended_stance() of both feet (the same sums in the same order) from the flat table, one pass over the blend.
+    void stance_both(const blend_weights<Scalar>& b, Scalar phi, bool* stance) const noexcept {
+        Scalar sum[2] = {0, 0};
+        const std::size_t n = m_stance.size() / (2 * (m_stance_slots ? m_stance_slots : 1));
+        for (int i = 0; i < b.count && i < 4; ++i) {
+            const auto k = static_cast<std::size_t>(i);
+            const int sample = b.samples[k];
+            if (sample < 0 || static_cast<std::size_t>(sample) >= n) continue;
+            const phase_interval<Scalar>* iv = m_stance.data() + static_cast<std::size_t>(sample) * 2 * m_stance_slots;
+            for (std::size_t f = 0; f < 2; ++f) {
+                bool in = false;
+                for (std::size_t q = 0; q < m_stance_slots; ++q) in = in || iv[f * m_stance_slots + q].contains(phi);
+                if (in) sum[f] += b.weights[k];
+            }
+        }
+        stance[0] = sum[0] >= m_options.contact_threshold;
+        stance[1] = sum[1] >= m_options.contact_threshold;
     }
 
     void start_release(foot_lock_foot<Scalar>& f, foot_lock_release why) const noexcept {
@@ -795,14 +828,16 @@ private:
     // Both legs of one frame: the stance bookkeeping of each leg; for the legs that are (or become) locked or fading,
     // one sincos batch for both chains, chain forward kinematics, the lock state machine and the IK, then one atan2
     // batch for both legs' Euler angles.
-    void run_legs(foot_lock_state<Scalar>& st, const motion_library<Scalar>& lib, const blend_weights<Scalar>& b,
+    void run_legs(foot_lock_state<Scalar>& st, const blend_weights<Scalar>& b,
                   Scalar phase, Scalar dt, const root_transform<Scalar>& root, Scalar* ch,
                   foot_lock_report<Scalar>& rep) const noexcept {
         leg_frame lf[2];
         bool any = false;
+        bool stance_now[2];
+        stance_both(b, phase, stance_now);
         for (std::size_t si = 0; si < 2; ++si) {
             foot_lock_foot<Scalar>& f = st.feet[si];
-            const bool stance = blended_stance(lib, b, static_cast<int>(si), phase) >= m_options.contact_threshold;
+            const bool stance = stance_now[si];
             if (!st.started) f.stance = stance;  // first frame: a foot already in stance locks where it is
             if (!stance) f.blocked = false;
             rep.stance[si] = stance;
@@ -1007,6 +1042,10 @@ private:
     foot_lock_options<Scalar> m_options;
     std::size_t m_dofs = 0;
     std::array<leg, 2> m_legs{};
+    // The library's stance intervals, flat (one contiguous block per sample, read by stance_both() every frame):
+    // [(sample * 2 + foot) * m_stance_slots + k]; unused slots are empty ([2, 2) contains no phase).
+    std::vector<phase_interval<Scalar>> m_stance;
+    std::size_t m_stance_slots = 0;
 };
 
 }  // namespace loco
