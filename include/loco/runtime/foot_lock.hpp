@@ -193,8 +193,10 @@ Scalar smoothstep01(Scalar x) noexcept {
 // no table, no allocation. Accuracy against the C library is checked in tests/quality/test_foot_lock.cpp (a few ulp).
 //   sin, cos: x = k pi/2 + y, k = round(2x/pi), y = x - k p1 - k p2 - k p3 (Cody-Waite: p1 + p2 + p3 = pi/2 and p1,
 //             p2 carry 12 (float) / 30 (double) mantissa bits, so k p1 and k p2 are exact for |x| <= fast_trig_limit),
-//             |y| <= pi/4; Taylor polynomials sin y = y - y^3/3! + ... through y^9 (float) / y^17 (double), and
-//             cos y = 1 - y^2/2! + ... through y^10 / y^18 (first omitted term < 2e-9 resp. 5e-17 of the result);
+//             |y| <= pi/4; with t = y^2, sin y = y + y t S(t) and cos y = 1 + t C(t), S and C the Chebyshev fits
+//             (mpmath.chebyfit) of (sin(sqrt t)/sqrt t - 1)/t and (cos(sqrt t) - 1)/t on t in [0, (pi/4)^2] with 3 and 4
+//             (float; fit errors 2.0e-8, 3.1e-10, i.e. < 1.3e-8 resp. 2e-10 of the result) or 6 and 7 (double; 2.0e-17,
+//             2.0e-19: < 1.3e-17 resp. 1.3e-19) coefficients, one or two fewer than Taylor series of the same accuracy;
 //             the quadrant k mod 4 swaps and negates them. |x| > fast_trig_limit or non-finite: std::sin/std::cos.
 //   atan2:    r = min(|x|, |y|) / max(|x|, |y|) in [0, 1]; for r > tan(pi/8), atan r = pi/4 + atan((r - 1)/(r + 1)),
 //             so that the argument z (one division: (min - max)/(min + max)) has |z| <= tan(pi/8); atan z = z P(z^2), P the Chebyshev fit (mpmath.chebyfit)
@@ -206,20 +208,24 @@ template <>
 struct fast_trig<float> {
     static constexpr float p1 = 0x1.92p+0f, p2 = 0x1.fb4p-12f, p3 = 7.54978995e-8f;
     static constexpr float round_magic = 0x1.8p+23f;  // (v + m) - m rounds |v| < 2^22 to an integer
-    static constexpr int sin_terms = 4, cos_terms = 5, atan_terms = 6;
+    static constexpr int sin_terms = 3, cos_terms = 4, atan_terms = 6;
+    static constexpr double sin_coef[3] = {-0.1666666466231437862, 0.00833274827062974948488, -0.000195878908804123857859};
+    static constexpr double cos_coef[4] = {-0.499999999691193105966, 0.0416666506445170328879, -0.00138875891556005750001,
+                                           0.000024463788293265744293};
 };
 template <>
 struct fast_trig<double> {
     static constexpr double p1 = 0x1.921fb54p+0, p2 = 0x1.10b46118p-30, p3 = 0x1.313198a2e037p-61;
     static constexpr double round_magic = 0x1.8p+52;
-    static constexpr int sin_terms = 8, cos_terms = 9, atan_terms = 12;
+    static constexpr int sin_terms = 6, cos_terms = 7, atan_terms = 12;
+    static constexpr double sin_coef[6] = {-0.166666666666666646235,     0.00833333333333094848555,
+                                           -0.00019841269836758574323,   0.00000275573161025524401188,
+                                           -2.50511318450036244168e-8,   1.59181292948666086668e-10};
+    static constexpr double cos_coef[7] = {-0.499999999999999999803,    0.0416666666666666353886,
+                                           -0.00138888888888807750621,  0.0000248015872936934577436,
+                                           -2.75573155663418970009e-7,  2.08758867380470516783e-9,
+                                           -1.1367998654022493617e-11};
 };
-// (-1)^i / (2i+1)! and (-1)^i / (2i)!, i = 1, 2, ...
-constexpr double fast_sin_coef[8] = {-1.0 / 6,         1.0 / 120,           -1.0 / 5040,           1.0 / 362880,
-                                     -1.0 / 39916800,  1.0 / 6227020800.0,  -1.0 / 1307674368000.0, 1.0 / 355687428096000.0};
-constexpr double fast_cos_coef[9] = {-1.0 / 2,          1.0 / 24,              -1.0 / 720,
-                                     1.0 / 40320,       -1.0 / 3628800,        1.0 / 479001600.0,
-                                     -1.0 / 87178291200.0, 1.0 / 20922789888000.0, -1.0 / 6402373705728000.0};
 constexpr double fast_atan_coef_float[6] = {0.999999999371228156, -0.333333068930485128, 0.199981830410832056,
                                             -0.142395326696489746, 0.105698288064144481,  -0.0602630522765845910};
 constexpr double fast_atan_coef_double[12] = {
@@ -255,10 +261,10 @@ void fast_sincos(const Scalar* x, Scalar* s, Scalar* c, std::size_t n) noexcept 
             y -= k * F::p2;
             y -= k * F::p3;
             const Scalar z = y * y;
-            Scalar ps = Scalar(fast_sin_coef[F::sin_terms - 1]);
-            for (int i = F::sin_terms - 2; i >= 0; --i) ps = ps * z + Scalar(fast_sin_coef[i]);
-            Scalar pc = Scalar(fast_cos_coef[F::cos_terms - 1]);
-            for (int i = F::cos_terms - 2; i >= 0; --i) pc = pc * z + Scalar(fast_cos_coef[i]);
+            Scalar ps = Scalar(F::sin_coef[F::sin_terms - 1]);
+            for (int i = F::sin_terms - 2; i >= 0; --i) ps = ps * z + Scalar(F::sin_coef[i]);
+            Scalar pc = Scalar(F::cos_coef[F::cos_terms - 1]);
+            for (int i = F::cos_terms - 2; i >= 0; --i) pc = pc * z + Scalar(F::cos_coef[i]);
             const Scalar sp = y + y * z * ps;
             const Scalar cp = Scalar(1) + z * pc;
             const int q = static_cast<int>(k) & 3;
