@@ -33,6 +33,21 @@
 // computed exactly in integer arithmetic (int64, int128 or 64-bit-limb integers, by the size of the differences)
 // instead of expansions: same answer, several times cheaper on exactly cospherical / coplanar inputs.
 //
+// Floating-point contraction (a*b+c fused into one FMA: g++'s default -ffp-contract=fast in GNU mode, clang's
+// -ffp-contract=on/fast, with FMA instructions, e.g. -march=native) does not change any result:
+// - exact stages: integer arithmetic, or expansions built from +, - and std::fma only (two_product forms its rounded
+//   product with an fma as well where the target has FMA), so no multiplication is left to fuse;
+// - filters: every bound A holds for any evaluation in which a product is either rounded or fused into the next sum.
+//   With u = epsilon / 2, a rounded difference t^ within (1 +- u) of the exact one, each term of the expanded
+//   determinant a product of m of them meeting at most j roundings before the last operation (fusing only removes
+//   roundings), and the last operation's exact value z having the computed sign: |z - det| <= E P with
+//   E = max((1 + u')^j - (1 - u)^m, (1 + u)^m - (1 - u')^j), u' = u / (1 + u), P the permanent of the t^, which the
+//   computed permanent (k' roundings of non-negative values) underestimates by at most (1 + u)^k'. So the sign is
+//   certain when A >= E (1 + u)^(k' + 2); exactly (rational arithmetic): orient2d (j, m, k') = (1, 2, 2) needs
+//   (3 + 12u)u, orient3d (4, 3, 5) (7 + 48u)u, incircle (4, 4, 5) (8 + 52u)u, insphere (7, 5, 9) (12 + 136u)u, all
+//   below Shewchuk's A (also for long double's u, and for the semi-static bounds derived from A).
+// tests/geometry/test_predicates_contracted.cpp checks this in a build with contraction forced on.
+//
 // Threading: pure functions. Allocation: orient2d/orient3d/incircle never allocate (stack expansions). insphere
 // allocates only in its last stage (coordinates spanning more than 61 binary orders of magnitude, differences that
 // are not exact doubles, and a sign the filter and the exact-difference stage cannot settle); it is an offline
@@ -70,8 +85,21 @@ inline void two_diff(double a, double b, double& x, double& y) noexcept {
     const double bv = a - x, av = x + bv;
     y = (a - av) + (bv - b);
 }
+// x = fl(a b), y = a b - x exactly. Where the target has FMA instructions (so a compiler may contract a*b+c, e.g.
+// g++'s default -ffp-contract=fast in GNU mode) x is formed by an fma with +0 (= fl(a b) up to the sign of a zero
+// product, which no expansion depends on): no multiplication is left that could be fused into the sums that consume
+// x (two_sum / fast_two_sum in expansion_scale rely on x being separately rounded). Without FMA instructions no
+// contraction is possible and std::fma would be a library call, so x = a * b there.
+#if defined(__FMA__) || defined(__FMA4__) || defined(__AVX2__) || \
+    !(defined(__x86_64__) || defined(__i386__) || defined(_M_X64) || defined(_M_IX86))
+#define LOCO_GEOMETRY_FMA_PRODUCT 1
+#endif
 inline void two_product(double a, double b, double& x, double& y) noexcept {
+#if defined(LOCO_GEOMETRY_FMA_PRODUCT)
+    x = std::fma(a, b, 0.0);
+#else
     x = a * b;
+#endif
     y = std::fma(a, b, -x);
 }
 
