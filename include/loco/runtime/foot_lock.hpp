@@ -44,9 +44,12 @@
 //   fading foot computes only its own chain root -> ankle (not the whole skeleton); the sines and cosines of that
 //   chain's rotation channels come from one batched polynomial evaluation (detail::fast_sincos), the IK deltas are
 //   rotation matrices from two vectors (Rodrigues, no trigonometry: detail::two_bone_ik_rotations), and the nine Euler
-//   angles of hip, knee and ankle one batched polynomial atan2 (detail::fast_atan2; the middle angle as
-//   atan2(sin b, cos b), no asin). Both match the C library to a few ulp (tested); foot_points() keeps std::sin/cos,
-//   so the tests and offline/quality.hpp measure the result with an independent evaluation.
+//   angles of hip, knee and ankle of both legs one lane batch (detail::euler_args, detail::euler_nearest_batch: one
+//   polynomial atan2 per angle of its argument rotated by the animated angle, so the result is already on the
+//   branch nearest the animation; the middle angle as atan2(sin b, cos b), no asin). Both match the C library to a
+//   few ulp (tested); the stance test reads a flat table of the library's stance intervals made by create().
+//   foot_points() keeps std::sin/cos, so the tests and offline/quality.hpp measure the result with an independent
+//   evaluation.
 // Units: metres, seconds, radians; positions in loco's world frame (z up). Buffers: `channels` is the caller's frame
 // row (library.dof_count() scalars, skeleton DOF order), read and written; `root` is the pelvis world transform the
 // step wrote (read only). The library must carry its skeleton hierarchy (library_skeleton::hierarchy) and the legs
