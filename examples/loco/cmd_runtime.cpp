@@ -209,13 +209,14 @@ bool foot_lock_option(const char* cmd, const loco_cli::args& a, bool& on, int& s
     return true;
 }
 
-// The controller of synth/follow/demo; with foot_lock, each step holds the stance feet in place with two-bone IK
-// (controller_options::foot_lock, runtime/foot_lock.hpp). Prints why when the library cannot be locked.
-loco::result<loco::controller<double>> make_controller(const char* cmd, const loco::motion_library<double>& lib,
-                                                      const loco::control_space<double>& space,
-                                                      loco::controller_options<double> co, bool foot_lock) {
+// The controller of synth/follow/demo/bench-step; with foot_lock, each step holds the stance feet in place with
+// two-bone IK (controller_options::foot_lock, runtime/foot_lock.hpp). Prints why when the library cannot be locked.
+template <class Scalar>
+loco::result<loco::controller<Scalar>> make_controller(const char* cmd, const loco::motion_library<Scalar>& lib,
+                                                      const loco::control_space<Scalar>& space,
+                                                      loco::controller_options<Scalar> co, bool foot_lock) {
     co.foot_lock = foot_lock;
-    auto c = loco::controller<double>::create(lib, space, co);
+    auto c = loco::controller<Scalar>::create(lib, space, co);
     if (!c) std::fprintf(stderr, "loco %s: foot lock: %s (--foot-lock off runs without it)\n", cmd, c.err().to_string().c_str());
     return c;
 }
@@ -396,13 +397,8 @@ int bench_step(const loco::motion_library<Scalar>& lib, std::size_t agents, std:
         std::fprintf(stderr, "loco bench-step: %s\n", space.err().to_string().c_str());
         return loco_cli::exit_failure;
     }
-    loco::controller_options<Scalar> co;
-    co.foot_lock = foot_lock;
-    auto made = loco::controller<Scalar>::create(lib, space.value(), co);
-    if (!made) {
-        std::fprintf(stderr, "loco bench-step: foot lock: %s\n", made.err().to_string().c_str());
-        return loco_cli::exit_failure;
-    }
+    auto made = make_controller<Scalar>("bench-step", lib, space.value(), {}, foot_lock);
+    if (!made) return loco_cli::exit_failure;
     const loco::controller<Scalar>& ctrl = made.value();
     loco::crowd<Scalar> crowd(ctrl);
     crowd.resize(agents);
