@@ -73,6 +73,21 @@ double naive_orient3d(const double* a, const double* b, const double* c, const d
 }
 int s(double v) { return (v > 0) - (v < 0); }
 
+// Every integer point (x, y, z) with x^2 + y^2 + z^2 = r^2 (exactly cospherical inputs).
+std::vector<std::array<double, 3>> integer_sphere_points(int r) {
+    std::vector<std::array<double, 3>> pts;
+    for (int x = -r; x <= r; ++x)
+        for (int y = -r; y <= r; ++y) {
+            const int z2 = r * r - x * x - y * y;
+            if (z2 < 0) continue;
+            const int z = static_cast<int>(std::lround(std::sqrt(static_cast<double>(z2))));
+            if (z * z != z2) continue;
+            pts.push_back({{double(x), double(y), double(z)}});
+            if (z) pts.push_back({{double(x), double(y), double(-z)}});
+        }
+    return pts;
+}
+
 }  // namespace
 
 using namespace loco::geometry;
@@ -146,19 +161,8 @@ TEST_CASE("predicates: orient3d near-coplanar vs exact integers") {
 
 TEST_CASE("predicates: incircle and insphere on cocircular / cospherical integer points vs exact integers") {
     loco::splitmix64 rng(loco_test::logged_seed(0x4567, "incircle/insphere cospherical"));
-    // Points on x^2 + y^2 + z^2 = 325^2... use all integer points on a sphere of radius^2 = R2, shifted and jittered.
-    std::vector<std::array<double, 3>> sphere;
-    const int r2 = 7225;  // 85^2: many integer points
-    for (int x = -85; x <= 85; ++x)
-        for (int y = -85; y <= 85; ++y) {
-            const int z2 = r2 - x * x - y * y;
-            if (z2 < 0) continue;
-            const int z = static_cast<int>(std::lround(std::sqrt(static_cast<double>(z2))));
-            if (z * z == z2) {
-                sphere.push_back({{double(x), double(y), double(z)}});
-                if (z) sphere.push_back({{double(x), double(y), double(-z)}});
-            }
-        }
+    // All integer points on the sphere of radius 85 (many of them), shifted and jittered below.
+    const std::vector<std::array<double, 3>> sphere = integer_sphere_points(85);
     REQUIRE(sphere.size() > 50);
     const double scale = 3001.0;  // not a power of two: the plain double evaluation rounds (|diff| ~ 2^19)
     int wrong_sphere = 0, zero = 0, wrong_circle = 0;
@@ -182,7 +186,7 @@ TEST_CASE("predicates: incircle and insphere on cocircular / cospherical integer
     }
     std::vector<std::array<double, 2>> circle;
     for (int x = -85; x <= 85; ++x) {
-        const int y2 = r2 - x * x;
+        const int y2 = 85 * 85 - x * x;
         const int y = static_cast<int>(std::lround(std::sqrt(static_cast<double>(y2))));
         if (y * y == y2) {
             circle.push_back({{double(x), double(y)}});
@@ -219,16 +223,7 @@ TEST_CASE("predicates: the semi-static and long double insphere filters never co
     // same points divided by 3 (rounded coordinates, as a library's v / r samples: expansion reference). A filter may
     // abstain; when it decides, its sign must be the exact one.
     loco::splitmix64 rng(loco_test::logged_seed(0x5eed, "semi-static / long double insphere filters"));
-    std::vector<std::array<double, 3>> sphere;
-    for (int x = -25; x <= 25; ++x)
-        for (int y = -25; y <= 25; ++y) {
-            const int z2 = 625 - x * x - y * y;
-            if (z2 < 0) continue;
-            const int z = static_cast<int>(std::lround(std::sqrt(static_cast<double>(z2))));
-            if (z * z != z2) continue;
-            sphere.push_back({{double(x), double(y), double(z)}});
-            if (z) sphere.push_back({{double(x), double(y), double(-z)}});
-        }
+    const std::vector<std::array<double, 3>> sphere = integer_sphere_points(25);
     REQUIRE(sphere.size() > 20);
     int semi_decided = 0, double_decided = 0, long_decided = 0, cases = 0;
     for (int t = 0; t < 4000; ++t) {
@@ -332,17 +327,7 @@ TEST_CASE("predicates: the fixed-point exact stage agrees with the expansion sta
     // fixed stage (int64 / int128 / multi-limb tiers by the size of the differences) must give the sign of the
     // independent expansion-arithmetic stages (Shewchuk) on every call it accepts.
     loco::splitmix64 rng(loco_test::logged_seed(0x51ed, "fixed stage vs expansions"));
-    std::vector<std::array<double, 3>> sphere;
-    for (int x = -85; x <= 85; ++x)
-        for (int y = -85; y <= 85; ++y) {
-            const int z2 = 7225 - x * x - y * y;
-            if (z2 < 0) continue;
-            const int z = static_cast<int>(std::lround(std::sqrt(static_cast<double>(z2))));
-            if (z * z == z2) {
-                sphere.push_back({{double(x), double(y), double(z)}});
-                if (z) sphere.push_back({{double(x), double(y), double(-z)}});
-            }
-        }
+    const std::vector<std::array<double, 3>> sphere = integer_sphere_points(85);
     int accepted[3] = {0, 0, 0}, rejected = 0, zeros = 0, nonzero = 0, o3_zero = 0;
     for (int t = 0; t < 6000; ++t) {
         const int tier = t % 3;

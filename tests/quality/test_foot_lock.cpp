@@ -416,7 +416,7 @@ TEST_CASE_TEMPLATE("foot lock: the lane-batched Euler angles (euler_args + euler
     double worst_ref = 0, worst_rot = 0;
     int alternatives = 0, gimbal = 0, compared = 0;
     for (int trial = 0; trial < 400; ++trial) {
-        Scalar y[3 * L], x[3 * L], n[3 * L], sn[3 * L], cn[3 * L], out[3 * L];
+        Scalar y[3 * L], x[3 * L], n[3 * L], sn[3 * L], cn[3 * L], out[3 * L], refs[3 * L];
         mat3 r[L];
         int code[L];
         bool comparable[L];
@@ -459,10 +459,8 @@ TEST_CASE_TEMPLATE("foot lock: the lane-batched Euler angles (euler_args + euler
                 comparable[l] = std::abs(dp - da) > 1e-3;
                 if (comparable[l]) alternatives += da < dp ? 1 : 0;
             }
-            for (std::size_t q = 0; q < 3; ++q) out[q * L + l] = ref[q];  // overwritten below
+            for (std::size_t q = 0; q < 3; ++q) refs[q * L + l] = ref[q];
         }
-        Scalar refs[3 * L];
-        for (std::size_t i = 0; i < 3 * L; ++i) refs[i] = out[i];
         d::euler_nearest_batch<Scalar>(y, x, n, sn, cn, out);
         for (std::size_t l = 0; l < L; ++l) {
             const int ax[3] = {code[l] / 9, (code[l] / 3) % 3, code[l] % 3};

@@ -588,13 +588,8 @@ public:
                 for (int i = 0; i < c.rotations; ++i) {
                     c.axis[i] = s.rotation_axis(j, i);
                     c.dof[i] = s.rotation_dof(j, i);
-                    c.order[i] = static_cast<char>('X' + c.axis[i]);
                 }
-                c.order[3] = '\0';
-                if (c.rotations == 3) {  // R(i, k) = sgn sin b for R = R_i(a) R_j(b) R_k(c) (to_euler_ordered)
-                    c.euler_sign = ((c.axis[1] - c.axis[0] + 3) % 3 == 1) ? Scalar(1) : Scalar(-1);
-                    c.order_code = 9 * c.axis[0] + 3 * c.axis[1] + c.axis[2];
-                }
+                if (c.rotations == 3) c.order_code = 9 * c.axis[0] + 3 * c.axis[1] + c.axis[2];
             }
             L.hip = n - 3;
             L.knee = n - 2;
@@ -677,8 +672,6 @@ private:
         int rotations = 0;
         int axis[3] = {0, 0, 0};
         int dof[3] = {-1, -1, -1};
-        char order[4] = {0, 0, 0, 0};
-        Scalar euler_sign = 1;      // parity of the axis order (hip, knee, ankle)
         bool has_position = false;  // some position channel replaces a component of the offset
         int order_code = -1;        // 9 axis[0] + 3 axis[1] + axis[2] for three rotations, else -1
         std::size_t angle_offset = 0;  // offset of this joint's rotation channels among the chain's (root excluded)
