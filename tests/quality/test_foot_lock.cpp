@@ -7,6 +7,7 @@
 
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <array>
 #include <atomic>
 #include <cmath>
@@ -351,15 +352,30 @@ TEST_CASE_TEMPLATE("foot lock: the batched polynomial sin, cos and atan2 match t
         y[i] = special[i][0];
         x[i] = special[i][1];
     }
+    // fast_atan2 (GNU vector types where available) and the portable loop, each against the C library.
+    std::vector<Scalar> ap(n);
     d::fast_atan2<Scalar>(y.data(), x.data(), a.data(), n);
-    double worst_a = 0;
-    for (std::size_t i = 0; i < n; ++i)
-        worst_a = std::max(worst_a, std::abs(static_cast<double>(a[i]) -
-                                             std::atan2(static_cast<double>(y[i]), static_cast<double>(x[i]))));
-    MESSAGE("atan2 error " << worst_a / eps << " eps (angles up to pi)");
+    d::fast_atan2_portable<Scalar>(y.data(), x.data(), ap.data(), n);
+    double worst_a = 0, worst_p = 0, worst_paths = 0;
+    std::size_t identical = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+        const double ref = std::atan2(static_cast<double>(y[i]), static_cast<double>(x[i]));
+        worst_a = std::max(worst_a, std::abs(static_cast<double>(a[i]) - ref));
+        worst_p = std::max(worst_p, std::abs(static_cast<double>(ap[i]) - ref));
+        worst_paths = std::max(worst_paths, std::abs(static_cast<double>(a[i] - ap[i])));
+        identical += a[i] == ap[i] ? 1 : 0;
+    }
+    MESSAGE("atan2 error " << worst_a / eps << " eps, portable loop " << worst_p / eps << " eps (angles up to pi); "
+                           << identical << " of " << n << " identical");
     CHECK(worst_a <= 4 * eps);
+    CHECK(worst_p <= 4 * eps);
+    CHECK(worst_paths <= 2 * eps);
+#if !defined(__FMA__)
+    CHECK(identical == n);  // no contraction possible: the same IEEE operations
+#endif
     CHECK(a[0] == Scalar(0));
     CHECK(a[8] == Scalar(0));
+    CHECK(ap[8] == Scalar(0));
 }
 
 TEST_CASE_TEMPLATE("foot lock: the trig-free two-bone IK rotations agree with skeleton/kinematics' two_bone_ik", Scalar, float, double) {
@@ -413,8 +429,8 @@ TEST_CASE_TEMPLATE("foot lock: the lane-batched Euler angles (euler_args + euler
         for (int q = 0; q < 3; ++q) loco::detail::post_rotate_axis(r, ax[q], e[q]);
         return r;
     };
-    double worst_ref = 0, worst_rot = 0;
-    int alternatives = 0, gimbal = 0, compared = 0;
+    double worst_ref = 0, worst_rot = 0, worst_paths = 0;
+    int alternatives = 0, gimbal = 0, compared = 0, identical = 0;
     for (int trial = 0; trial < 400; ++trial) {
         Scalar y[3 * L], x[3 * L], n[3 * L], sn[3 * L], cn[3 * L], out[3 * L], refs[3 * L];
         mat3 r[L];
@@ -461,7 +477,18 @@ TEST_CASE_TEMPLATE("foot lock: the lane-batched Euler angles (euler_args + euler
             }
             for (std::size_t q = 0; q < 3; ++q) refs[q * L + l] = ref[q];
         }
+        // The same batch through the portable loops (the default path uses GNU vector types where the compiler
+        // has them): both must agree with each other and with the reference.
+        Scalar yp[3 * L], xp[3 * L], outp[3 * L];
+        std::copy(y, y + 3 * L, yp);
+        std::copy(x, x + 3 * L, xp);
         d::euler_nearest_batch<Scalar>(y, x, n, sn, cn, out);
+        d::euler_nearest_batch<Scalar, true>(yp, xp, n, sn, cn, outp);
+        for (std::size_t i = 0; i < 3 * L; ++i) {
+            const double dif = std::abs(static_cast<double>(out[i] - outp[i])) / (1 + std::abs(static_cast<double>(out[i])));
+            worst_paths = std::max(worst_paths, dif);
+            identical += out[i] == outp[i] ? 1 : 0;
+        }
         for (std::size_t l = 0; l < L; ++l) {
             const int ax[3] = {code[l] / 9, (code[l] / 3) % 3, code[l] % 3};
             const Scalar e[3] = {out[l], out[L + l], out[2 * L + l]};
@@ -482,6 +509,13 @@ TEST_CASE_TEMPLATE("foot lock: the lane-batched Euler angles (euler_args + euler
     CHECK(gimbal > 20);
     CHECK(worst_ref < 64 * eps);
     CHECK(worst_rot < 64 * eps);
+    MESSAGE("vector vs portable lane loops: " << identical << " of " << 400 * 3 * L << " identical, worst " << worst_paths / eps
+                                              << " eps");
+    CHECK(worst_paths <= 2 * eps);
+#if !defined(__FMA__)
+    // Without FMA instructions nothing can be contracted: the two paths do the same IEEE operations.
+    CHECK(identical == static_cast<int>(400 * 3 * L));
+#endif
 }
 
 // 2000 float steps of a slowly varying walk with a gentle curve; `step(frame, v)` runs one frame and returns whether

@@ -47,7 +47,9 @@
 //   angles of hip, knee and ankle of both legs one lane batch (detail::euler_args, detail::euler_nearest_batch: one
 //   polynomial atan2 per angle of its argument rotated by the animated angle, so the result is already on the
 //   branch nearest the animation; the middle angle as atan2(sin b, cos b), no asin). Both match the C library to a
-//   few ulp (tested); the stance test reads a flat table of the library's stance intervals made by create().
+//   few ulp (tested); the stance test reads a flat table of the library's stance intervals made by create(). The
+//   lane loops are written so that they run as vector code on SSE2 and AVX2 targets too (sin/cos: no integer or
+//   control flow in the loop; atan2 and the branch choice: GNU vector types, LOCO_LANE_VECTORS).
 //   foot_points() keeps std::sin/cos, so the tests and offline/quality.hpp measure the result with an independent
 //   evaluation.
 // Units: metres, seconds, radians; positions in loco's world frame (z up). Buffers: `channels` is the caller's frame
@@ -77,6 +79,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <string>
 #include <vector>
 
@@ -248,17 +251,25 @@ inline Scalar round_small(Scalar v) noexcept {
     return (v + m) - m;
 }
 
-// s[i] = sin x[i], c[i] = cos x[i]; n a multiple of trig_lanes.
+// s[i] = sin x[i], c[i] = cos x[i]; n a multiple of trig_lanes. The lane loop has no control flow and no integer
+// arithmetic (the quadrant comes from r = k - 4 round(k / 4) in {-2, ..., 2}, k mod 4 = r mod 4), so that compilers
+// vectorise it without masked instructions (SSE2, AVX2 as well as AVX-512).
 template <class Scalar>
 void fast_sincos(const Scalar* x, Scalar* s, Scalar* c, std::size_t n) noexcept {
     using F = fast_trig<Scalar>;
     constexpr Scalar two_over_pi = Scalar(0.636619772367581343075535053490057448);
     for (std::size_t b = 0; b < n; b += trig_lanes) {
-        int out_of_range = 0;
+        bool out_of_range = false;
+        for (std::size_t l = 0; l < trig_lanes; ++l) out_of_range |= !(std::abs(x[b + l]) <= Scalar(fast_trig_limit));
+        if (out_of_range) {  // huge or non-finite input in this block: the C library
+            for (std::size_t l = 0; l < trig_lanes; ++l) {
+                s[b + l] = std::sin(x[b + l]);
+                c[b + l] = std::cos(x[b + l]);
+            }
+            continue;
+        }
         for (std::size_t l = 0; l < trig_lanes; ++l) {
-            const bool in = std::abs(x[b + l]) <= Scalar(fast_trig_limit);
-            out_of_range |= in ? 0 : 1;
-            const Scalar v = in ? x[b + l] : Scalar(0);  // keeps the int conversion below defined
+            const Scalar v = x[b + l];
             const Scalar k = round_small(v * two_over_pi);
             Scalar y = v - k * F::p1;
             y -= k * F::p2;
@@ -270,23 +281,21 @@ void fast_sincos(const Scalar* x, Scalar* s, Scalar* c, std::size_t n) noexcept 
             for (int i = F::cos_terms - 2; i >= 0; --i) pc = pc * z + Scalar(F::cos_coef[i]);
             const Scalar sp = y + y * z * ps;
             const Scalar cp = Scalar(1) + z * pc;
-            const int q = static_cast<int>(k) & 3;
-            const Scalar ss = (q & 1) ? cp : sp;
-            const Scalar cc = (q & 1) ? sp : cp;
-            s[b + l] = (q & 2) ? -ss : ss;
-            c[b + l] = ((q + 1) & 2) ? -cc : cc;
+            const Scalar r = k - Scalar(4) * round_small(k * Scalar(0.25));  // quadrant k mod 4 as -2 .. 2
+            const bool odd = std::abs(std::abs(r) - Scalar(1)) < Scalar(0.5);  // r = -1, 1: quadrants 1, 3 swap
+            const Scalar ss = odd ? cp : sp;
+            const Scalar cc = odd ? sp : cp;
+            s[b + l] = ss * (std::abs(r - Scalar(0.5)) > Scalar(1) ? Scalar(-1) : Scalar(1));  // r = -2, -1, 2: q 2, 3
+            c[b + l] = cc * (std::abs(r + Scalar(0.5)) > Scalar(1) ? Scalar(-1) : Scalar(1));  // r = -2, 1, 2: q 1, 2
         }
-        if (out_of_range)  // huge or non-finite input in this block: the C library
-            for (std::size_t l = 0; l < trig_lanes; ++l) {
-                s[b + l] = std::sin(x[b + l]);
-                c[b + l] = std::cos(x[b + l]);
-            }
     }
 }
 
-// a[i] = atan2(y[i], x[i]) in [-pi, pi]; n a multiple of trig_lanes. atan2(0, 0) = 0.
+// a[i] = atan2(y[i], x[i]) in [-pi, pi]; n a multiple of trig_lanes. atan2(0, 0) = 0. The portable lane loop: g++
+// vectorises it only where it can mask the arithmetic of its selects (AVX-512); fast_atan2 below is the same
+// arithmetic on GNU vector types where the compiler has them.
 template <class Scalar>
-void fast_atan2(const Scalar* y, const Scalar* x, Scalar* a, std::size_t n) noexcept {
+void fast_atan2_portable(const Scalar* y, const Scalar* x, Scalar* a, std::size_t n) noexcept {
     using T = scalar_traits<Scalar>;
     constexpr int terms = fast_trig<Scalar>::atan_terms;
     constexpr const double* coef = terms == 6 ? fast_atan_coef_float : fast_atan_coef_double;
@@ -312,6 +321,89 @@ void fast_atan2(const Scalar* y, const Scalar* x, Scalar* a, std::size_t n) noex
         }
 }
 
+#if defined(__GNUC__) && !defined(LOCO_NO_LANE_VECTORS)
+// GNU vector types (g++, clang): the portable loops' operations, element-wise IEEE arithmetic (bit-identical results
+// unless the compiler contracts a multiply-add differently; tests/quality/test_foot_lock.cpp compares both). ?: on
+// them is a blend (both sides are computed), which is what lets SSE2 and AVX2 targets run these loops as vector code:
+// g++ will not if-convert the portable loops' selects there (their arithmetic could raise FP exceptions), only with
+// AVX-512 masks. Values are only held in locals (never passed or returned by value: no ABI dependence, -Wpsabi).
+// Define LOCO_NO_LANE_VECTORS to use the portable loops.
+#define LOCO_LANE_VECTORS 1
+// 32-byte blocks (8 float or 4 double lanes: one AVX register, two SSE registers); a lane block of trig_lanes
+// scalars is one or two of them.
+template <class Scalar>
+struct lane_block;
+template <>
+struct lane_block<float> {
+    typedef float type __attribute__((vector_size(32)));
+    typedef std::int32_t bits __attribute__((vector_size(32)));
+    static constexpr std::size_t width = 32 / sizeof(float);
+};
+template <>
+struct lane_block<double> {
+    typedef double type __attribute__((vector_size(32)));
+    typedef std::int64_t bits __attribute__((vector_size(32)));
+    static constexpr std::size_t width = 32 / sizeof(double);
+};
+static_assert(trig_lanes % lane_block<double>::width == 0 && trig_lanes % lane_block<float>::width == 0,
+              "a lane block is a whole number of vector blocks");
+// Helpers take and give lane blocks by reference only (a vector passed or returned by value would depend on the
+// target's ABI, -Wpsabi).
+template <class V, class Scalar>
+EIGEN_ALWAYS_INLINE void lane_load(V& v, const Scalar* p) noexcept {
+    std::memcpy(&v, p, sizeof(V));
+}
+template <class V, class Scalar>
+EIGEN_ALWAYS_INLINE void lane_store(Scalar* p, const V& v) noexcept {
+    std::memcpy(p, &v, sizeof(V));
+}
+// r = |v| by clearing the sign bits (as std::abs).
+template <class Scalar>
+EIGEN_ALWAYS_INLINE void lane_abs(typename lane_block<Scalar>::type& r, const typename lane_block<Scalar>::type& v) noexcept {
+    using V = typename lane_block<Scalar>::type;
+    using B = typename lane_block<Scalar>::bits;
+    const V zero{};
+    const B sign = (B)(-zero);  // -0: only the sign bits set
+    r = (V)((B)v & ~sign);
+}
+#endif
+
+// fast_atan2_portable's arithmetic, one lane block per step (GNU vector types where available).
+template <class Scalar>
+void fast_atan2(const Scalar* y, const Scalar* x, Scalar* a, std::size_t n) noexcept {
+#if defined(LOCO_LANE_VECTORS)
+    using T = scalar_traits<Scalar>;
+    using V = typename lane_block<Scalar>::type;
+    constexpr int terms = fast_trig<Scalar>::atan_terms;
+    constexpr const double* coef = terms == 6 ? fast_atan_coef_float : fast_atan_coef_double;
+    constexpr Scalar tan_pi_8 = Scalar(0.414213562373095048801688724209698079);
+    constexpr Scalar quarter_pi = Scalar(0.785398163397448309615660845819875721);
+    for (std::size_t b = 0; b < n; b += lane_block<Scalar>::width) {
+        V yy, xx, ax, ay;
+        lane_load(yy, y + b);
+        lane_load(xx, x + b);
+        lane_abs<Scalar>(ax, xx);
+        lane_abs<Scalar>(ay, yy);
+        const auto x_major = ax > ay;
+        const V mx = x_major ? ax : ay, mn = x_major ? ay : ax;
+        const auto big = mn > tan_pi_8 * mx;
+        const V num = big ? mn - mx : mn, den = big ? mn + mx : mx;
+        const V z = den > Scalar(0) ? num / (den > Scalar(0) ? den : V{} + Scalar(1)) : V{};
+        const V t = z * z;
+        V p = V{} + Scalar(coef[terms - 1]);
+        for (int i = terms - 2; i >= 0; --i) p = p * t + Scalar(coef[i]);
+        V v = z * p;
+        v = big ? v + quarter_pi : v;
+        v = ay > ax ? T::half_pi - v : v;
+        v = xx < Scalar(0) ? T::pi - v : v;
+        v = yy < Scalar(0) ? -v : v;
+        lane_store(a + b, v);
+    }
+#else
+    fast_atan2_portable<Scalar>(y, x, a, n);
+#endif
+}
+
 // Lanes of the Euler batch: joint lane l's slot q (0: first, 1: middle, 2: last angle of R = R_i(a) R_j(b) R_k(c))
 // is at [q * trig_lanes + l]; a frame's six joints (two legs x hip, knee, ankle) fit one lane block.
 constexpr std::size_t euler_slot = trig_lanes;
@@ -323,7 +415,8 @@ constexpr std::size_t euler_slot = trig_lanes;
 // argument rotated by -n_q: delta = atan2(y cn - x sn, x cn + y sn) in [-pi, pi], out = n + delta, so no branch
 // alignment is needed; the alternative's offsets are delta -+ pi for a and c and pi - 2 n_b - delta_b (wrapped)
 // for b. y and x are overwritten (the rotated arguments). Branch-free lane loops; 3 trig_lanes scalars each.
-template <class Scalar>
+// Portable = true: the portable loops even where GNU vector types are available (the test compares both).
+template <class Scalar, bool Portable = false>
 void euler_nearest_batch(Scalar* y, Scalar* x, const Scalar* n, const Scalar* sn, const Scalar* cn, Scalar* out) noexcept {
     using T = scalar_traits<Scalar>;
     constexpr std::size_t L = euler_slot;
@@ -333,8 +426,41 @@ void euler_nearest_batch(Scalar* y, Scalar* x, const Scalar* n, const Scalar* sn
         x[l] = xx * cn[l] + yy * sn[l];
     }
     Scalar dl[3 * L];
-    fast_atan2<Scalar>(y, x, dl, 3 * L);
     constexpr Scalar inv_two_pi = Scalar(0.159154943091895335768883763372514362);
+#if defined(LOCO_LANE_VECTORS)
+    if (!Portable) {
+        using V = typename lane_block<Scalar>::type;
+        fast_atan2<Scalar>(y, x, dl, 3 * L);
+        for (std::size_t o = 0; o < L; o += lane_block<Scalar>::width) {
+            V da, db, dc, na, nb, nc, abs_a, abs_b, abs_c;
+            lane_load(da, dl + o);
+            lane_load(db, dl + L + o);
+            lane_load(dc, dl + 2 * L + o);
+            lane_load(na, n + o);
+            lane_load(nb, n + L + o);
+            lane_load(nc, n + 2 * L + o);
+            lane_abs<Scalar>(abs_a, da);
+            lane_abs<Scalar>(abs_b, db);
+            lane_abs<Scalar>(abs_c, dc);
+            const V d0 = abs_a + abs_b + abs_c;
+            const V aa = da > Scalar(0) ? da - T::pi : da + T::pi;
+            const V ac = dc > Scalar(0) ? dc - T::pi : dc + T::pi;
+            const V t = T::pi - Scalar(2) * nb - db;
+            const V ab = t - T::two_pi * ((t * inv_two_pi + fast_trig<Scalar>::round_magic) - fast_trig<Scalar>::round_magic);
+            lane_abs<Scalar>(abs_a, aa);
+            lane_abs<Scalar>(abs_b, ab);
+            lane_abs<Scalar>(abs_c, ac);
+            const V d1 = abs_a + abs_b + abs_c;
+            const auto alt = d1 < d0;
+            const V oa = na + (alt ? aa : da), ob = nb + (alt ? ab : db), oc = nc + (alt ? ac : dc);
+            lane_store(out + o, oa);
+            lane_store(out + L + o, ob);
+            lane_store(out + 2 * L + o, oc);
+        }
+        return;
+    }
+#endif
+    fast_atan2_portable<Scalar>(y, x, dl, 3 * L);
     for (std::size_t l = 0; l < L; ++l) {
         const Scalar da = dl[l], db = dl[L + l], dc = dl[2 * L + l];
         const Scalar d0 = std::abs(da) + std::abs(db) + std::abs(dc);
