@@ -329,21 +329,27 @@ void fast_atan2_portable(const Scalar* y, const Scalar* x, Scalar* a, std::size_
 // AVX-512 masks. Values are only held in locals (never passed or returned by value: no ABI dependence, -Wpsabi).
 // Define LOCO_NO_LANE_VECTORS to use the portable loops.
 #define LOCO_LANE_VECTORS 1
-// 32-byte blocks (8 float or 4 double lanes: one AVX register, two SSE registers); a lane block of trig_lanes
-// scalars is one or two of them.
+// Blocks of the target's vector width (32 bytes with AVX: 8 float or 4 double lanes; else 16 bytes: SSE2, NEON; a
+// block wider than the registers would be split element-wise by g++); a lane block of trig_lanes scalars is one or
+// more of them.
+#if defined(__AVX__)
+constexpr std::size_t lane_bytes = 32;
+#else
+constexpr std::size_t lane_bytes = 16;
+#endif
 template <class Scalar>
 struct lane_block;
 template <>
 struct lane_block<float> {
-    typedef float type __attribute__((vector_size(32)));
-    typedef std::int32_t bits __attribute__((vector_size(32)));
-    static constexpr std::size_t width = 32 / sizeof(float);
+    typedef float type __attribute__((vector_size(lane_bytes)));
+    typedef std::int32_t bits __attribute__((vector_size(lane_bytes)));
+    static constexpr std::size_t width = lane_bytes / sizeof(float);
 };
 template <>
 struct lane_block<double> {
-    typedef double type __attribute__((vector_size(32)));
-    typedef std::int64_t bits __attribute__((vector_size(32)));
-    static constexpr std::size_t width = 32 / sizeof(double);
+    typedef double type __attribute__((vector_size(lane_bytes)));
+    typedef std::int64_t bits __attribute__((vector_size(lane_bytes)));
+    static constexpr std::size_t width = lane_bytes / sizeof(double);
 };
 static_assert(trig_lanes % lane_block<double>::width == 0 && trig_lanes % lane_block<float>::width == 0,
               "a lane block is a whole number of vector blocks");
