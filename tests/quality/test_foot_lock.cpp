@@ -316,17 +316,29 @@ TEST_CASE_TEMPLATE("foot lock: the batched polynomial sin, cos and atan2 match t
     x[200] = Scalar(0);
     x[201] = -Scalar(0);
     x[202] = Scalar(1e-30);
+    // fast_sincos (GNU vector types where available) and the portable loop, each against the C library.
+    std::vector<Scalar> sp(n), cp(n);
     d::fast_sincos<Scalar>(x.data(), s.data(), c.data(), n);
-    double worst_s = 0, worst_c = 0;
+    d::fast_sincos_portable<Scalar>(x.data(), sp.data(), cp.data(), n);
+    double worst_s = 0, worst_c = 0, worst_sc_paths = 0;
+    std::size_t identical_sc = 0;
     for (std::size_t i = 0; i < n; ++i) {
         const double xd = static_cast<double>(x[i]);
-        worst_s = std::max(worst_s, std::abs(static_cast<double>(s[i]) - std::sin(xd)));
-        worst_c = std::max(worst_c, std::abs(static_cast<double>(c[i]) - std::cos(xd)));
+        for (const Scalar v : {s[i], sp[i]}) worst_s = std::max(worst_s, std::abs(static_cast<double>(v) - std::sin(xd)));
+        for (const Scalar v : {c[i], cp[i]}) worst_c = std::max(worst_c, std::abs(static_cast<double>(v) - std::cos(xd)));
+        worst_sc_paths = std::max({worst_sc_paths, std::abs(static_cast<double>(s[i] - sp[i])),
+                                   std::abs(static_cast<double>(c[i] - cp[i]))});
+        identical_sc += (s[i] == sp[i] && c[i] == cp[i]) ? 1 : 0;
     }
     const double eps = static_cast<double>(T::epsilon());
-    MESSAGE("sin error " << worst_s / eps << " eps, cos error " << worst_c / eps << " eps");
+    MESSAGE("sin error " << worst_s / eps << " eps, cos error " << worst_c / eps << " eps (both paths); " << identical_sc
+                         << " of " << n << " identical");
     CHECK(worst_s <= 2 * eps);
     CHECK(worst_c <= 2 * eps);
+    CHECK(worst_sc_paths <= 2 * eps);
+#if !defined(__FMA__)
+    CHECK(identical_sc == n);  // no contraction possible: the same IEEE operations
+#endif
     CHECK(s[200] == Scalar(0));
     CHECK(c[200] == Scalar(1));
     CHECK(s[202] == Scalar(1e-30));
@@ -334,11 +346,16 @@ TEST_CASE_TEMPLATE("foot lock: the batched polynomial sin, cos and atan2 match t
     std::vector<Scalar> big(d::trig_lanes, Scalar(0.5)), bs(d::trig_lanes), bc(d::trig_lanes);
     big[3] = Scalar(1e6);
     big[4] = std::numeric_limits<Scalar>::quiet_NaN();
-    d::fast_sincos<Scalar>(big.data(), bs.data(), bc.data(), d::trig_lanes);
-    CHECK(bs[3] == std::sin(Scalar(1e6)));
-    CHECK(bc[3] == std::cos(Scalar(1e6)));
-    CHECK(std::isnan(bs[4]));
-    CHECK(bs[0] == std::sin(Scalar(0.5)));
+    for (const bool portable : {false, true}) {
+        if (portable)
+            d::fast_sincos_portable<Scalar>(big.data(), bs.data(), bc.data(), d::trig_lanes);
+        else
+            d::fast_sincos<Scalar>(big.data(), bs.data(), bc.data(), d::trig_lanes);
+        CHECK(bs[3] == std::sin(Scalar(1e6)));
+        CHECK(bc[3] == std::cos(Scalar(1e6)));
+        CHECK(std::isnan(bs[4]));
+        CHECK(bs[0] == std::sin(Scalar(0.5)));
+    }
 
     // atan2: random directions of random lengths (all octants), the axes, the diagonals, zero.
     std::uniform_real_distribution<double> ang(-T::pi, T::pi), len(-3, 3);

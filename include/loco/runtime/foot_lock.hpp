@@ -48,8 +48,9 @@
 //   polynomial atan2 per angle of its argument rotated by the animated angle, so the result is already on the
 //   branch nearest the animation; the middle angle as atan2(sin b, cos b), no asin). Both match the C library to a
 //   few ulp (tested); the stance test reads a flat table of the library's stance intervals made by create(). The
-//   lane loops are written so that they run as vector code on SSE2 and AVX2 targets too (sin/cos: no integer or
-//   control flow in the loop; atan2 and the branch choice: GNU vector types, LOCO_LANE_VECTORS).
+//   lane loops run as vector code on SSE2 and AVX2 targets and at -O2 too: with g++ and clang they are written on
+//   GNU vector types (LOCO_LANE_VECTORS); the portable loops (other compilers, LOCO_NO_LANE_VECTORS) have no integer
+//   arithmetic or control flow in the sin/cos loop, so -O3 vectorises that one anywhere.
 //   foot_points() keeps std::sin/cos, so the tests and offline/quality.hpp measure the result with an independent
 //   evaluation.
 // Units: metres, seconds, radians; positions in loco's world frame (z up). Buffers: `channels` is the caller's frame
@@ -251,76 +252,6 @@ inline Scalar round_small(Scalar v) noexcept {
     return (v + m) - m;
 }
 
-// s[i] = sin x[i], c[i] = cos x[i]; n a multiple of trig_lanes. The lane loop has no control flow and no integer
-// arithmetic (the quadrant comes from r = k - 4 round(k / 4) in {-2, ..., 2}, k mod 4 = r mod 4), so that compilers
-// vectorise it without masked instructions (SSE2, AVX2 as well as AVX-512).
-template <class Scalar>
-void fast_sincos(const Scalar* x, Scalar* s, Scalar* c, std::size_t n) noexcept {
-    using F = fast_trig<Scalar>;
-    constexpr Scalar two_over_pi = Scalar(0.636619772367581343075535053490057448);
-    for (std::size_t b = 0; b < n; b += trig_lanes) {
-        bool out_of_range = false;
-        for (std::size_t l = 0; l < trig_lanes; ++l) out_of_range |= !(std::abs(x[b + l]) <= Scalar(fast_trig_limit));
-        if (out_of_range) {  // huge or non-finite input in this block: the C library
-            for (std::size_t l = 0; l < trig_lanes; ++l) {
-                s[b + l] = std::sin(x[b + l]);
-                c[b + l] = std::cos(x[b + l]);
-            }
-            continue;
-        }
-        for (std::size_t l = 0; l < trig_lanes; ++l) {
-            const Scalar v = x[b + l];
-            const Scalar k = round_small(v * two_over_pi);
-            Scalar y = v - k * F::p1;
-            y -= k * F::p2;
-            y -= k * F::p3;
-            const Scalar z = y * y;
-            Scalar ps = Scalar(F::sin_coef[F::sin_terms - 1]);
-            for (int i = F::sin_terms - 2; i >= 0; --i) ps = ps * z + Scalar(F::sin_coef[i]);
-            Scalar pc = Scalar(F::cos_coef[F::cos_terms - 1]);
-            for (int i = F::cos_terms - 2; i >= 0; --i) pc = pc * z + Scalar(F::cos_coef[i]);
-            const Scalar sp = y + y * z * ps;
-            const Scalar cp = Scalar(1) + z * pc;
-            const Scalar r = k - Scalar(4) * round_small(k * Scalar(0.25));  // quadrant k mod 4 as -2 .. 2
-            const bool odd = std::abs(std::abs(r) - Scalar(1)) < Scalar(0.5);  // r = -1, 1: quadrants 1, 3 swap
-            const Scalar ss = odd ? cp : sp;
-            const Scalar cc = odd ? sp : cp;
-            s[b + l] = ss * (std::abs(r - Scalar(0.5)) > Scalar(1) ? Scalar(-1) : Scalar(1));  // r = -2, -1, 2: q 2, 3
-            c[b + l] = cc * (std::abs(r + Scalar(0.5)) > Scalar(1) ? Scalar(-1) : Scalar(1));  // r = -2, 1, 2: q 1, 2
-        }
-    }
-}
-
-// a[i] = atan2(y[i], x[i]) in [-pi, pi]; n a multiple of trig_lanes. atan2(0, 0) = 0. The portable lane loop: g++
-// vectorises it only where it can mask the arithmetic of its selects (AVX-512); fast_atan2 below is the same
-// arithmetic on GNU vector types where the compiler has them.
-template <class Scalar>
-void fast_atan2_portable(const Scalar* y, const Scalar* x, Scalar* a, std::size_t n) noexcept {
-    using T = scalar_traits<Scalar>;
-    constexpr int terms = fast_trig<Scalar>::atan_terms;
-    constexpr const double* coef = terms == 6 ? fast_atan_coef_float : fast_atan_coef_double;
-    constexpr Scalar tan_pi_8 = Scalar(0.414213562373095048801688724209698079);
-    constexpr Scalar quarter_pi = Scalar(0.785398163397448309615660845819875721);
-    for (std::size_t b = 0; b < n; b += trig_lanes)
-        for (std::size_t l = 0; l < trig_lanes; ++l) {
-            const Scalar yy = y[b + l], xx = x[b + l];
-            const Scalar ax = std::abs(xx), ay = std::abs(yy);
-            const Scalar mx = ax > ay ? ax : ay, mn = ax > ay ? ay : ax;
-            // z = r or (r - 1)/(r + 1) with r = mn/mx, as one division.
-            const bool big = mn > tan_pi_8 * mx;
-            const Scalar num = big ? mn - mx : mn, den = big ? mn + mx : mx;
-            const Scalar z = den > Scalar(0) ? num / den : Scalar(0);
-            const Scalar t = z * z;
-            Scalar p = Scalar(coef[terms - 1]);
-            for (int i = terms - 2; i >= 0; --i) p = p * t + Scalar(coef[i]);
-            Scalar v = z * p;
-            v = big ? v + quarter_pi : v;
-            v = ay > ax ? T::half_pi - v : v;
-            v = xx < Scalar(0) ? T::pi - v : v;
-            a[b + l] = yy < Scalar(0) ? -v : v;
-        }
-}
-
 #if defined(__GNUC__) && !defined(LOCO_NO_LANE_VECTORS)
 // GNU vector types (g++, clang): the portable loops' operations, element-wise IEEE arithmetic (bit-identical results
 // unless the compiler contracts a multiply-add differently; tests/quality/test_foot_lock.cpp compares both). ?: on
@@ -374,6 +305,129 @@ EIGEN_ALWAYS_INLINE void lane_abs(typename lane_block<Scalar>::type& r, const ty
 }
 #endif
 
+// s[i] = sin x[i], c[i] = cos x[i]; n a multiple of trig_lanes. The portable lane loop has no control flow and no
+// integer arithmetic (the quadrant comes from r = k - 4 round(k / 4) in {-2, ..., 2}, k mod 4 = r mod 4), so that
+// compilers vectorise it without masked instructions (SSE2, AVX2 as well as AVX-512) at -O3; fast_sincos below is
+// the same arithmetic on GNU vector types where the compiler has them (vector code at -O2 as well).
+template <class Scalar>
+void fast_sincos_portable(const Scalar* x, Scalar* s, Scalar* c, std::size_t n) noexcept {
+    using F = fast_trig<Scalar>;
+    constexpr Scalar two_over_pi = Scalar(0.636619772367581343075535053490057448);
+    for (std::size_t b = 0; b < n; b += trig_lanes) {
+        bool out_of_range = false;
+        for (std::size_t l = 0; l < trig_lanes; ++l) out_of_range |= !(std::abs(x[b + l]) <= Scalar(fast_trig_limit));
+        if (out_of_range) {  // huge or non-finite input in this block: the C library
+            for (std::size_t l = 0; l < trig_lanes; ++l) {
+                s[b + l] = std::sin(x[b + l]);
+                c[b + l] = std::cos(x[b + l]);
+            }
+            continue;
+        }
+        for (std::size_t l = 0; l < trig_lanes; ++l) {
+            const Scalar v = x[b + l];
+            const Scalar k = round_small(v * two_over_pi);
+            Scalar y = v - k * F::p1;
+            y -= k * F::p2;
+            y -= k * F::p3;
+            const Scalar z = y * y;
+            Scalar ps = Scalar(F::sin_coef[F::sin_terms - 1]);
+            for (int i = F::sin_terms - 2; i >= 0; --i) ps = ps * z + Scalar(F::sin_coef[i]);
+            Scalar pc = Scalar(F::cos_coef[F::cos_terms - 1]);
+            for (int i = F::cos_terms - 2; i >= 0; --i) pc = pc * z + Scalar(F::cos_coef[i]);
+            const Scalar sp = y + y * z * ps;
+            const Scalar cp = Scalar(1) + z * pc;
+            const Scalar r = k - Scalar(4) * round_small(k * Scalar(0.25));  // quadrant k mod 4 as -2 .. 2
+            const bool odd = std::abs(std::abs(r) - Scalar(1)) < Scalar(0.5);  // r = -1, 1: quadrants 1, 3 swap
+            const Scalar ss = odd ? cp : sp;
+            const Scalar cc = odd ? sp : cp;
+            s[b + l] = ss * (std::abs(r - Scalar(0.5)) > Scalar(1) ? Scalar(-1) : Scalar(1));  // r = -2, -1, 2: q 2, 3
+            c[b + l] = cc * (std::abs(r + Scalar(0.5)) > Scalar(1) ? Scalar(-1) : Scalar(1));  // r = -2, 1, 2: q 1, 2
+        }
+    }
+}
+
+// fast_sincos_portable's arithmetic on lane blocks (GNU vector types where available); the C library for a whole lane
+// block of trig_lanes with a huge or non-finite input, as there.
+template <class Scalar>
+void fast_sincos(const Scalar* x, Scalar* s, Scalar* c, std::size_t n) noexcept {
+#if defined(LOCO_LANE_VECTORS)
+    using F = fast_trig<Scalar>;
+    using V = typename lane_block<Scalar>::type;
+    constexpr Scalar two_over_pi = Scalar(0.636619772367581343075535053490057448);
+    constexpr Scalar m = F::round_magic;
+    for (std::size_t b = 0; b < n; b += trig_lanes) {
+        bool out_of_range = false;
+        for (std::size_t l = 0; l < trig_lanes; ++l) out_of_range |= !(std::abs(x[b + l]) <= Scalar(fast_trig_limit));
+        if (out_of_range) {
+            for (std::size_t l = 0; l < trig_lanes; ++l) {
+                s[b + l] = std::sin(x[b + l]);
+                c[b + l] = std::cos(x[b + l]);
+            }
+            continue;
+        }
+        for (std::size_t o = 0; o < trig_lanes; o += lane_block<Scalar>::width) {
+            V v;
+            lane_load(v, x + b + o);
+            const V k = (v * two_over_pi + m) - m;
+            V y = v - k * F::p1;
+            y -= k * F::p2;
+            y -= k * F::p3;
+            const V z = y * y;
+            V ps = V{} + Scalar(F::sin_coef[F::sin_terms - 1]);
+            for (int i = F::sin_terms - 2; i >= 0; --i) ps = ps * z + Scalar(F::sin_coef[i]);
+            V pc = V{} + Scalar(F::cos_coef[F::cos_terms - 1]);
+            for (int i = F::cos_terms - 2; i >= 0; --i) pc = pc * z + Scalar(F::cos_coef[i]);
+            const V sp = y + y * z * ps;
+            const V cp = Scalar(1) + z * pc;
+            const V r = k - Scalar(4) * ((k * Scalar(0.25) + m) - m);
+            V ar, odd_test, sin_test, cos_test;
+            lane_abs<Scalar>(ar, r);
+            lane_abs<Scalar>(odd_test, ar - Scalar(1));
+            lane_abs<Scalar>(sin_test, r - Scalar(0.5));
+            lane_abs<Scalar>(cos_test, r + Scalar(0.5));
+            const auto odd = odd_test < Scalar(0.5);
+            const V ss = odd ? cp : sp, cc = odd ? sp : cp;
+            const V so = sin_test > Scalar(1) ? -ss : ss, co = cos_test > Scalar(1) ? -cc : cc;
+            lane_store(s + b + o, so);
+            lane_store(c + b + o, co);
+        }
+    }
+#else
+    fast_sincos_portable<Scalar>(x, s, c, n);
+#endif
+}
+
+// a[i] = atan2(y[i], x[i]) in [-pi, pi]; n a multiple of trig_lanes. atan2(0, 0) = 0. The portable lane loop: g++
+// vectorises it only where it can mask the arithmetic of its selects (AVX-512); fast_atan2 below is the same
+// arithmetic on GNU vector types where the compiler has them.
+template <class Scalar>
+void fast_atan2_portable(const Scalar* y, const Scalar* x, Scalar* a, std::size_t n) noexcept {
+    using T = scalar_traits<Scalar>;
+    constexpr int terms = fast_trig<Scalar>::atan_terms;
+    constexpr const double* coef = terms == 6 ? fast_atan_coef_float : fast_atan_coef_double;
+    constexpr Scalar tan_pi_8 = Scalar(0.414213562373095048801688724209698079);
+    constexpr Scalar quarter_pi = Scalar(0.785398163397448309615660845819875721);
+    for (std::size_t b = 0; b < n; b += trig_lanes)
+        for (std::size_t l = 0; l < trig_lanes; ++l) {
+            const Scalar yy = y[b + l], xx = x[b + l];
+            const Scalar ax = std::abs(xx), ay = std::abs(yy);
+            const Scalar mx = ax > ay ? ax : ay, mn = ax > ay ? ay : ax;
+            // z = r or (r - 1)/(r + 1) with r = mn/mx, as one division.
+            const bool big = mn > tan_pi_8 * mx;
+            const Scalar num = big ? mn - mx : mn, den = big ? mn + mx : mx;
+            const Scalar z = den > Scalar(0) ? num / den : Scalar(0);
+            const Scalar t = z * z;
+            Scalar p = Scalar(coef[terms - 1]);
+            for (int i = terms - 2; i >= 0; --i) p = p * t + Scalar(coef[i]);
+            Scalar v = z * p;
+            v = big ? v + quarter_pi : v;
+            v = ay > ax ? T::half_pi - v : v;
+            v = xx < Scalar(0) ? T::pi - v : v;
+            a[b + l] = yy < Scalar(0) ? -v : v;
+        }
+}
+
+
 // fast_atan2_portable's arithmetic, one lane block per step (GNU vector types where available).
 template <class Scalar>
 void fast_atan2(const Scalar* y, const Scalar* x, Scalar* a, std::size_t n) noexcept {
@@ -426,16 +480,21 @@ template <class Scalar, bool Portable = false>
 void euler_nearest_batch(Scalar* y, Scalar* x, const Scalar* n, const Scalar* sn, const Scalar* cn, Scalar* out) noexcept {
     using T = scalar_traits<Scalar>;
     constexpr std::size_t L = euler_slot;
-    for (std::size_t l = 0; l < 3 * L; ++l) {
-        const Scalar yy = y[l], xx = x[l];
-        y[l] = yy * cn[l] - xx * sn[l];
-        x[l] = xx * cn[l] + yy * sn[l];
-    }
     Scalar dl[3 * L];
     constexpr Scalar inv_two_pi = Scalar(0.159154943091895335768883763372514362);
 #if defined(LOCO_LANE_VECTORS)
     if (!Portable) {
         using V = typename lane_block<Scalar>::type;
+        for (std::size_t o = 0; o < 3 * L; o += lane_block<Scalar>::width) {
+            V yy, xx, cv, sv;
+            lane_load(yy, y + o);
+            lane_load(xx, x + o);
+            lane_load(cv, cn + o);
+            lane_load(sv, sn + o);
+            const V ry = yy * cv - xx * sv, rx = xx * cv + yy * sv;
+            lane_store(y + o, ry);
+            lane_store(x + o, rx);
+        }
         fast_atan2<Scalar>(y, x, dl, 3 * L);
         for (std::size_t o = 0; o < L; o += lane_block<Scalar>::width) {
             V da, db, dc, na, nb, nc, abs_a, abs_b, abs_c;
@@ -466,6 +525,11 @@ void euler_nearest_batch(Scalar* y, Scalar* x, const Scalar* n, const Scalar* sn
         return;
     }
 #endif
+    for (std::size_t l = 0; l < 3 * L; ++l) {
+        const Scalar yy = y[l], xx = x[l];
+        y[l] = yy * cn[l] - xx * sn[l];
+        x[l] = xx * cn[l] + yy * sn[l];
+    }
     fast_atan2_portable<Scalar>(y, x, dl, 3 * L);
     for (std::size_t l = 0; l < L; ++l) {
         const Scalar da = dl[l], db = dl[L + l], dc = dl[2 * L + l];
