@@ -252,6 +252,14 @@ inline Scalar round_small(Scalar v) noexcept {
     return (v + m) - m;
 }
 
+// Whether all trig_lanes values of a lane block are finite with |x| <= fast_trig_limit (fast_sincos' range).
+template <class Scalar>
+inline bool in_fast_trig_range(const Scalar* x) noexcept {
+    bool out = false;
+    for (std::size_t l = 0; l < trig_lanes; ++l) out |= !(std::abs(x[l]) <= Scalar(fast_trig_limit));
+    return !out;
+}
+
 #if defined(__GNUC__) && !defined(LOCO_NO_LANE_VECTORS)
 // GNU vector types (g++, clang): the portable loops' operations, element-wise IEEE arithmetic (bit-identical results
 // unless the compiler contracts a multiply-add differently; tests/quality/test_foot_lock.cpp compares both). ?: on
@@ -303,6 +311,12 @@ EIGEN_ALWAYS_INLINE void lane_abs(typename lane_block<Scalar>::type& r, const ty
     const B sign = (B)(-zero);  // -0: only the sign bits set
     r = (V)((B)v & ~sign);
 }
+// r = round_small(v) lane-wise.
+template <class Scalar>
+EIGEN_ALWAYS_INLINE void lane_round_small(typename lane_block<Scalar>::type& r, const typename lane_block<Scalar>::type& v) noexcept {
+    constexpr Scalar m = fast_trig<Scalar>::round_magic;
+    r = (v + m) - m;
+}
 #endif
 
 // s[i] = sin x[i], c[i] = cos x[i]; n a multiple of trig_lanes. The portable lane loop has no control flow and no
@@ -314,9 +328,7 @@ void fast_sincos_portable(const Scalar* x, Scalar* s, Scalar* c, std::size_t n) 
     using F = fast_trig<Scalar>;
     constexpr Scalar two_over_pi = Scalar(0.636619772367581343075535053490057448);
     for (std::size_t b = 0; b < n; b += trig_lanes) {
-        bool out_of_range = false;
-        for (std::size_t l = 0; l < trig_lanes; ++l) out_of_range |= !(std::abs(x[b + l]) <= Scalar(fast_trig_limit));
-        if (out_of_range) {  // huge or non-finite input in this block: the C library
+        if (!in_fast_trig_range(x + b)) {  // huge or non-finite input in this block: the C library
             for (std::size_t l = 0; l < trig_lanes; ++l) {
                 s[b + l] = std::sin(x[b + l]);
                 c[b + l] = std::cos(x[b + l]);
@@ -354,21 +366,15 @@ void fast_sincos(const Scalar* x, Scalar* s, Scalar* c, std::size_t n) noexcept 
     using F = fast_trig<Scalar>;
     using V = typename lane_block<Scalar>::type;
     constexpr Scalar two_over_pi = Scalar(0.636619772367581343075535053490057448);
-    constexpr Scalar m = F::round_magic;
     for (std::size_t b = 0; b < n; b += trig_lanes) {
-        bool out_of_range = false;
-        for (std::size_t l = 0; l < trig_lanes; ++l) out_of_range |= !(std::abs(x[b + l]) <= Scalar(fast_trig_limit));
-        if (out_of_range) {
-            for (std::size_t l = 0; l < trig_lanes; ++l) {
-                s[b + l] = std::sin(x[b + l]);
-                c[b + l] = std::cos(x[b + l]);
-            }
+        if (!in_fast_trig_range(x + b)) {  // the portable loop's C-library block
+            fast_sincos_portable<Scalar>(x + b, s + b, c + b, trig_lanes);
             continue;
         }
         for (std::size_t o = 0; o < trig_lanes; o += lane_block<Scalar>::width) {
-            V v;
+            V v, k, k4;
             lane_load(v, x + b + o);
-            const V k = (v * two_over_pi + m) - m;
+            lane_round_small<Scalar>(k, v * two_over_pi);
             V y = v - k * F::p1;
             y -= k * F::p2;
             y -= k * F::p3;
@@ -379,7 +385,8 @@ void fast_sincos(const Scalar* x, Scalar* s, Scalar* c, std::size_t n) noexcept 
             for (int i = F::cos_terms - 2; i >= 0; --i) pc = pc * z + Scalar(F::cos_coef[i]);
             const V sp = y + y * z * ps;
             const V cp = Scalar(1) + z * pc;
-            const V r = k - Scalar(4) * ((k * Scalar(0.25) + m) - m);
+            lane_round_small<Scalar>(k4, k * Scalar(0.25));
+            const V r = k - Scalar(4) * k4;
             V ar, odd_test, sin_test, cos_test;
             lane_abs<Scalar>(ar, r);
             lane_abs<Scalar>(odd_test, ar - Scalar(1));
@@ -427,7 +434,6 @@ void fast_atan2_portable(const Scalar* y, const Scalar* x, Scalar* a, std::size_
         }
 }
 
-
 // fast_atan2_portable's arithmetic, one lane block per step (GNU vector types where available).
 template <class Scalar>
 void fast_atan2(const Scalar* y, const Scalar* x, Scalar* a, std::size_t n) noexcept {
@@ -448,7 +454,8 @@ void fast_atan2(const Scalar* y, const Scalar* x, Scalar* a, std::size_t n) noex
         const V mx = x_major ? ax : ay, mn = x_major ? ay : ax;
         const auto big = mn > tan_pi_8 * mx;
         const V num = big ? mn - mx : mn, den = big ? mn + mx : mx;
-        const V z = den > Scalar(0) ? num / (den > Scalar(0) ? den : V{} + Scalar(1)) : V{};
+        const auto positive = den > Scalar(0);
+        const V z = positive ? num / (positive ? den : V{} + Scalar(1)) : V{};  // no 0/0 computed in blended-out lanes
         const V t = z * z;
         V p = V{} + Scalar(coef[terms - 1]);
         for (int i = terms - 2; i >= 0; --i) p = p * t + Scalar(coef[i]);
@@ -511,7 +518,9 @@ void euler_nearest_batch(Scalar* y, Scalar* x, const Scalar* n, const Scalar* sn
             const V aa = da > Scalar(0) ? da - T::pi : da + T::pi;
             const V ac = dc > Scalar(0) ? dc - T::pi : dc + T::pi;
             const V t = T::pi - Scalar(2) * nb - db;
-            const V ab = t - T::two_pi * ((t * inv_two_pi + fast_trig<Scalar>::round_magic) - fast_trig<Scalar>::round_magic);
+            V turns;
+            lane_round_small<Scalar>(turns, t * inv_two_pi);
+            const V ab = t - T::two_pi * turns;
             lane_abs<Scalar>(abs_a, aa);
             lane_abs<Scalar>(abs_b, ab);
             lane_abs<Scalar>(abs_c, ac);
@@ -592,19 +601,6 @@ EIGEN_ALWAYS_INLINE Eigen::Matrix<Scalar, 3, 3> mul3(const Eigen::Matrix<Scalar,
     Scalar* C = r.data();
     for (int j = 0; j < 3; ++j)
         for (int i = 0; i < 3; ++i) C[i + 3 * j] = A[i] * B[3 * j] + A[i + 3] * B[3 * j + 1] + A[i + 6] * B[3 * j + 2];
-    return r;
-}
-// a^T b.
-template <class Scalar>
-EIGEN_ALWAYS_INLINE Eigen::Matrix<Scalar, 3, 3> tmul3(const Eigen::Matrix<Scalar, 3, 3>& a,
-                                                      const Eigen::Matrix<Scalar, 3, 3>& b) noexcept {
-    Eigen::Matrix<Scalar, 3, 3> r;
-    const Scalar* A = a.data();
-    const Scalar* B = b.data();
-    Scalar* C = r.data();
-    for (int j = 0; j < 3; ++j)
-        for (int i = 0; i < 3; ++i)
-            C[i + 3 * j] = A[3 * i] * B[3 * j] + A[3 * i + 1] * B[3 * j + 1] + A[3 * i + 2] * B[3 * j + 2];
     return r;
 }
 template <class Scalar>
@@ -923,7 +919,7 @@ private:
     // blended_stance() of both feet (the same sums in the same order) from the flat table, one pass over the blend.
     void stance_both(const blend_weights<Scalar>& b, Scalar phi, bool* stance) const noexcept {
         Scalar sum[2] = {0, 0};
-        const std::size_t n = m_stance.size() / (2 * (m_stance_slots ? m_stance_slots : 1));
+        const std::size_t n = m_lib->sample_count();
         for (int i = 0; i < b.count && i < 4; ++i) {
             const auto k = static_cast<std::size_t>(i);
             const int sample = b.samples[k];
@@ -1153,7 +1149,6 @@ private:
         }
     }
 
-
     // The lock state machine of one active foot (header comment: lock, release), from the animated leg's points.
     // Writes the horizontal correction to apply into d; returns false when the foot ends the frame free.
     bool update_state(foot_lock_foot<Scalar>& f, const leg_points& p, Scalar reach, Scalar dt,
@@ -1226,14 +1221,6 @@ private:
             f.fade = Scalar(0);
             d[0] = d[1] = Scalar(0);
         }
-    }
-
-    // `a` moved by a multiple of 2 pi to within pi of `near` (align_branch without fmod for nearby values).
-    static Scalar align_near(Scalar a, Scalar near) noexcept {
-        using T = scalar_traits<Scalar>;
-        const Scalar diff = a - near;
-        if (!(std::abs(diff) < Scalar(1e5))) return align_branch(a, near);
-        return near + (diff - T::two_pi * detail::round_small(diff * Scalar(1 / (2 * 3.14159265358979323846))));
     }
 
     const motion_library<Scalar>* m_lib = nullptr;  // not owned; must outlive the foot lock
