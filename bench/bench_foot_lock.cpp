@@ -83,9 +83,33 @@ void bm_step(benchmark::State& state) {
     if (Lock) state.counters["left_locked_fraction"] = static_cast<double>(locked) / static_cast<double>(i ? i : 1);
 }
 
+// A lock-off step followed by the foot lock run by hand through apply_path() (the integration that foot_lock.hpp's
+// header describes; with Path automatic the same work as step/*/with_foot_lock): the two paths compared inside a step.
+template <class Scalar, loco::foot_lock_path Path>
+void bm_step_by_hand(benchmark::State& state) {
+    const auto& s = setup<Scalar>::get();
+    loco::controller_context<Scalar> ctx;
+    if (!s.ctrl->resize(ctx)) setup<Scalar>::fail("resize");
+    std::vector<Scalar> ch(s.lib.dof_count(), Scalar(0));
+    loco::root_transform<Scalar> root;
+    loco::foot_lock_state<Scalar> fls;
+    const Scalar dt = Scalar(1) / Scalar(60);
+    std::size_t i = 0;
+    for (auto _ : state) {
+        const auto rep = s.ctrl->step(ctx, dt, drift<Scalar>(i++), loco::span<Scalar>(ch), root);
+        const auto lr = s.lock->apply_path(Path, fls, rep.blend, rep.phase, dt, root, loco::span<Scalar>(ch));
+        benchmark::DoNotOptimize(lr);
+        benchmark::DoNotOptimize(ch.data());
+        benchmark::DoNotOptimize(root);
+        benchmark::ClobberMemory();
+    }
+    state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
+}
+
 // The foot lock alone: apply() on a recorded sequence of 600 controller frames (blend, phase, root, pose), the pose
-// row restored before each call (a 66-scalar copy, included in the figure).
-template <class Scalar>
+// row restored before each call (a 66-scalar copy, included in the figure). Path: apply_path()'s choice (automatic:
+// apply(), both legs side by side where both are active; per_leg: the legs one after the other).
+template <class Scalar, loco::foot_lock_path Path>
 void bm_apply_only(benchmark::State& state) {
     const auto& s = setup<Scalar>::get();
     loco::controller_context<Scalar> ctx;
@@ -106,7 +130,7 @@ void bm_apply_only(benchmark::State& state) {
     std::size_t f = 0, active = 0;
     for (auto _ : state) {
         std::copy(rows.begin() + static_cast<std::ptrdiff_t>(f * dofs), rows.begin() + static_cast<std::ptrdiff_t>((f + 1) * dofs), ch.begin());
-        const auto lr = s.lock->apply(fls, blends[f], phases[f], dt, roots[f], loco::span<Scalar>(ch));
+        const auto lr = s.lock->apply_path(Path, fls, blends[f], phases[f], dt, roots[f], loco::span<Scalar>(ch));
         active += (lr.mode[0] != loco::foot_lock_mode::free ? 1 : 0) + (lr.mode[1] != loco::foot_lock_mode::free ? 1 : 0);
         benchmark::DoNotOptimize(ch.data());
         benchmark::ClobberMemory();
@@ -126,5 +150,11 @@ BENCHMARK_TEMPLATE(bm_step, float, false)->Name("step/float/plain");
 BENCHMARK_TEMPLATE(bm_step, float, true)->Name("step/float/with_foot_lock");
 BENCHMARK_TEMPLATE(bm_step, double, false)->Name("step/double/plain");
 BENCHMARK_TEMPLATE(bm_step, double, true)->Name("step/double/with_foot_lock");
-BENCHMARK_TEMPLATE(bm_apply_only, float)->Name("foot_lock_only/float");
-BENCHMARK_TEMPLATE(bm_apply_only, double)->Name("foot_lock_only/double");
+BENCHMARK_TEMPLATE(bm_step_by_hand, float, loco::foot_lock_path::automatic)->Name("step/float/lock_by_hand");
+BENCHMARK_TEMPLATE(bm_step_by_hand, float, loco::foot_lock_path::per_leg)->Name("step/float/lock_by_hand/per_leg");
+BENCHMARK_TEMPLATE(bm_step_by_hand, double, loco::foot_lock_path::automatic)->Name("step/double/lock_by_hand");
+BENCHMARK_TEMPLATE(bm_step_by_hand, double, loco::foot_lock_path::per_leg)->Name("step/double/lock_by_hand/per_leg");
+BENCHMARK_TEMPLATE(bm_apply_only, float, loco::foot_lock_path::automatic)->Name("foot_lock_only/float");
+BENCHMARK_TEMPLATE(bm_apply_only, double, loco::foot_lock_path::automatic)->Name("foot_lock_only/double");
+BENCHMARK_TEMPLATE(bm_apply_only, float, loco::foot_lock_path::per_leg)->Name("foot_lock_only/float/per_leg");
+BENCHMARK_TEMPLATE(bm_apply_only, double, loco::foot_lock_path::per_leg)->Name("foot_lock_only/double/per_leg");

@@ -535,6 +535,197 @@ TEST_CASE_TEMPLATE("foot lock: the lane-batched Euler angles (euler_args + euler
 #endif
 }
 
+TEST_CASE_TEMPLATE("foot lock: both legs side by side (the paired path) give the per-leg result", Scalar, float, double) {
+    quality_fixture<Scalar> fx;
+#if defined(LOCO_LANE_VECTORS)
+    REQUIRE(fx.lock->paired());  // the synthetic library's legs have the same chain
+#else
+    REQUIRE_FALSE(fx.lock->paired());
+#endif
+    loco::controller_context<Scalar> ctx;
+    REQUIRE(fx.ctrl->resize(ctx));
+    loco::foot_lock_state<Scalar> ref;  // the per-leg path's state, which every frame starts from
+    std::vector<Scalar> ch(fx.lib.dof_count(), Scalar(0)), a, b, c;
+    loco::root_transform<Scalar> root;
+    const Scalar dt = Scalar(1) / Scalar(60);
+    const double tol = std::is_same<Scalar, float>::value ? 2e-5 : 1e-12;  // rad; where multiply-adds are contracted
+    std::size_t both_solved = 0, identical = 0, compared = 0;
+    double worst = 0, worst_anchor = 0;
+    for (std::size_t f = 0; f < 660; ++f) {
+        const double t = static_cast<double>(f) / 60;
+        segment cmd = k_mixed.front();
+        for (const auto& sg : k_mixed)
+            if (sg.t <= t) cmd = sg;
+        const auto rep = fx.ctrl->step(ctx, dt, {{Scalar(cmd.v), Scalar(cmd.omega), Scalar(cmd.v_lateral)}},
+                                       loco::span<Scalar>(ch), root);
+        a = b = c = ch;
+        loco::foot_lock_state<Scalar> sa = ref, sc = ref;
+        const auto ra = fx.lock->apply(sa, rep.blend, rep.phase, dt, root, loco::span<Scalar>(a));
+        const auto rb = fx.lock->apply_path(loco::foot_lock_path::per_leg, ref, rep.blend, rep.phase, dt, root, loco::span<Scalar>(b));
+        const auto rc = fx.lock->apply_path(loco::foot_lock_path::paired_fallback, sc, rep.blend, rep.phase, dt, root,
+                                            loco::span<Scalar>(c));
+        both_solved += (rb.mode[0] != loco::foot_lock_mode::free && rb.mode[1] != loco::foot_lock_mode::free) ? 1 : 0;
+        for (std::size_t i = 0; i < ch.size(); ++i) {
+            for (const Scalar x : {a[i], c[i]}) {
+                worst = std::max(worst, std::abs(static_cast<double>(x) - static_cast<double>(b[i])));
+                identical += x == b[i] ? 1 : 0;
+                ++compared;
+            }
+        }
+        for (std::size_t si = 0; si < 2; ++si) {
+            CHECK(ra.mode[si] == rb.mode[si]);
+            CHECK(rc.mode[si] == rb.mode[si]);
+            CHECK(ra.released[si] == rb.released[si]);
+            CHECK(ra.stance[si] == rb.stance[si]);
+            CHECK(sa.feet[si].toe_support == ref.feet[si].toe_support);
+            for (std::size_t k = 0; k < 3; ++k)
+                for (const auto* s2 : {&sa, &sc})
+                    worst_anchor = std::max(worst_anchor, std::abs(static_cast<double>(s2->feet[si].anchor[k]) -
+                                                                   static_cast<double>(ref.feet[si].anchor[k])));
+        }
+    }
+    MESSAGE(both_solved << " frames with both legs locked or fading; " << identical << " of " << compared
+                        << " channel values identical to the per-leg path, worst difference " << worst << " rad, anchors "
+                        << worst_anchor << " m");
+    CHECK(both_solved > 200);
+    CHECK(worst <= tol);
+    CHECK(worst_anchor <= tol);
+#if !defined(__FMA__)
+    CHECK(identical == compared);  // no contraction possible: the same IEEE operations in the same order
+#endif
+}
+
+#if defined(LOCO_LANE_VECTORS)
+TEST_CASE_TEMPLATE("foot lock: the lane-wise leg IK agrees with lock_leg_ik and flags its degenerate cases", Scalar, float, double) {
+    using vec3 = typename loco::scalar_traits<Scalar>::vec3;
+    using V = loco::detail::pair_v<Scalar>;
+    std::mt19937_64 rng(loco_test::logged_seed(11, "leg pairs"));
+    std::uniform_real_distribution<double> u(-1, 1);
+    auto rnd = [&](double scale) {
+        return vec3(static_cast<Scalar>(scale * u(rng)), static_cast<Scalar>(scale * u(rng)), static_cast<Scalar>(scale * u(rng)));
+    };
+    // One call on two legs; returns the bad mask's lanes and the per-leg deltas' worst difference.
+    struct leg {
+        vec3 hip, knee, ankle, toe;
+        Scalar d[2];
+        Scalar reach;
+    };
+    auto solve = [](const leg (&g)[2], bool (&bad)[2], double& worst, int& identical) {
+        V hip[3], knee[3], ank[3], toe[3], dx, dy, reach, len[5];
+        loco::detail::two_bone_lengths<Scalar> ls[2];
+        for (std::size_t s = 0; s < 2; ++s)
+            ls[s] = loco::detail::two_bone_lengths<Scalar>::from_squares(loco::detail::dot3<Scalar>(g[s].knee - g[s].hip, g[s].knee - g[s].hip),
+                                                                       loco::detail::dot3<Scalar>(g[s].ankle - g[s].knee, g[s].ankle - g[s].knee));
+        for (int i = 0; i < 3; ++i) {
+            loco::detail::pair_load<Scalar>(hip[i], g[0].hip[i], g[1].hip[i]);
+            loco::detail::pair_load<Scalar>(knee[i], g[0].knee[i], g[1].knee[i]);
+            loco::detail::pair_load<Scalar>(ank[i], g[0].ankle[i], g[1].ankle[i]);
+            loco::detail::pair_load<Scalar>(toe[i], g[0].toe[i], g[1].toe[i]);
+        }
+        loco::detail::pair_load<Scalar>(dx, g[0].d[0], g[1].d[0]);
+        loco::detail::pair_load<Scalar>(dy, g[0].d[1], g[1].d[1]);
+        loco::detail::pair_load<Scalar>(reach, g[0].reach, g[1].reach);
+        loco::detail::pair_load<Scalar>(len[0], ls[0].l1, ls[1].l1);
+        loco::detail::pair_load<Scalar>(len[1], ls[0].l2, ls[1].l2);
+        loco::detail::pair_load<Scalar>(len[2], ls[0].l1s, ls[1].l1s);
+        loco::detail::pair_load<Scalar>(len[3], ls[0].l2s, ls[1].l2s);
+        loco::detail::pair_load<Scalar>(len[4], std::abs(ls[0].l1 - ls[0].l2), std::abs(ls[1].l1 - ls[1].l2));
+        V D1[9], D2[9];
+        loco::detail::pair_mask<Scalar> m;
+        loco::detail::lock_leg_ik_pair<Scalar>(m, hip, knee, ank, toe, dx, dy, reach, len, D1, D2);
+        for (std::size_t s = 0; s < 2; ++s) {
+            bad[s] = m[s] != 0;
+            if (bad[s]) continue;
+            const auto ref = loco::detail::lock_leg_ik<Scalar>(g[s].hip, g[s].knee, g[s].ankle, g[s].toe, g[s].d, g[s].reach, ls[s]);
+            for (int e = 0; e < 9; ++e) {
+                const Scalar got[2] = {D1[e][s], D2[e][s]};
+                const Scalar want[2] = {ref.root_delta.data()[e], ref.mid_delta.data()[e]};
+                for (int q = 0; q < 2; ++q) {
+                    worst = std::max(worst, std::abs(static_cast<double>(got[q]) - static_cast<double>(want[q])));
+                    identical += got[q] == want[q] ? 1 : 0;
+                }
+            }
+        }
+    };
+    double worst = 0;
+    int identical = 0, regular = 0;
+    for (int trial = 0; trial < 400; ++trial) {
+        leg g[2];
+        for (auto& x : g) {
+            x.hip = rnd(1);
+            x.knee = x.hip + vec3(0, 0, Scalar(-0.45)) + rnd(0.15);
+            x.ankle = x.knee + vec3(0, 0, Scalar(-0.42)) + rnd(0.15);
+            x.toe = x.ankle + vec3(Scalar(0.15), 0, Scalar(-0.05)) + rnd(0.03);
+            x.d[0] = static_cast<Scalar>(0.1 * u(rng));
+            x.d[1] = static_cast<Scalar>(0.1 * u(rng));
+            x.reach = Scalar(0.995) * ((x.knee - x.hip).norm() + (x.ankle - x.knee).norm());
+        }
+        bool bad[2];
+        solve(g, bad, worst, identical);
+        CHECK_FALSE(bad[0]);
+        CHECK_FALSE(bad[1]);
+        regular += (bad[0] ? 0 : 1) + (bad[1] ? 0 : 1);
+    }
+    const double tol = std::is_same<Scalar, float>::value ? 5e-5 : 1e-13;  // where multiply-adds are contracted
+    MESSAGE("regular legs: " << identical << " of " << regular * 18 << " delta entries identical, worst " << worst);
+    CHECK(worst <= tol);
+#if !defined(__FMA__)
+    CHECK(identical == regular * 18);
+#endif
+    // Degenerate cases, each in one lane next to a regular leg in the other. A straight leg with the foot pointing
+    // along it and no correction: no bend plane (two_bone_ik_rotations falls back to any perpendicular) -> flagged.
+    leg normal;
+    normal.hip = vec3(0, Scalar(0.1), Scalar(0.9));
+    normal.knee = vec3(Scalar(0.02), Scalar(0.1), Scalar(0.47));
+    normal.ankle = vec3(0, Scalar(0.1), Scalar(0.05));
+    normal.toe = vec3(Scalar(0.15), Scalar(0.1), 0);
+    normal.d[0] = Scalar(0.03);
+    normal.d[1] = Scalar(-0.01);
+    normal.reach = Scalar(0.995) * ((normal.knee - normal.hip).norm() + (normal.ankle - normal.knee).norm());
+    leg straight;
+    straight.hip = vec3(0, 0, 1);
+    straight.knee = vec3(0, 0, Scalar(0.5));
+    straight.ankle = vec3(0, 0, 0);
+    straight.toe = vec3(0, 0, Scalar(-0.1));
+    straight.d[0] = straight.d[1] = 0;
+    straight.reach = 2;
+    // The thigh pointing one way and the target straight the other way at full stretch (reach not limiting): the
+    // new thigh is the old one turned by a half turn (rotation_between's opposite-directions case) -> flagged.
+    leg turned;
+    turned.hip = vec3(0, 0, 0);
+    turned.knee = vec3(Scalar(0.5), 0, 0);
+    turned.ankle = vec3(Scalar(0.1), 0, 0);
+    turned.toe = vec3(Scalar(0.1), 0, Scalar(-0.1));
+    turned.d[0] = Scalar(-1);
+    turned.d[1] = 0;
+    turned.reach = 10;
+    // The target on the hip: place_two_bone's invalid input -> identity deltas, as per leg (not flagged).
+    leg folded;
+    folded.hip = vec3(0, 0, 0);
+    folded.knee = vec3(Scalar(0.4), 0, 0);
+    folded.ankle = vec3(0, 0, 0);
+    folded.toe = vec3(0, Scalar(0.1), 0);
+    folded.d[0] = folded.d[1] = 0;
+    folded.reach = 2;
+    for (int lane = 0; lane < 2; ++lane) {
+        for (int which = 0; which < 3; ++which) {
+            const leg& odd = which == 0 ? straight : (which == 1 ? turned : folded);
+            leg g[2] = {normal, normal};
+            g[lane] = odd;
+            bool bad[2];
+            double w = 0;
+            int same = 0;
+            solve(g, bad, w, same);
+            CAPTURE(lane);
+            CAPTURE(which);
+            CHECK(bad[lane] == (which != 2));
+            CHECK_FALSE(bad[1 - lane]);
+            CHECK(w <= tol);
+        }
+    }
+}
+#endif
+
 // 2000 float steps of a slowly varying walk with a gentle curve; `step(frame, v)` runs one frame and returns whether
 // the left foot is locked. Checks that no frame allocates and that the lock was really exercised.
 template <class Step>

@@ -47,7 +47,12 @@
 //   angles of hip, knee and ankle of both legs one lane batch (detail::euler_args, detail::euler_nearest_batch: one
 //   polynomial atan2 per angle of its argument rotated by the animated angle, so the result is already on the
 //   branch nearest the animation; the middle angle as atan2(sin b, cos b), no asin). Both match the C library to a
-//   few ulp (tested); the stance test reads a flat table of the library's stance intervals made by create(). The
+//   few ulp (tested); the stance test reads a flat table of the library's stance intervals made by create(). When
+//   both legs are locked or fading and have the same chain (foot_lock::paired(); g++ and clang), their forward
+//   kinematics and IK run side by side in the two lanes of a 16-byte vector (detail::pair_v), the same operations
+//   in the same order as one leg at a time (bit-identical where no multiply-add is contracted; tested): about 40 ns
+//   less per step than the legs one after the other (bench_foot_lock, AVX-512); a frame in which a solving leg
+//   meets one of the IK's degenerate cases takes the per-leg path (foot_lock_path). The
 //   lane loops run as vector code on SSE2 and AVX2 targets and at -O2 too: with g++ and clang they are written on
 //   GNU vector types (LOCO_LANE_VECTORS); the portable loops (other compilers, LOCO_NO_LANE_VECTORS) have no integer
 //   arithmetic or control flow in the sin/cos loop, so -O3 vectorises that one anywhere.
@@ -75,12 +80,17 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#if defined(__GNUC__) && !defined(LOCO_NO_LANE_VECTORS) && (defined(__SSE__) || defined(__SSE2__))
+#include <immintrin.h>
+#endif
+
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -110,6 +120,15 @@ inline const char* to_string(foot_lock_mode m) noexcept {
 
 // Why a lock ended early (or none).
 enum class foot_lock_release : std::uint8_t { none, stance_end, max_correction, reach };
+
+// How foot_lock::apply_path() computes a frame (apply() is automatic; the others are for tests and benchmarks).
+enum class foot_lock_path : std::uint8_t {
+    automatic,        // both legs side by side in the lanes of a vector when both are active and foot_lock::paired(),
+                      // else one after the other
+    per_leg,          // the legs one after the other (the reference of the paired path)
+    paired_fallback,  // paired forward kinematics, then the per-leg IK: what a paired frame does when a solving leg
+                      // meets a degenerate case of the IK
+};
 
 template <class Scalar>
 struct foot_lock_foot {
@@ -316,6 +335,58 @@ template <class Scalar>
 EIGEN_ALWAYS_INLINE void lane_round_small(typename lane_block<Scalar>::type& r, const typename lane_block<Scalar>::type& v) noexcept {
     constexpr Scalar m = fast_trig<Scalar>::round_magic;
     r = (v + m) - m;
+}
+
+// The two legs side by side (the foot lock's paired path, foot_lock::run_legs): lane 0 the left leg, lane 1 the
+// right one, in a 16-byte vector (float: lanes 2 and 3 repeat 0 and 1, so that every lane holds a leg's value).
+template <class Scalar>
+struct leg_pair;
+template <>
+struct leg_pair<float> {
+    typedef float type __attribute__((vector_size(16)));
+};
+template <>
+struct leg_pair<double> {
+    typedef double type __attribute__((vector_size(16)));
+};
+template <class Scalar>
+using pair_v = typename leg_pair<Scalar>::type;
+template <class Scalar>
+using pair_mask = decltype(pair_v<Scalar>{} < pair_v<Scalar>{});
+// v = (p[0], p[1]) in lanes 0 and 1 (and repeated).
+template <class Scalar>
+EIGEN_ALWAYS_INLINE void pair_load(pair_v<Scalar>& v, const Scalar* p) noexcept {
+    constexpr std::size_t w = sizeof(pair_v<Scalar>) / sizeof(Scalar);
+    for (std::size_t l = 0; l < w; ++l) v[l] = p[l & 1];
+}
+template <class Scalar>
+EIGEN_ALWAYS_INLINE void pair_load(pair_v<Scalar>& v, Scalar a, Scalar b) noexcept {
+    const Scalar ab[2] = {a, b};
+    pair_load<Scalar>(v, ab);
+}
+// p[0], p[1] = lanes 0 and 1.
+template <class Scalar>
+EIGEN_ALWAYS_INLINE void pair_store(Scalar* p, const pair_v<Scalar>& v) noexcept {
+    std::memcpy(p, &v, 2 * sizeof(Scalar));
+}
+// r = sqrt(v) lane-wise (correctly rounded, as std::sqrt).
+EIGEN_ALWAYS_INLINE void pair_sqrt(pair_v<float>& r, const pair_v<float>& v) noexcept {
+#if defined(__SSE__)
+    r = (pair_v<float>)_mm_sqrt_ps((__m128)v);
+#else
+    pair_load<float>(r, std::sqrt(v[0]), std::sqrt(v[1]));
+#endif
+}
+EIGEN_ALWAYS_INLINE void pair_sqrt(pair_v<double>& r, const pair_v<double>& v) noexcept {
+#if defined(__SSE2__)
+    r = (pair_v<double>)_mm_sqrt_pd((__m128d)v);
+#else
+    pair_load<double>(r, std::sqrt(v[0]), std::sqrt(v[1]));
+#endif
+}
+template <class Scalar>
+EIGEN_ALWAYS_INLINE bool pair_any(const pair_mask<Scalar>& m) noexcept {
+    return (m[0] | m[1]) != 0;
 }
 #endif
 
@@ -590,6 +661,56 @@ void euler_args(int order_code, const Eigen::Matrix<Scalar, 3, 3>& a, const Eige
         default: euler_args_fixed<Scalar, 2, 1, 0>(A, B, y, x, l); break;
     }
 }
+#if defined(LOCO_LANE_VECTORS)
+// Entry (i, j) of A^T B (column i of A . column j of B; euler_args_fixed's r(i, j)) for both legs.
+template <class Scalar>
+EIGEN_ALWAYS_INLINE void pair_entry(pair_v<Scalar>& r, const pair_v<Scalar>* A, const pair_v<Scalar>* B, int i, int j) noexcept {
+    r = A[3 * i] * B[3 * j] + A[3 * i + 1] * B[3 * j + 1] + A[3 * i + 2] * B[3 * j + 2];
+}
+// euler_args_fixed for both legs at once: A, B the two legs' matrices side by side (pair_v, column-major, 9 each);
+// writes lanes l (left) and l + 1 (right). The same operations in the same order, lane-wise.
+template <class Scalar, int I, int J, int K>
+EIGEN_ALWAYS_INLINE void euler_args_pair_fixed(const pair_v<Scalar>* A, const pair_v<Scalar>* B, Scalar* y, Scalar* x,
+                                               std::size_t l) noexcept {
+    using T = scalar_traits<Scalar>;
+    using V = pair_v<Scalar>;
+    constexpr Scalar sg = ((J - I + 3) % 3 == 1) ? Scalar(1) : Scalar(-1);
+    constexpr std::size_t L8 = euler_slot;
+    V rik, rii, rij, rjk, rkj, rkk, rjj;
+    pair_entry<Scalar>(rik, A, B, I, K);
+    pair_entry<Scalar>(rii, A, B, I, I);
+    pair_entry<Scalar>(rij, A, B, I, J);
+    pair_entry<Scalar>(rjk, A, B, J, K);
+    pair_entry<Scalar>(rkj, A, B, K, J);
+    pair_entry<Scalar>(rkk, A, B, K, K);
+    pair_entry<Scalar>(rjj, A, B, J, J);
+    const V sb = sg * rik;
+    const V abs_sb = sb < Scalar(0) ? -sb : sb;
+    const auto regular = abs_sb < Scalar(1) - Scalar(16) * T::epsilon();
+    const V y0 = regular ? -sg * rjk : sg * rkj, x0 = regular ? rkk : rjj;
+    V x1;
+    pair_sqrt(x1, V(rii * rii + rij * rij));
+    const V y2 = regular ? -sg * rij : V{}, x2 = regular ? rii : V{} + Scalar(1);
+    pair_store<Scalar>(y + l, y0);
+    pair_store<Scalar>(x + l, x0);
+    pair_store<Scalar>(y + L8 + l, sb);
+    pair_store<Scalar>(x + L8 + l, x1);
+    pair_store<Scalar>(y + 2 * L8 + l, y2);
+    pair_store<Scalar>(x + 2 * L8 + l, x2);
+}
+template <class Scalar>
+void euler_args_pair(int order_code, const pair_v<Scalar>* A, const pair_v<Scalar>* B, Scalar* y, Scalar* x,
+                     std::size_t l) noexcept {
+    switch (order_code) {
+        case 5: euler_args_pair_fixed<Scalar, 0, 1, 2>(A, B, y, x, l); break;
+        case 7: euler_args_pair_fixed<Scalar, 0, 2, 1>(A, B, y, x, l); break;
+        case 11: euler_args_pair_fixed<Scalar, 1, 0, 2>(A, B, y, x, l); break;
+        case 15: euler_args_pair_fixed<Scalar, 1, 2, 0>(A, B, y, x, l); break;
+        case 19: euler_args_pair_fixed<Scalar, 2, 0, 1>(A, B, y, x, l); break;
+        default: euler_args_pair_fixed<Scalar, 2, 1, 0>(A, B, y, x, l); break;
+    }
+}
+#endif
 
 // 3x3 products on the column-major storage, always inlined (the per-frame path's few matrix products).
 template <class Scalar>
@@ -682,6 +803,167 @@ two_bone_rotations<Scalar> two_bone_ik_rotations(const Eigen::Matrix<Scalar, 3, 
     return two_bone_ik_rotations<Scalar>(a, b, c, target, pole,
                                          two_bone_lengths<Scalar>::from_squares((b - a).squaredNorm(), (c - b).squaredNorm()));
 }
+
+// The foot lock's IK of one leg (foot_lock::run_legs): ankle target = animated ankle + (d_x, d_y, 0), pulled back
+// within `reach` of the hip; the knee stays in the plane of its animated bend (the pole: the knee's offset from the
+// hip-ankle line, with the foot's forward direction toe - ankle as a tie-breaker for a straight leg).
+template <class Scalar>
+EIGEN_ALWAYS_INLINE two_bone_rotations<Scalar> lock_leg_ik(const Eigen::Matrix<Scalar, 3, 1>& hip,
+                                                           const Eigen::Matrix<Scalar, 3, 1>& knee,
+                                                           const Eigen::Matrix<Scalar, 3, 1>& ankle,
+                                                           const Eigen::Matrix<Scalar, 3, 1>& toe, const Scalar* d,
+                                                           Scalar reach, const two_bone_lengths<Scalar>& len) noexcept {
+    using vec3 = Eigen::Matrix<Scalar, 3, 1>;
+    vec3 target(ankle.x() + d[0], ankle.y() + d[1], ankle.z());
+    const vec3 ht = target - hip;
+    const Scalar htn2 = dot3(ht, ht);
+    if (htn2 > reach * reach) {
+        const Scalar dist = std::sqrt(htn2);
+        if (dist > reach && dist > Scalar(0)) target = hip + ht * (reach / dist);
+    }
+    const vec3 axis = ankle - hip;
+    const Scalar an2 = dot3(axis, axis);
+    vec3 pole = knee - hip;
+    if (an2 > Scalar(0)) pole -= axis * (dot3(axis, pole) / an2);
+    pole += Scalar(1e-3) * (toe - ankle);
+    return two_bone_ik_rotations<Scalar>(hip, knee, ankle, target, pole, len);
+}
+
+#if defined(LOCO_LANE_VECTORS)
+// 3-vector helpers on pairs (3 pair_v each): dot3 (kinematics.hpp), mv3 and mul3 lane-wise, in the same order.
+template <class Scalar>
+EIGEN_ALWAYS_INLINE void pair_dot(pair_v<Scalar>& r, const pair_v<Scalar>* a, const pair_v<Scalar>* b) noexcept {
+    r = a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+template <class Scalar>
+EIGEN_ALWAYS_INLINE void pair_mv(const pair_v<Scalar>* A, const pair_v<Scalar>* v, pair_v<Scalar>* r) noexcept {
+    r[0] = A[0] * v[0] + A[3] * v[1] + A[6] * v[2];
+    r[1] = A[1] * v[0] + A[4] * v[1] + A[7] * v[2];
+    r[2] = A[2] * v[0] + A[5] * v[1] + A[8] * v[2];
+}
+template <class Scalar>
+EIGEN_ALWAYS_INLINE void pair_mul(const pair_v<Scalar>* A, const pair_v<Scalar>* B, pair_v<Scalar>* C) noexcept {
+    for (int j = 0; j < 3; ++j)
+        for (int i = 0; i < 3; ++i) C[i + 3 * j] = A[i] * B[3 * j] + A[i + 3] * B[3 * j + 1] + A[i + 6] * B[3 * j + 2];
+}
+// rotation_between(u, v, nn) lane-wise (column-major into r); bad: the lanes of its opposite-directions case, which
+// this does not compute (nn > 0 and finite is the caller's precondition).
+template <class Scalar>
+EIGEN_ALWAYS_INLINE void pair_rotation_between(const pair_v<Scalar>* u, const pair_v<Scalar>* v, const pair_v<Scalar>& nn,
+                                               pair_v<Scalar>* r, pair_mask<Scalar>& bad) noexcept {
+    using V = pair_v<Scalar>;
+    V dot;
+    pair_dot<Scalar>(dot, u, v);
+    bad = dot < (Scalar(-1) + scalar_traits<Scalar>::dummy_precision()) * nn;
+    const V ex = u[1] * v[2] - u[2] * v[1], ey = u[2] * v[0] - u[0] * v[2], ez = u[0] * v[1] - u[1] * v[0];
+    const V inv = Scalar(1) / nn, k = Scalar(1) / (nn * (nn + dot));
+    const V c = dot * inv, wx = ex * inv, wy = ey * inv, wz = ez * inv;
+    r[0] = c + k * ex * ex;
+    r[1] = k * ey * ex + wz;
+    r[2] = k * ez * ex - wy;
+    r[3] = k * ex * ey - wz;
+    r[4] = c + k * ey * ey;
+    r[5] = k * ez * ey + wx;
+    r[6] = k * ex * ez + wy;
+    r[7] = k * ey * ez - wx;
+    r[8] = c + k * ez * ez;
+}
+// lock_leg_ik of two legs at once, lane-wise, the same operations in the same order (bit-identical results where
+// the compiler contracts no multiply-add, e.g. without FMA): hip, knee, ankle, toe 3 pairs each; len = (l1, l2,
+// l1^2, l2^2, |l1 - l2|) pairs, with l1, l2 above place_two_bone's tolerance and their squares finite (the caller's
+// precondition). Writes the deltas (column-major) into D1 (about the hip) and D2 (about the new
+// knee): the identity where the placement is not valid, as two_bone_ik_rotations. Sets `bad` in the lanes in which
+// two_bone_ik_rotations would take one of its degenerate branches (no bend plane: the side from the upper bone or any
+// perpendicular; opposite directions in rotation_between), which this does not compute: such a lane's D1 and D2 are
+// not the per-leg result.
+template <class Scalar>
+EIGEN_ALWAYS_INLINE void lock_leg_ik_pair(pair_mask<Scalar>& bad, const pair_v<Scalar>* hip, const pair_v<Scalar>* knee,
+                                          const pair_v<Scalar>* ank, const pair_v<Scalar>* toe, const pair_v<Scalar>& dx,
+                                          const pair_v<Scalar>& dy, const pair_v<Scalar>& reach,
+                                          const pair_v<Scalar> (&len)[5], pair_v<Scalar>* D1, pair_v<Scalar>* D2) noexcept {
+    using V = pair_v<Scalar>;
+    using M = pair_mask<Scalar>;
+    const V &l1 = len[0], &l2 = len[1], &l1s = len[2], &l2s = len[3], &dmin = len[4];
+    // The target within reach, the pole.
+    V tg[3] = {ank[0] + dx, ank[1] + dy, ank[2]};
+    V ht[3];
+    for (std::size_t i = 0; i < 3; ++i) ht[i] = tg[i] - hip[i];
+    V htn2;
+    pair_dot<Scalar>(htn2, ht, ht);
+    const M over = htn2 > reach * reach;
+    if (pair_any<Scalar>(over)) {  // rare: kept off the dependency chain of the usual frame
+        V dist;
+        pair_sqrt(dist, htn2);
+        const M pull = over & (dist > reach) & (dist > Scalar(0));
+        const V scale = reach / dist;
+        for (std::size_t i = 0; i < 3; ++i) tg[i] = pull ? hip[i] + ht[i] * scale : tg[i];
+    }
+    V axis[3], pole[3];
+    for (std::size_t i = 0; i < 3; ++i) {
+        axis[i] = ank[i] - hip[i];
+        pole[i] = knee[i] - hip[i];
+    }
+    V an2, ap;
+    pair_dot<Scalar>(an2, axis, axis);
+    pair_dot<Scalar>(ap, axis, pole);
+    const V q = ap / an2;
+    const M has_axis = an2 > Scalar(0);
+    for (std::size_t i = 0; i < 3; ++i) {
+        pole[i] = has_axis ? pole[i] - axis[i] * q : pole[i];
+        pole[i] += Scalar(1e-3) * (toe[i] - ank[i]);
+    }
+    // two_bone_ik_rotations: place_two_bone, then the two deltas.
+    V u1[3], tt[3];
+    for (std::size_t i = 0; i < 3; ++i) {
+        u1[i] = knee[i] - hip[i];
+        tt[i] = tg[i] - hip[i];
+    }
+    const Scalar tiny = scalar_traits<Scalar>::length_tolerance();
+    V d2;
+    pair_dot<Scalar>(d2, tt, tt);
+    V dd;
+    pair_sqrt(dd, d2);
+    const M valid = (dd > tiny) & (dd <= std::numeric_limits<Scalar>::max());
+    const V inv_d = Scalar(1) / dd;
+    const V dmax = l1 + l2;
+    const V dlo = dd < dmin ? dmin : dd;  // std::max(d, dmin)
+    const V dc = dmax < dlo ? dmax : dlo;  // std::min(., dmax)
+    V tp;
+    pair_dot<Scalar>(tp, tt, pole);
+    V side[3];
+    for (std::size_t i = 0; i < 3; ++i) side[i] = pole[i] * d2 - tt[i] * tp;
+    V sn2, pn2;
+    pair_dot<Scalar>(sn2, side, side);
+    pair_dot<Scalar>(pn2, pole, pole);
+    const M side_ok = sn2 > tiny * tiny * (Scalar(1) + pn2) * d2 * d2;
+    bad = valid & ~side_ok;
+    V rs;
+    pair_sqrt(rs, sn2);
+    const V inv_sn = Scalar(1) / rs;
+    const V x = (dc * dc + l1 * l1 - l2 * l2) / (Scalar(2) * dc);
+    const V h2 = l1 * l1 - x * x;
+    V h;
+    pair_sqrt(h, h2 < Scalar(0) ? V{} : h2);
+    V upper[3], lower[3];
+    for (std::size_t i = 0; i < 3; ++i) {
+        upper[i] = tt[i] * (x * inv_d) + side[i] * (h * inv_sn);
+        lower[i] = tt[i] * (dc * inv_d) - upper[i];
+    }
+    V cb[3], v2[3];
+    M bad_r;
+    pair_rotation_between<Scalar>(u1, upper, l1s, D1, bad_r);
+    bad |= valid & bad_r;
+    for (std::size_t i = 0; i < 3; ++i) cb[i] = ank[i] - knee[i];
+    pair_mv<Scalar>(D1, cb, v2);
+    pair_rotation_between<Scalar>(v2, lower, l2s, D2, bad_r);
+    bad |= valid & bad_r;
+    for (int e = 0; e < 9; ++e) {
+        const V id = V{} + ((e % 4 == 0) ? Scalar(1) : Scalar(0));
+        D1[e] = valid ? D1[e] : id;
+        D2[e] = valid ? D2[e] : id;
+    }
+}
+#endif
 }  // namespace detail
 
 template <class Scalar>
@@ -794,6 +1076,23 @@ public:
             for (int a = 0; a < 3; ++a) L.toe_position_dof[a] = s.position_dof(j4[3], a);
             L.heel_offset = heel_proxy_offset(s, j4[3], static_cast<double>(options.sole_depth)).template cast<Scalar>();
         }
+        fl.m_paired = fl.pairable();
+        if (fl.m_paired)
+            for (std::size_t si = 0; si < 2; ++si) {
+                const leg& L = fl.m_legs[si];
+                for (int k = 0; k < L.count; ++k)
+                    for (int a = 0; a < 3; ++a)
+                        fl.m_pair_offset[static_cast<std::size_t>(k)][a][si] = L.joints[static_cast<std::size_t>(k)].offset[a];
+                for (int a = 0; a < 3; ++a) {
+                    fl.m_pair_toe[a][si] = L.toe_offset[a];
+                    fl.m_pair_heel[a][si] = L.heel_offset[a];
+                }
+                fl.m_pair_len[0][si] = L.lengths.l1;
+                fl.m_pair_len[1][si] = L.lengths.l2;
+                fl.m_pair_len[2][si] = L.lengths.l1s;
+                fl.m_pair_len[3][si] = L.lengths.l2s;
+                fl.m_pair_len[4][si] = std::abs(L.lengths.l1 - L.lengths.l2);
+            }
         std::size_t slots = 1;
         for (std::size_t i = 0; i < lib.sample_count(); ++i)
             for (const auto& foot : lib.sample(i).contacts) slots = std::max(slots, foot.size());
@@ -827,15 +1126,30 @@ public:
     // with non-finite input or a buffer of the wrong size nothing is written (report.applied false).
     foot_lock_report<Scalar> apply(foot_lock_state<Scalar>& st, const blend_weights<Scalar>& b, Scalar phase, Scalar dt,
                                    const root_transform<Scalar>& root, span<Scalar> channels) const noexcept {
+        return apply_path(foot_lock_path::automatic, st, b, phase, dt, root, channels);
+    }
+    // apply() with the computation chosen (foot_lock_path): the reference and the fallback of the paired path, for
+    // the tests and the benchmark. Same contract as apply(); foot_lock_path::automatic is apply().
+    foot_lock_report<Scalar> apply_path(foot_lock_path path, foot_lock_state<Scalar>& st, const blend_weights<Scalar>& b,
+                                        Scalar phase, Scalar dt, const root_transform<Scalar>& root,
+                                        span<Scalar> channels) const noexcept {
         foot_lock_report<Scalar> rep;
         if (!m_lib || channels.size() < m_dofs || !std::isfinite(phase) || !std::isfinite(dt) || !root.position.allFinite())
             return rep;
         if (dt < Scalar(0)) dt = Scalar(0);
-        run_legs(st, b, phase, dt, root, channels.data(), rep);
+        if (path == foot_lock_path::per_leg)
+            run_legs<foot_lock_path::per_leg>(st, b, phase, dt, root, channels.data(), rep);
+        else if (path == foot_lock_path::paired_fallback)
+            run_legs<foot_lock_path::paired_fallback>(st, b, phase, dt, root, channels.data(), rep);
+        else
+            run_legs<foot_lock_path::automatic>(st, b, phase, dt, root, channels.data(), rep);
         st.started = true;
         rep.applied = true;
         return rep;
     }
+    // Whether both legs have the same chain structure, so that apply() may compute them side by side in the lanes
+    // of a two-lane vector (with g++ and clang, unless LOCO_NO_LANE_VECTORS).
+    bool paired() const noexcept { return m_paired; }
 
     // A frame without a pose (controller::advance, level-of-detail crowds): the stance bookkeeping advances with the
     // step's blend and phase; a lock whose stance ended starts its release and a release fades on by dt, so that the
@@ -878,6 +1192,32 @@ private:
         bool fixed_lengths = true;                 // thigh and shin have no position channels: lengths below
         detail::two_bone_lengths<Scalar> lengths;  // |knee offset|, |ankle offset| (m)
     };
+
+    // The condition for the paired path (m_paired).
+    bool pairable() const noexcept {
+#if defined(LOCO_LANE_VECTORS)
+        const leg& a = m_legs[0];
+        const leg& b = m_legs[1];
+        if (a.count != b.count || !a.fixed_lengths || !b.fixed_lengths) return false;
+        for (int k = 1; k < a.count; ++k) {
+            const chain_joint& x = a.joints[static_cast<std::size_t>(k)];
+            const chain_joint& y = b.joints[static_cast<std::size_t>(k)];
+            if (x.has_position || y.has_position || x.rotations != y.rotations || x.order_code != y.order_code) return false;
+            for (int i = 0; i < x.rotations; ++i)
+                if (x.axis[i] != y.axis[i]) return false;
+        }
+        const Scalar tiny = scalar_traits<Scalar>::length_tolerance();
+        for (const leg* L : {&a, &b}) {
+            for (int i = 0; i < 3; ++i)
+                if (L->toe_position_dof[i] >= 0) return false;
+            if (!(L->lengths.l1 > tiny) || !(L->lengths.l2 > tiny) || !std::isfinite(L->lengths.l1s + L->lengths.l2s))
+                return false;
+        }
+        return true;
+#else
+        return false;
+#endif
+    }
 
     static vec3 local_translation(const chain_joint& c, const Scalar* ch) noexcept {
         vec3 t = c.offset;
@@ -952,17 +1292,18 @@ private:
     // R <- R R_axis(angle) from the angle's cosine and sine (post_rotate_axis of skeleton/kinematics.hpp), with the
     // two mixed columns known at compile time.
     // On a local copy m (column-major, 9 scalars) that the compiler keeps in registers.
-    template <int Axis>
-    EIGEN_ALWAYS_INLINE static void post_rotate_fixed(Scalar* m, Scalar c, Scalar s) noexcept {
+    // T: Scalar, or detail::pair_v (both legs, the paired path).
+    template <int Axis, class T>
+    EIGEN_ALWAYS_INLINE static void post_rotate_fixed(T* m, const T& c, const T& s) noexcept {
         constexpr int i = (Axis + 1) % 3, k = (Axis + 2) % 3;
         for (int e = 0; e < 3; ++e) {
-            const Scalar a = m[3 * i + e], b = m[3 * k + e];
+            const T a = m[3 * i + e], b = m[3 * k + e];
             m[3 * i + e] = c * a + s * b;
             m[3 * k + e] = c * b - s * a;
         }
     }
-    template <int A, int B, int C>
-    EIGEN_ALWAYS_INLINE static void post_rotate3(Scalar* m, const Scalar* c, const Scalar* s) noexcept {
+    template <int A, int B, int C, class T>
+    EIGEN_ALWAYS_INLINE static void post_rotate3(T* m, const T* c, const T* s) noexcept {
         post_rotate_fixed<A>(m, c[0], s[0]);
         post_rotate_fixed<B>(m, c[1], s[1]);
         post_rotate_fixed<C>(m, c[2], s[2]);
@@ -1014,14 +1355,24 @@ private:
         mat3 R[max_chain];
         vec3 P[max_chain];
         leg_points p;
-        std::size_t first_angle = 0;  // offset of the chain's angles in the frame's sincos batch
-        bool active = false;          // locked or releasing at the start of the frame, or about to lock
-        bool solve = false;           // IK and channel write this frame
+        bool active = false;  // locked or releasing at the start of the frame, or about to lock
+        bool solve = false;   // IK and channel write this frame
+    };
+    // Where a leg's chain angles sit in the frame's sin/cos batch: angle j of leg si at base[si] + stride j (one leg
+    // after the other: stride 1; the paired path interleaves them: base {0, 1}, stride 2).
+    struct angle_layout {
+        std::size_t base[2] = {0, 0};
+        std::size_t stride = 1;
+        std::size_t at(std::size_t si, std::size_t j) const noexcept { return base[si] + stride * j; }
     };
 
     // Both legs of one frame: the stance bookkeeping of each leg; for the legs that are (or become) locked or fading,
     // one sincos batch for both chains, chain forward kinematics, the lock state machine and the IK, then one atan2
-    // batch for both legs' Euler angles.
+    // batch for both legs' Euler angles. Paired: when both legs are active and have the same chain structure
+    // (m_paired), forward kinematics and IK run on both legs at once, one per lane of a two-lane vector (pair_fk,
+    // pair_solve; the per-leg path is the reference, and takes over for a frame in which a solving leg meets one of
+    // the IK's degenerate cases).
+    template <foot_lock_path Path>
     void run_legs(foot_lock_state<Scalar>& st, const blend_weights<Scalar>& b,
                   Scalar phase, Scalar dt, const root_transform<Scalar>& root, Scalar* ch,
                   foot_lock_report<Scalar>& rep) const noexcept {
@@ -1044,18 +1395,39 @@ private:
             any = true;
         }
         if (!any) return;
+#if defined(LOCO_LANE_VECTORS)
+        const bool paired = Path != foot_lock_path::per_leg && m_paired && lf[0].active && lf[1].active;
+#else
+        constexpr bool paired = false;
+#endif
 
         // Sines and cosines of both chains' rotation channels, one batch.
         Scalar ang[2 * max_angles + detail::trig_lanes], sn[2 * max_angles + detail::trig_lanes],
             cs[2 * max_angles + detail::trig_lanes];
         std::size_t m = 0;
-        for (std::size_t si = 0; si < 2; ++si) {
-            if (!lf[si].active) continue;
-            lf[si].first_angle = m;
-            const leg& L = m_legs[si];
-            for (int k = 1; k < L.count; ++k) {
-                const chain_joint& c = L.joints[static_cast<std::size_t>(k)];
-                for (int i = 0; i < c.rotations; ++i) ang[m++] = ch[static_cast<std::size_t>(c.dof[i])];
+        angle_layout lay;
+        if (paired) {
+            lay.base[1] = 1;
+            lay.stride = 2;
+            const leg& L0 = m_legs[0];
+            const leg& L1 = m_legs[1];
+            for (int k = 1; k < L0.count; ++k) {
+                const chain_joint& c0 = L0.joints[static_cast<std::size_t>(k)];
+                const chain_joint& c1 = L1.joints[static_cast<std::size_t>(k)];
+                for (int i = 0; i < c0.rotations; ++i) {
+                    ang[m++] = ch[static_cast<std::size_t>(c0.dof[i])];
+                    ang[m++] = ch[static_cast<std::size_t>(c1.dof[i])];
+                }
+            }
+        } else {
+            for (std::size_t si = 0; si < 2; ++si) {
+                if (!lf[si].active) continue;
+                lay.base[si] = m;
+                const leg& L = m_legs[si];
+                for (int k = 1; k < L.count; ++k) {
+                    const chain_joint& c = L.joints[static_cast<std::size_t>(k)];
+                    for (int i = 0; i < c.rotations; ++i) ang[m++] = ch[static_cast<std::size_t>(c.dof[i])];
+                }
             }
         }
         const std::size_t mp = lanes_up(m);
@@ -1063,18 +1435,26 @@ private:
         detail::fast_sincos<Scalar>(ang, sn, cs, mp);
         const mat3 root_rotation = root.rotation.toRotationMatrix();
 
-        bool any_solve = false;
+#if defined(LOCO_LANE_VECTORS)
+        pair_frame pf;
+        if (paired) {
+            pair_fk(root_rotation, root.position, cs, sn, pf);
+            for (std::size_t si = 0; si < 2; ++si) lf[si].p = pair_points(pf, si);
+        }
+#endif
         // The stages below run over both legs in turn (FK, then the lock state, then the IK, then the new local
         // rotations), so that the two legs' independent dependency chains overlap in the processor.
-        for (std::size_t si = 0; si < 2; ++si) {
-            leg_frame& w = lf[si];
-            if (!w.active) continue;
-            const leg& L = m_legs[si];
-            chain_fk_fast(L, root_rotation, root.position, ch, cs + w.first_angle, sn + w.first_angle, w.R, w.P);
-            w.p = points(L, ch, w.R, w.P);
-        }
+        if (!paired)
+            for (std::size_t si = 0; si < 2; ++si) {
+                leg_frame& w = lf[si];
+                if (!w.active) continue;
+                const leg& L = m_legs[si];
+                chain_fk_fast(L, root_rotation, root.position, ch, cs + lay.base[si], sn + lay.base[si], w.R, w.P);
+                w.p = points(L, ch, w.R, w.P);
+            }
         detail::two_bone_lengths<Scalar> len[2];
         Scalar reach[2] = {0, 0}, d[2][2] = {{0, 0}, {0, 0}};
+        bool any_solve = false;
         for (std::size_t si = 0; si < 2; ++si) {
             leg_frame& w = lf[si];
             if (!w.active) continue;
@@ -1087,27 +1467,8 @@ private:
             w.solve = any_solve = true;
         }
         if (!any_solve) return;
-        detail::two_bone_rotations<Scalar> iks[2];
-        for (std::size_t si = 0; si < 2; ++si) {
-            if (!lf[si].solve) continue;
-            const leg_points& p = lf[si].p;
-            // IK: ankle target = animated ankle + d, kept within reach; the knee stays in its animated bend plane.
-            vec3 target(p.ankle.x() + d[si][0], p.ankle.y() + d[si][1], p.ankle.z());
-            const vec3 ht = target - p.hip;
-            if (ht.squaredNorm() > reach[si] * reach[si]) {
-                const Scalar dist = ht.norm();
-                if (dist > reach[si] && dist > Scalar(0)) target = p.hip + ht * (reach[si] / dist);
-            }
-            const vec3 axis = p.ankle - p.hip;
-            const Scalar an2 = axis.squaredNorm();
-            vec3 pole = p.knee - p.hip;
-            if (an2 > Scalar(0)) pole -= axis * (axis.dot(pole) / an2);
-            // Foot forward (toe - ankle) as a tie-breaker for a straight leg.
-            pole += Scalar(1e-3) * (p.toe - p.ankle);
-            iks[si] = detail::two_bone_ik_rotations<Scalar>(p.hip, p.knee, p.ankle, target, pole, len[si]);
-        }
         // New local rotations of hip, knee and ankle (A^T B each) -> the atan2 arguments of their Euler angles, one
-        // joint lane each (detail::euler_nearest_batch: lane 3 leg + joint), with the animated angles as the branch
+        // joint lane each (detail::euler_nearest_batch: lane 2 joint + leg), with the animated angles as the branch
         // reference; one batch for both legs.
         constexpr std::size_t L8 = detail::euler_slot;
         Scalar ey[3 * L8], ex[3 * L8], near[3 * L8], nsn[3 * L8], ncs[3 * L8], out[3 * L8];
@@ -1115,25 +1476,38 @@ private:
             ey[i] = near[i] = nsn[i] = Scalar(0);
             ex[i] = ncs[i] = Scalar(1);
         }
+        bool solved = false;
+#if defined(LOCO_LANE_VECTORS)
+        if (paired) {
+            const bool solve[2] = {lf[0].solve, lf[1].solve};
+            solved = Path != foot_lock_path::paired_fallback && pair_solve(pf, d, reach, solve, ey, ex);
+            if (!solved)
+                for (std::size_t si = 0; si < 2; ++si)
+                    if (lf[si].solve) unpair(pf, si, lf[si]);
+        }
+#endif
+        if (!solved) {
+            detail::two_bone_rotations<Scalar> iks[2];
+            for (std::size_t si = 0; si < 2; ++si)
+                if (lf[si].solve) {
+                    const leg_points& p = lf[si].p;
+                    iks[si] = detail::lock_leg_ik<Scalar>(p.hip, p.knee, p.ankle, p.toe, d[si], reach[si], len[si]);
+                }
+            for (std::size_t si = 0; si < 2; ++si)
+                if (lf[si].solve) leg_euler_args(m_legs[si], lf[si].R, iks[si], si, ey, ex);
+        }
         for (std::size_t si = 0; si < 2; ++si) {
             if (!lf[si].solve) continue;
             const leg& L = m_legs[si];
-            const mat3* R = lf[si].R;
-            const detail::two_bone_rotations<Scalar>& ik = iks[si];
-            const mat3 thigh = detail::mul3(ik.root_delta, R[L.hip]);
-            const mat3 shin = detail::mul3(ik.mid_delta, detail::mul3(ik.root_delta, R[L.knee]));
-            const mat3* a3[3] = {&R[L.hip - 1], &thigh, &shin};
-            const mat3* b3[3] = {&thigh, &shin, &R[L.ankle]};
             const int idx[3] = {L.hip, L.knee, L.ankle};
             for (std::size_t k = 0; k < 3; ++k) {
                 const chain_joint& c = L.joints[static_cast<std::size_t>(idx[k])];
-                const std::size_t lane = 3 * si + k;
-                detail::euler_args<Scalar>(c.order_code, *a3[k], *b3[k], ey, ex, lane);
-                const std::size_t first = lf[si].first_angle + c.angle_offset;
+                const std::size_t lane = 2 * k + si;
                 for (std::size_t q = 0; q < 3; ++q) {
-                    near[q * L8 + lane] = ang[first + q];
-                    nsn[q * L8 + lane] = sn[first + q];
-                    ncs[q * L8 + lane] = cs[first + q];
+                    const std::size_t a = lay.at(si, c.angle_offset + q);
+                    near[q * L8 + lane] = ang[a];
+                    nsn[q * L8 + lane] = sn[a];
+                    ncs[q * L8 + lane] = cs[a];
                 }
             }
         }
@@ -1144,10 +1518,145 @@ private:
             const int idx[3] = {L.hip, L.knee, L.ankle};
             for (std::size_t k = 0; k < 3; ++k) {
                 const chain_joint& c = L.joints[static_cast<std::size_t>(idx[k])];
-                for (std::size_t q = 0; q < 3; ++q) ch[static_cast<std::size_t>(c.dof[q])] = out[q * L8 + 3 * si + k];
+                for (std::size_t q = 0; q < 3; ++q) ch[static_cast<std::size_t>(c.dof[q])] = out[q * L8 + 2 * k + si];
             }
         }
     }
+
+    // The atan2 arguments of the new local rotations of hip, knee and ankle of leg si into lanes 2 k + si.
+    static void leg_euler_args(const leg& L, const mat3* R, const detail::two_bone_rotations<Scalar>& ik, std::size_t si,
+                               Scalar* ey, Scalar* ex) noexcept {
+        const mat3 thigh = detail::mul3(ik.root_delta, R[L.hip]);
+        const mat3 shin = detail::mul3(ik.mid_delta, detail::mul3(ik.root_delta, R[L.knee]));
+        const mat3* a3[3] = {&R[L.hip - 1], &thigh, &shin};
+        const mat3* b3[3] = {&thigh, &shin, &R[L.ankle]};
+        const int idx[3] = {L.hip, L.knee, L.ankle};
+        for (std::size_t k = 0; k < 3; ++k)
+            detail::euler_args<Scalar>(L.joints[static_cast<std::size_t>(idx[k])].order_code, *a3[k], *b3[k], ey, ex,
+                                       2 * k + si);
+    }
+
+#if defined(LOCO_LANE_VECTORS)
+    // ---- The paired path: both legs in the two lanes of detail::pair_v (lane 0 left, lane 1 right) ---------------
+    // The same operations in the same order as the per-leg path (chain_fk_fast + points, detail::lock_leg_ik,
+    // leg_euler_args), lane-wise: bit-identical results where the compiler contracts no multiply-add (tested).
+    using pv = detail::pair_v<Scalar>;
+    using pmask = detail::pair_mask<Scalar>;
+    struct pair_frame {
+        pv R[max_chain][9];  // world rotation of chain joint k, column-major
+        pv P[max_chain][3];  // world position of chain joint k
+        pv toe[3], heel[3];
+    };
+    // chain_fk_fast and points() of both legs (the same axis orders, offsets side by side: m_pair_offset).
+    void pair_fk(const mat3& r0, const vec3& p0, const Scalar* cs, const Scalar* sn, pair_frame& w) const noexcept {
+        const leg& L = m_legs[0];
+        pv m[9];
+        for (int e = 0; e < 9; ++e) m[e] = pv{} + r0.data()[e];
+        pv px = pv{} + p0.x(), py = pv{} + p0.y(), pz = pv{} + p0.z();
+        for (int e = 0; e < 9; ++e) w.R[0][e] = m[e];
+        w.P[0][0] = px;
+        w.P[0][1] = py;
+        w.P[0][2] = pz;
+        std::size_t a = 0;
+        for (int k = 1; k < L.count; ++k) {
+            const auto ku = static_cast<std::size_t>(k);
+            const chain_joint& c = L.joints[ku];
+            pv t[3];
+            for (std::size_t i = 0; i < 3; ++i) detail::pair_load<Scalar>(t[i], m_pair_offset[ku][i]);
+            px += m[0] * t[0] + m[3] * t[1] + m[6] * t[2];
+            py += m[1] * t[0] + m[4] * t[1] + m[7] * t[2];
+            pz += m[2] * t[0] + m[5] * t[1] + m[8] * t[2];
+            pv co[3], si[3];
+            for (int i = 0; i < c.rotations; ++i) {
+                detail::pair_load<Scalar>(co[i], cs + 2 * (a + static_cast<std::size_t>(i)));
+                detail::pair_load<Scalar>(si[i], sn + 2 * (a + static_cast<std::size_t>(i)));
+            }
+            switch (c.order_code) {
+                case 5: post_rotate3<0, 1, 2>(m, co, si); break;
+                case 7: post_rotate3<0, 2, 1>(m, co, si); break;
+                case 11: post_rotate3<1, 0, 2>(m, co, si); break;
+                case 15: post_rotate3<1, 2, 0>(m, co, si); break;
+                case 19: post_rotate3<2, 0, 1>(m, co, si); break;
+                case 21: post_rotate3<2, 1, 0>(m, co, si); break;
+                default:
+                    for (int i = 0; i < c.rotations; ++i) {
+                        if (c.axis[i] == 0)
+                            post_rotate_fixed<0>(m, co[i], si[i]);
+                        else if (c.axis[i] == 1)
+                            post_rotate_fixed<1>(m, co[i], si[i]);
+                        else
+                            post_rotate_fixed<2>(m, co[i], si[i]);
+                    }
+            }
+            a += static_cast<std::size_t>(c.rotations);
+            for (int e = 0; e < 9; ++e) w.R[ku][e] = m[e];
+            w.P[ku][0] = px;
+            w.P[ku][1] = py;
+            w.P[ku][2] = pz;
+        }
+        const auto an = static_cast<std::size_t>(L.ankle);
+        pv t[3], o[3];
+        for (std::size_t i = 0; i < 3; ++i) detail::pair_load<Scalar>(t[i], m_pair_toe[i]);
+        detail::pair_mv<Scalar>(w.R[an], t, o);
+        for (std::size_t i = 0; i < 3; ++i) w.toe[i] = w.P[an][i] + o[i];
+        for (std::size_t i = 0; i < 3; ++i) detail::pair_load<Scalar>(t[i], m_pair_heel[i]);
+        detail::pair_mv<Scalar>(w.R[an], t, o);
+        for (std::size_t i = 0; i < 3; ++i) w.heel[i] = w.P[an][i] + o[i];
+    }
+    leg_points pair_points(const pair_frame& w, std::size_t si) const noexcept {
+        const leg& L = m_legs[0];
+        const auto get = [si](const pv* v) { return vec3(v[0][si], v[1][si], v[2][si]); };
+        leg_points p;
+        p.hip = get(w.P[L.hip]);
+        p.knee = get(w.P[L.knee]);
+        p.ankle = get(w.P[L.ankle]);
+        p.toe = get(w.toe);
+        p.heel = get(w.heel);
+        return p;
+    }
+    // Leg si of the pair as the per-leg path's frame (its fallback).
+    void unpair(const pair_frame& w, std::size_t si, leg_frame& f) const noexcept {
+        for (int k = 0; k < m_legs[0].count; ++k) {
+            const auto ku = static_cast<std::size_t>(k);
+            for (int e = 0; e < 9; ++e) f.R[ku].data()[e] = w.R[ku][e][si];
+            f.P[ku] = vec3(w.P[ku][0][si], w.P[ku][1][si], w.P[ku][2][si]);
+        }
+    }
+    // detail::lock_leg_ik and leg_euler_args of both legs (d: the corrections, zero for a leg that does not solve;
+    // its lanes are computed and not used). Returns false, having written nothing that is used, when a solving leg
+    // meets a degenerate case of place_two_bone (no bend plane) or rotation_between (opposite directions): the
+    // caller then takes the per-leg path. (create() admitted the pair only with bone lengths above place_two_bone's
+    // tolerance.)
+    bool pair_solve(const pair_frame& w, const Scalar (&d)[2][2], const Scalar (&reach)[2], const bool (&solve)[2],
+                    Scalar* ey, Scalar* ex) const noexcept {
+        const leg& L = m_legs[0];
+        const auto H = static_cast<std::size_t>(L.hip), K = static_cast<std::size_t>(L.knee),
+                   A = static_cast<std::size_t>(L.ankle);
+        const pv* hip = w.P[H];
+        const pv* knee = w.P[K];
+        const pv* ank = w.P[A];
+        pv dx, dy, rch, lens[5];
+        detail::pair_load<Scalar>(dx, d[0][0], d[1][0]);
+        detail::pair_load<Scalar>(dy, d[0][1], d[1][1]);
+        detail::pair_load<Scalar>(rch, reach);
+        for (std::size_t i = 0; i < 5; ++i) detail::pair_load<Scalar>(lens[i], m_pair_len[i]);
+        pmask live;
+        for (std::size_t l = 0; l < sizeof(pv) / sizeof(Scalar); ++l) live[l] = solve[l & 1] ? -1 : 0;
+        pv D1[9], D2[9];
+        pmask bad;
+        detail::lock_leg_ik_pair<Scalar>(bad, hip, knee, ank, w.toe, dx, dy, rch, lens, D1, D2);
+        if (detail::pair_any<Scalar>(bad & live)) return false;
+        // leg_euler_args.
+        pv thigh[9], shin[9], tk[9];
+        detail::pair_mul<Scalar>(D1, w.R[H], thigh);
+        detail::pair_mul<Scalar>(D1, w.R[K], tk);
+        detail::pair_mul<Scalar>(D2, tk, shin);
+        detail::euler_args_pair<Scalar>(L.joints[H].order_code, w.R[H - 1], thigh, ey, ex, 0);
+        detail::euler_args_pair<Scalar>(L.joints[K].order_code, thigh, shin, ey, ex, 2);
+        detail::euler_args_pair<Scalar>(L.joints[A].order_code, shin, w.R[A], ey, ex, 4);
+        return true;
+    }
+#endif
 
     // The lock state machine of one active foot (header comment: lock, release), from the animated leg's points.
     // Writes the horizontal correction to apply into d; returns false when the foot ends the frame free.
@@ -1231,6 +1740,13 @@ private:
     // [(sample * 2 + foot) * m_stance_slots + k]; unused slots are empty ([2, 2) contains no phase).
     std::vector<phase_interval<Scalar>> m_stance;
     std::size_t m_stance_slots = 0;
+    // The paired path (run_legs): both legs with the same chain (joint count, rotation axes per joint, no position
+    // channels in it or at the toe, bone lengths above place_two_bone's tolerance); their constants side by side,
+    // [..][0] left, [..][1] right.
+    bool m_paired = false;
+    Scalar m_pair_offset[max_chain][3][2] = {};  // chain joint k's offset from its parent, per axis
+    Scalar m_pair_toe[3][2] = {}, m_pair_heel[3][2] = {};
+    Scalar m_pair_len[5][2] = {};  // l1, l2, l1^2, l2^2, |l1 - l2| (two_bone_lengths, place_two_bone's dmin)
 };
 
 }  // namespace loco

@@ -147,6 +147,16 @@ void joint_positions(span<const typename scalar_traits<Scalar>::isometry3> world
 // h = sqrt(l1^2 - x^2) towards the pole side. Arranged for a short chain of dependent square roots and divisions:
 // the pole side is taken as pole d^2 - t (t.pole), t = to_target (no normalised direction first). The new bones have
 // the old lengths: |new upper|^2 = x^2 + h^2 = l1^2, |new lower|^2 = (dc - x)^2 + h^2 = l2^2.
+namespace detail {
+// a . b summed left to right, (a_x b_x + a_y b_y) + a_z b_z, on every target (Eigen's dot() and squaredNorm() of a
+// 3-vector sum in an order that depends on its SIMD packet size), so that the lane-wise twin of the foot lock's
+// IK (runtime/foot_lock.hpp) can repeat the arithmetic exactly.
+template <class Scalar>
+EIGEN_ALWAYS_INLINE Scalar dot3(const Eigen::Matrix<Scalar, 3, 1>& a, const Eigen::Matrix<Scalar, 3, 1>& b) noexcept {
+    return a.x() * b.x() + a.y() * b.y() + a.z() * b.z();
+}
+}  // namespace detail
+
 template <class Scalar>
 struct two_bone_placement {
     Eigen::Matrix<Scalar, 3, 1> upper = Eigen::Matrix<Scalar, 3, 1>::Zero();  // new b - a
@@ -163,7 +173,7 @@ EIGEN_ALWAYS_INLINE two_bone_placement<Scalar> place_two_bone(const Eigen::Matri
     using vec3 = Eigen::Matrix<Scalar, 3, 1>;
     two_bone_placement<Scalar> res;
     const vec3& tt = to_target;
-    const Scalar d2 = tt.squaredNorm();
+    const Scalar d2 = detail::dot3(tt, tt);
     const Scalar d = std::sqrt(d2);
     const Scalar tiny = scalar_traits<Scalar>::length_tolerance();
     if (!(l1 > tiny) || !(l2 > tiny) || !(d > tiny) || !std::isfinite(d)) return res;
@@ -172,11 +182,11 @@ EIGEN_ALWAYS_INLINE two_bone_placement<Scalar> place_two_bone(const Eigen::Matri
     const Scalar dc = std::min(std::max(d, dmin), dmax);
     // Side = the pole perpendicular to the target direction, scaled by d^2; fall back to the current knee side,
     // then to any perpendicular.
-    vec3 side = pole * d2 - tt * tt.dot(pole);
-    Scalar sn2 = side.squaredNorm();
-    if (!(sn2 > tiny * tiny * (Scalar(1) + pole.squaredNorm()) * d2 * d2)) {
-        side = upper * d2 - tt * tt.dot(upper);
-        sn2 = side.squaredNorm();
+    vec3 side = pole * d2 - tt * detail::dot3(tt, pole);
+    Scalar sn2 = detail::dot3(side, side);
+    if (!(sn2 > tiny * tiny * (Scalar(1) + detail::dot3(pole, pole)) * d2 * d2)) {
+        side = upper * d2 - tt * detail::dot3(tt, upper);
+        sn2 = detail::dot3(side, side);
         if (!(sn2 > tiny * tiny * d2 * d2)) {
             side = tt.unitOrthogonal();
             sn2 = Scalar(1);
