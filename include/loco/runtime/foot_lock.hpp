@@ -1542,9 +1542,11 @@ private:
     // leg_euler_args), lane-wise: bit-identical results where the compiler contracts no multiply-add (tested).
     using pv = detail::pair_v<Scalar>;
     using pmask = detail::pair_mask<Scalar>;
+    // What the IK and the new local rotations read: the world rotations (column-major) of the hip's parent, hip, knee
+    // and ankle, the world positions of hip, knee and ankle, and the toe and heel points.
     struct pair_frame {
-        pv R[max_chain][9];  // world rotation of chain joint k, column-major
-        pv P[max_chain][3];  // world position of chain joint k
+        pv R[4][9];
+        pv P[3][3];
         pv toe[3], heel[3];
     };
     // chain_fk_fast and points() of both legs (the same axis orders, offsets side by side: m_pair_offset).
@@ -1553,10 +1555,8 @@ private:
         pv m[9];
         for (int e = 0; e < 9; ++e) m[e] = pv{} + r0.data()[e];
         pv px = pv{} + p0.x(), py = pv{} + p0.y(), pz = pv{} + p0.z();
-        for (int e = 0; e < 9; ++e) w.R[0][e] = m[e];
-        w.P[0][0] = px;
-        w.P[0][1] = py;
-        w.P[0][2] = pz;
+        if (L.hip == 1)
+            for (int e = 0; e < 9; ++e) w.R[0][e] = m[e];
         std::size_t a = 0;
         for (int k = 1; k < L.count; ++k) {
             const auto ku = static_cast<std::size_t>(k);
@@ -1589,38 +1589,40 @@ private:
                     }
             }
             a += static_cast<std::size_t>(c.rotations);
-            for (int e = 0; e < 9; ++e) w.R[ku][e] = m[e];
-            w.P[ku][0] = px;
-            w.P[ku][1] = py;
-            w.P[ku][2] = pz;
+            const int slot = k - (L.hip - 1);  // 0 parent, 1 hip, 2 knee, 3 ankle (the last three joints)
+            if (slot >= 0) {
+                const auto su = static_cast<std::size_t>(slot);
+                for (int e = 0; e < 9; ++e) w.R[su][e] = m[e];
+                if (slot > 0) {
+                    w.P[su - 1][0] = px;
+                    w.P[su - 1][1] = py;
+                    w.P[su - 1][2] = pz;
+                }
+            }
         }
-        const auto an = static_cast<std::size_t>(L.ankle);
         pv t[3], o[3];
         for (std::size_t i = 0; i < 3; ++i) detail::pair_load<Scalar>(t[i], m_pair_toe[i]);
-        detail::pair_mv<Scalar>(w.R[an], t, o);
-        for (std::size_t i = 0; i < 3; ++i) w.toe[i] = w.P[an][i] + o[i];
+        detail::pair_mv<Scalar>(w.R[3], t, o);
+        for (std::size_t i = 0; i < 3; ++i) w.toe[i] = w.P[2][i] + o[i];
         for (std::size_t i = 0; i < 3; ++i) detail::pair_load<Scalar>(t[i], m_pair_heel[i]);
-        detail::pair_mv<Scalar>(w.R[an], t, o);
-        for (std::size_t i = 0; i < 3; ++i) w.heel[i] = w.P[an][i] + o[i];
+        detail::pair_mv<Scalar>(w.R[3], t, o);
+        for (std::size_t i = 0; i < 3; ++i) w.heel[i] = w.P[2][i] + o[i];
     }
-    leg_points pair_points(const pair_frame& w, std::size_t si) const noexcept {
-        const leg& L = m_legs[0];
+    static leg_points pair_points(const pair_frame& w, std::size_t si) noexcept {
         const auto get = [si](const pv* v) { return vec3(v[0][si], v[1][si], v[2][si]); };
         leg_points p;
-        p.hip = get(w.P[L.hip]);
-        p.knee = get(w.P[L.knee]);
-        p.ankle = get(w.P[L.ankle]);
+        p.hip = get(w.P[0]);
+        p.knee = get(w.P[1]);
+        p.ankle = get(w.P[2]);
         p.toe = get(w.toe);
         p.heel = get(w.heel);
         return p;
     }
-    // Leg si of the pair as the per-leg path's frame (its fallback).
+    // Leg si of the pair as the per-leg path's frame (its fallback): the rotations leg_euler_args reads.
     void unpair(const pair_frame& w, std::size_t si, leg_frame& f) const noexcept {
-        for (int k = 0; k < m_legs[0].count; ++k) {
-            const auto ku = static_cast<std::size_t>(k);
-            for (int e = 0; e < 9; ++e) f.R[ku].data()[e] = w.R[ku][e][si];
-            f.P[ku] = vec3(w.P[ku][0][si], w.P[ku][1][si], w.P[ku][2][si]);
-        }
+        const int first = m_legs[0].hip - 1;
+        for (std::size_t q = 0; q < 4; ++q)
+            for (int e = 0; e < 9; ++e) f.R[static_cast<std::size_t>(first) + q].data()[e] = w.R[q][e][si];
     }
     // detail::lock_leg_ik and leg_euler_args of both legs (d: the corrections, zero for a leg that does not solve;
     // its lanes are computed and not used). Returns false, having written nothing that is used, when a solving leg
@@ -1632,9 +1634,9 @@ private:
         const leg& L = m_legs[0];
         const auto H = static_cast<std::size_t>(L.hip), K = static_cast<std::size_t>(L.knee),
                    A = static_cast<std::size_t>(L.ankle);
-        const pv* hip = w.P[H];
-        const pv* knee = w.P[K];
-        const pv* ank = w.P[A];
+        const pv* hip = w.P[0];
+        const pv* knee = w.P[1];
+        const pv* ank = w.P[2];
         pv dx, dy, rch, lens[5];
         detail::pair_load<Scalar>(dx, d[0][0], d[1][0]);
         detail::pair_load<Scalar>(dy, d[0][1], d[1][1]);
@@ -1648,12 +1650,12 @@ private:
         if (detail::pair_any<Scalar>(bad & live)) return false;
         // leg_euler_args.
         pv thigh[9], shin[9], tk[9];
-        detail::pair_mul<Scalar>(D1, w.R[H], thigh);
-        detail::pair_mul<Scalar>(D1, w.R[K], tk);
+        detail::pair_mul<Scalar>(D1, w.R[1], thigh);
+        detail::pair_mul<Scalar>(D1, w.R[2], tk);
         detail::pair_mul<Scalar>(D2, tk, shin);
-        detail::euler_args_pair<Scalar>(L.joints[H].order_code, w.R[H - 1], thigh, ey, ex, 0);
+        detail::euler_args_pair<Scalar>(L.joints[H].order_code, w.R[0], thigh, ey, ex, 0);
         detail::euler_args_pair<Scalar>(L.joints[K].order_code, thigh, shin, ey, ex, 2);
-        detail::euler_args_pair<Scalar>(L.joints[A].order_code, shin, w.R[A], ey, ex, 4);
+        detail::euler_args_pair<Scalar>(L.joints[A].order_code, shin, w.R[3], ey, ex, 4);
         return true;
     }
 #endif
