@@ -1308,6 +1308,27 @@ private:
         post_rotate_fixed<B>(m, c[1], s[1]);
         post_rotate_fixed<C>(m, c[2], s[2]);
     }
+    // m <- m R_c: joint c's elementary rotations from their cosines co and sines si (one switch on the axis order).
+    template <class T>
+    EIGEN_ALWAYS_INLINE static void rotate_joint(const chain_joint& c, T* m, const T* co, const T* si) noexcept {
+        switch (c.order_code) {
+            case 5: post_rotate3<0, 1, 2>(m, co, si); break;
+            case 7: post_rotate3<0, 2, 1>(m, co, si); break;
+            case 11: post_rotate3<1, 0, 2>(m, co, si); break;
+            case 15: post_rotate3<1, 2, 0>(m, co, si); break;
+            case 19: post_rotate3<2, 0, 1>(m, co, si); break;
+            case 21: post_rotate3<2, 1, 0>(m, co, si); break;
+            default:
+                for (int i = 0; i < c.rotations; ++i) {
+                    if (c.axis[i] == 0)
+                        post_rotate_fixed<0>(m, co[i], si[i]);
+                    else if (c.axis[i] == 1)
+                        post_rotate_fixed<1>(m, co[i], si[i]);
+                    else
+                        post_rotate_fixed<2>(m, co[i], si[i]);
+                }
+        }
+    }
     // chain_fk from the chain's rotation channel cosines and sines (cs, sn, in chain order): the world rotation is
     // carried in nine local scalars (registers) from joint to joint, each joint's three elementary rotations applied
     // with their axes known at compile time (one switch on the joint's axis order).
@@ -1327,23 +1348,7 @@ private:
             pz += m[2] * t.x() + m[5] * t.y() + m[8] * t.z();
             const Scalar* co = cs + a;
             const Scalar* si = sn + a;
-            switch (c.order_code) {
-                case 5: post_rotate3<0, 1, 2>(m, co, si); break;
-                case 7: post_rotate3<0, 2, 1>(m, co, si); break;
-                case 11: post_rotate3<1, 0, 2>(m, co, si); break;
-                case 15: post_rotate3<1, 2, 0>(m, co, si); break;
-                case 19: post_rotate3<2, 0, 1>(m, co, si); break;
-                case 21: post_rotate3<2, 1, 0>(m, co, si); break;
-                default:
-                    for (int i = 0; i < c.rotations; ++i) {
-                        if (c.axis[i] == 0)
-                            post_rotate_fixed<0>(m, co[i], si[i]);
-                        else if (c.axis[i] == 1)
-                            post_rotate_fixed<1>(m, co[i], si[i]);
-                        else
-                            post_rotate_fixed<2>(m, co[i], si[i]);
-                    }
-            }
+            rotate_joint(c, m, co, si);
             a += static_cast<std::size_t>(c.rotations);
             for (int e = 0; e < 9; ++e) R[k].data()[e] = m[e];
             P[k] = vec3(px, py, pz);
@@ -1571,23 +1576,7 @@ private:
                 detail::pair_load<Scalar>(co[i], cs + 2 * (a + static_cast<std::size_t>(i)));
                 detail::pair_load<Scalar>(si[i], sn + 2 * (a + static_cast<std::size_t>(i)));
             }
-            switch (c.order_code) {
-                case 5: post_rotate3<0, 1, 2>(m, co, si); break;
-                case 7: post_rotate3<0, 2, 1>(m, co, si); break;
-                case 11: post_rotate3<1, 0, 2>(m, co, si); break;
-                case 15: post_rotate3<1, 2, 0>(m, co, si); break;
-                case 19: post_rotate3<2, 0, 1>(m, co, si); break;
-                case 21: post_rotate3<2, 1, 0>(m, co, si); break;
-                default:
-                    for (int i = 0; i < c.rotations; ++i) {
-                        if (c.axis[i] == 0)
-                            post_rotate_fixed<0>(m, co[i], si[i]);
-                        else if (c.axis[i] == 1)
-                            post_rotate_fixed<1>(m, co[i], si[i]);
-                        else
-                            post_rotate_fixed<2>(m, co[i], si[i]);
-                    }
-            }
+            rotate_joint(c, m, co, si);
             a += static_cast<std::size_t>(c.rotations);
             const int slot = k - (L.hip - 1);  // 0 parent, 1 hip, 2 knee, 3 ankle (the last three joints)
             if (slot >= 0) {
