@@ -35,7 +35,7 @@ std::array<Scalar, 3> command(std::size_t f) {
 template <class Scalar>
 bool same_report(const loco::foot_lock_report<Scalar>& a, const loco::foot_lock_report<Scalar>& b) {
     return a.applied == b.applied && a.mode == b.mode && a.stance == b.stance && a.correction == b.correction &&
-           a.released == b.released;
+           a.released == b.released && a.paired == b.paired;
 }
 
 }  // namespace

@@ -549,7 +549,7 @@ TEST_CASE_TEMPLATE("foot lock: both legs side by side (the paired path) give the
     loco::root_transform<Scalar> root;
     const Scalar dt = Scalar(1) / Scalar(60);
     const double tol = std::is_same<Scalar, float>::value ? 2e-5 : 1e-12;  // rad; where multiply-adds are contracted
-    std::size_t both_solved = 0, identical = 0, compared = 0;
+    std::size_t both_solved = 0, paired_frames = 0, identical = 0, compared = 0;
     double worst = 0, worst_anchor = 0;
     for (std::size_t f = 0; f < 660; ++f) {
         const double t = static_cast<double>(f) / 60;
@@ -565,6 +565,9 @@ TEST_CASE_TEMPLATE("foot lock: both legs side by side (the paired path) give the
         const auto rc = fx.lock->apply_path(loco::foot_lock_path::paired_fallback, sc, rep.blend, rep.phase, dt, root,
                                             loco::span<Scalar>(c));
         both_solved += (rb.mode[0] != loco::foot_lock_mode::free && rb.mode[1] != loco::foot_lock_mode::free) ? 1 : 0;
+        paired_frames += ra.paired ? 1 : 0;
+        CHECK_FALSE(rb.paired);  // the per-leg path and the fallback never solve side by side
+        CHECK_FALSE(rc.paired);
         for (std::size_t i = 0; i < ch.size(); ++i) {
             for (const Scalar x : {a[i], c[i]}) {
                 worst = std::max(worst, std::abs(static_cast<double>(x) - static_cast<double>(b[i])));
@@ -584,10 +587,17 @@ TEST_CASE_TEMPLATE("foot lock: both legs side by side (the paired path) give the
                                                                    static_cast<double>(ref.feet[si].anchor[k])));
         }
     }
-    MESSAGE(both_solved << " frames with both legs locked or fading; " << identical << " of " << compared
+    MESSAGE(both_solved << " frames with both legs locked or fading, " << paired_frames << " solved side by side; " << identical << " of " << compared
                         << " channel values identical to the per-leg path, worst difference " << worst << " rad, anchors "
                         << worst_anchor << " m");
     CHECK(both_solved > 200);
+#if defined(LOCO_LANE_VECTORS)
+    // Every frame that ends with both legs solving was solved side by side (this walk meets no degenerate case), so
+    // the comparison above is of the paired IK and not of its fallback.
+    CHECK(paired_frames >= both_solved);
+#else
+    CHECK(paired_frames == 0);
+#endif
     CHECK(worst <= tol);
     CHECK(worst_anchor <= tol);
 #if !defined(__FMA__)

@@ -80,7 +80,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
-#if defined(__GNUC__) && !defined(LOCO_NO_LANE_VECTORS) && (defined(__SSE__) || defined(__SSE2__))
+#if defined(__GNUC__) && !defined(LOCO_NO_LANE_VECTORS) && defined(__SSE2__)
 #include <immintrin.h>
 #endif
 
@@ -159,6 +159,7 @@ struct foot_lock_report {
     std::array<Scalar, 2> correction{{0, 0}};  // |applied horizontal correction|, m
     std::array<foot_lock_release, 2> released{{foot_lock_release::none, foot_lock_release::none}};  // this frame
     bool applied = false;                      // false: nothing was done (bad input)
+    bool paired = false;  // both legs' IK computed side by side this frame (foot_lock::paired(), run_legs)
 };
 
 // Blended stance indicator of foot `foot` (0 left, 1 right) at phase phi: sum_i w_i [phi in stance_i], in [0, 1].
@@ -370,18 +371,15 @@ EIGEN_ALWAYS_INLINE void pair_store(Scalar* p, const pair_v<Scalar>& v) noexcept
     std::memcpy(p, &v, 2 * sizeof(Scalar));
 }
 // r = sqrt(v) lane-wise (correctly rounded, as std::sqrt).
-EIGEN_ALWAYS_INLINE void pair_sqrt(pair_v<float>& r, const pair_v<float>& v) noexcept {
-#if defined(__SSE__)
-    r = (pair_v<float>)_mm_sqrt_ps((__m128)v);
-#else
-    pair_load<float>(r, std::sqrt(v[0]), std::sqrt(v[1]));
-#endif
-}
-EIGEN_ALWAYS_INLINE void pair_sqrt(pair_v<double>& r, const pair_v<double>& v) noexcept {
+template <class Scalar>
+EIGEN_ALWAYS_INLINE void pair_sqrt(pair_v<Scalar>& r, const pair_v<Scalar>& v) noexcept {
 #if defined(__SSE2__)
-    r = (pair_v<double>)_mm_sqrt_pd((__m128d)v);
+    if constexpr (sizeof(Scalar) == sizeof(float))
+        r = (pair_v<Scalar>)_mm_sqrt_ps((__m128)v);
+    else
+        r = (pair_v<Scalar>)_mm_sqrt_pd((__m128d)v);
 #else
-    pair_load<double>(r, std::sqrt(v[0]), std::sqrt(v[1]));
+    pair_load<Scalar>(r, std::sqrt(v[0]), std::sqrt(v[1]));
 #endif
 }
 template <class Scalar>
@@ -689,7 +687,7 @@ EIGEN_ALWAYS_INLINE void euler_args_pair_fixed(const pair_v<Scalar>* A, const pa
     const auto regular = abs_sb < Scalar(1) - Scalar(16) * T::epsilon();
     const V y0 = regular ? -sg * rjk : sg * rkj, x0 = regular ? rkk : rjj;
     V x1;
-    pair_sqrt(x1, V(rii * rii + rij * rij));
+    pair_sqrt<Scalar>(x1, V(rii * rii + rij * rij));
     const V y2 = regular ? -sg * rij : V{}, x2 = regular ? rii : V{} + Scalar(1);
     pair_store<Scalar>(y + l, y0);
     pair_store<Scalar>(x + l, x0);
@@ -893,7 +891,7 @@ EIGEN_ALWAYS_INLINE void lock_leg_ik_pair(pair_mask<Scalar>& bad, const pair_v<S
     const M over = htn2 > reach * reach;
     if (pair_any<Scalar>(over)) {  // rare: kept off the dependency chain of the usual frame
         V dist;
-        pair_sqrt(dist, htn2);
+        pair_sqrt<Scalar>(dist, htn2);
         const M pull = over & (dist > reach) & (dist > Scalar(0));
         const V scale = reach / dist;
         for (std::size_t i = 0; i < 3; ++i) tg[i] = pull ? hip[i] + ht[i] * scale : tg[i];
@@ -922,7 +920,7 @@ EIGEN_ALWAYS_INLINE void lock_leg_ik_pair(pair_mask<Scalar>& bad, const pair_v<S
     V d2;
     pair_dot<Scalar>(d2, tt, tt);
     V dd;
-    pair_sqrt(dd, d2);
+    pair_sqrt<Scalar>(dd, d2);
     const M valid = (dd > tiny) & (dd <= std::numeric_limits<Scalar>::max());
     const V inv_d = Scalar(1) / dd;
     const V dmax = l1 + l2;
@@ -938,12 +936,12 @@ EIGEN_ALWAYS_INLINE void lock_leg_ik_pair(pair_mask<Scalar>& bad, const pair_v<S
     const M side_ok = sn2 > tiny * tiny * (Scalar(1) + pn2) * d2 * d2;
     bad = valid & ~side_ok;
     V rs;
-    pair_sqrt(rs, sn2);
+    pair_sqrt<Scalar>(rs, sn2);
     const V inv_sn = Scalar(1) / rs;
     const V x = (dc * dc + l1 * l1 - l2 * l2) / (Scalar(2) * dc);
     const V h2 = l1 * l1 - x * x;
     V h;
-    pair_sqrt(h, h2 < Scalar(0) ? V{} : h2);
+    pair_sqrt<Scalar>(h, h2 < Scalar(0) ? V{} : h2);
     V upper[3], lower[3];
     for (std::size_t i = 0; i < 3; ++i) {
         upper[i] = tt[i] * (x * inv_d) + side[i] * (h * inv_sn);
@@ -1202,7 +1200,7 @@ private:
         for (int k = 1; k < a.count; ++k) {
             const chain_joint& x = a.joints[static_cast<std::size_t>(k)];
             const chain_joint& y = b.joints[static_cast<std::size_t>(k)];
-            if (x.has_position || y.has_position || x.rotations != y.rotations || x.order_code != y.order_code) return false;
+            if (x.has_position || y.has_position || x.rotations != y.rotations) return false;
             for (int i = 0; i < x.rotations; ++i)
                 if (x.axis[i] != y.axis[i]) return false;
         }
@@ -1486,6 +1484,7 @@ private:
         if (paired) {
             const bool solve[2] = {lf[0].solve, lf[1].solve};
             solved = Path != foot_lock_path::paired_fallback && pair_solve(pf, d, reach, solve, ey, ex);
+            rep.paired = solved;
             if (!solved)
                 for (std::size_t si = 0; si < 2; ++si)
                     if (lf[si].solve) unpair(pf, si, lf[si]);
