@@ -338,6 +338,37 @@ EIGEN_ALWAYS_INLINE void lane_round_small(typename lane_block<Scalar>::type& r, 
     r = (v + m) - m;
 }
 
+// Whether any lane of a lane block's mask is set.
+template <class Scalar>
+EIGEN_ALWAYS_INLINE bool lane_any(const typename lane_block<Scalar>::bits& m) noexcept {
+    using B = typename lane_block<Scalar>::bits;
+#if defined(__AVX__)
+    if constexpr (sizeof(B) == 32) return _mm256_testz_si256((__m256i)m, (__m256i)m) == 0;
+#endif
+#if defined(__SSE4_1__)
+    if constexpr (sizeof(B) == 16) return _mm_testz_si128((__m128i)m, (__m128i)m) == 0;
+#endif
+    std::uint64_t w[sizeof(B) / sizeof(std::uint64_t)];
+    std::memcpy(w, &m, sizeof(B));
+    std::uint64_t any = 0;
+    for (const std::uint64_t u : w) any |= u;
+    return any != 0;
+}
+// in_fast_trig_range on lane blocks: no lane with |x| > fast_trig_limit or NaN.
+template <class Scalar>
+EIGEN_ALWAYS_INLINE bool lane_in_fast_trig_range(const Scalar* x) noexcept {
+    using V = typename lane_block<Scalar>::type;
+    using B = typename lane_block<Scalar>::bits;
+    B out{};
+    for (std::size_t o = 0; o < trig_lanes; o += lane_block<Scalar>::width) {
+        V v, a;
+        lane_load(v, x + o);
+        lane_abs<Scalar>(a, v);
+        out |= ~(a <= Scalar(fast_trig_limit));
+    }
+    return !lane_any<Scalar>(out);
+}
+
 // The two legs side by side (the foot lock's paired path, foot_lock::run_legs): lane 0 the left leg, lane 1 the
 // right one, in a 16-byte vector (float: lanes 2 and 3 repeat 0 and 1, so that every lane holds a leg's value).
 template <class Scalar>
@@ -355,15 +386,39 @@ using pair_v = typename leg_pair<Scalar>::type;
 template <class Scalar>
 using pair_mask = decltype(pair_v<Scalar>{} < pair_v<Scalar>{});
 // v = (p[0], p[1]) in lanes 0 and 1 (and repeated).
+// One load: float, the 8 bytes of p[0], p[1] as one double broadcast to both halves (movddup); double, 16 bytes.
 template <class Scalar>
 EIGEN_ALWAYS_INLINE void pair_load(pair_v<Scalar>& v, const Scalar* p) noexcept {
-    constexpr std::size_t w = sizeof(pair_v<Scalar>) / sizeof(Scalar);
-    for (std::size_t l = 0; l < w; ++l) v[l] = p[l & 1];
+    if constexpr (sizeof(Scalar) == sizeof(float)) {
+        typedef double two_double __attribute__((vector_size(16)));
+        double t;
+        std::memcpy(&t, p, sizeof(double));
+        const two_double b = {t, t};
+        std::memcpy(&v, &b, sizeof(v));
+    } else {
+        std::memcpy(&v, p, sizeof(v));
+    }
 }
+// v = (a, b), built in registers (two scalars just stored and read back as one vector would stall the load).
 template <class Scalar>
 EIGEN_ALWAYS_INLINE void pair_load(pair_v<Scalar>& v, Scalar a, Scalar b) noexcept {
-    const Scalar ab[2] = {a, b};
-    pair_load<Scalar>(v, ab);
+    if constexpr (sizeof(Scalar) == sizeof(float))
+        v = pair_v<Scalar>{a, b, a, b};
+    else
+        v = pair_v<Scalar>{a, b};
+}
+// v = (x, x).
+template <class Scalar>
+EIGEN_ALWAYS_INLINE void pair_splat(pair_v<Scalar>& v, Scalar x) noexcept {
+    if constexpr (sizeof(Scalar) == sizeof(float))
+        v = pair_v<Scalar>{x, x, x, x};
+    else
+        v = pair_v<Scalar>{x, x};
+}
+// v = the pair_width scalars at p (a table stored with its lanes already repeated).
+template <class Scalar>
+EIGEN_ALWAYS_INLINE void pair_load_full(pair_v<Scalar>& v, const Scalar* p) noexcept {
+    std::memcpy(&v, p, sizeof(v));
 }
 // p[0], p[1] = lanes 0 and 1.
 template <class Scalar>
@@ -427,43 +482,55 @@ void fast_sincos_portable(const Scalar* x, Scalar* s, Scalar* c, std::size_t n) 
     }
 }
 
+#if defined(LOCO_LANE_VECTORS)
+// fast_sincos_portable's arithmetic on one lane block v (in range: lane_in_fast_trig_range).
+template <class Scalar>
+EIGEN_ALWAYS_INLINE void lane_sincos(const typename lane_block<Scalar>::type& v, typename lane_block<Scalar>::type& so,
+                                     typename lane_block<Scalar>::type& co) noexcept {
+    using F = fast_trig<Scalar>;
+    using V = typename lane_block<Scalar>::type;
+    constexpr Scalar two_over_pi = Scalar(0.636619772367581343075535053490057448);
+    V k, k4;
+    lane_round_small<Scalar>(k, v * two_over_pi);
+    V y = v - k * F::p1;
+    y -= k * F::p2;
+    y -= k * F::p3;
+    const V z = y * y;
+    V ps = V{} + Scalar(F::sin_coef[F::sin_terms - 1]);
+    for (int i = F::sin_terms - 2; i >= 0; --i) ps = ps * z + Scalar(F::sin_coef[i]);
+    V pc = V{} + Scalar(F::cos_coef[F::cos_terms - 1]);
+    for (int i = F::cos_terms - 2; i >= 0; --i) pc = pc * z + Scalar(F::cos_coef[i]);
+    const V sp = y + y * z * ps;
+    const V cp = Scalar(1) + z * pc;
+    lane_round_small<Scalar>(k4, k * Scalar(0.25));
+    const V r = k - Scalar(4) * k4;
+    V ar, odd_test, sin_test, cos_test;
+    lane_abs<Scalar>(ar, r);
+    lane_abs<Scalar>(odd_test, ar - Scalar(1));
+    lane_abs<Scalar>(sin_test, r - Scalar(0.5));
+    lane_abs<Scalar>(cos_test, r + Scalar(0.5));
+    const auto odd = odd_test < Scalar(0.5);
+    const V ss = odd ? cp : sp, cc = odd ? sp : cp;
+    so = sin_test > Scalar(1) ? -ss : ss;
+    co = cos_test > Scalar(1) ? -cc : cc;
+}
+#endif
+
 // fast_sincos_portable's arithmetic on lane blocks (GNU vector types where available); the C library for a whole lane
 // block of trig_lanes with a huge or non-finite input, as there.
 template <class Scalar>
 void fast_sincos(const Scalar* x, Scalar* s, Scalar* c, std::size_t n) noexcept {
 #if defined(LOCO_LANE_VECTORS)
-    using F = fast_trig<Scalar>;
     using V = typename lane_block<Scalar>::type;
-    constexpr Scalar two_over_pi = Scalar(0.636619772367581343075535053490057448);
     for (std::size_t b = 0; b < n; b += trig_lanes) {
-        if (!in_fast_trig_range(x + b)) {  // the portable loop's C-library block
+        if (!lane_in_fast_trig_range<Scalar>(x + b)) {  // the portable loop's C-library block
             fast_sincos_portable<Scalar>(x + b, s + b, c + b, trig_lanes);
             continue;
         }
         for (std::size_t o = 0; o < trig_lanes; o += lane_block<Scalar>::width) {
-            V v, k, k4;
+            V v, so, co;
             lane_load(v, x + b + o);
-            lane_round_small<Scalar>(k, v * two_over_pi);
-            V y = v - k * F::p1;
-            y -= k * F::p2;
-            y -= k * F::p3;
-            const V z = y * y;
-            V ps = V{} + Scalar(F::sin_coef[F::sin_terms - 1]);
-            for (int i = F::sin_terms - 2; i >= 0; --i) ps = ps * z + Scalar(F::sin_coef[i]);
-            V pc = V{} + Scalar(F::cos_coef[F::cos_terms - 1]);
-            for (int i = F::cos_terms - 2; i >= 0; --i) pc = pc * z + Scalar(F::cos_coef[i]);
-            const V sp = y + y * z * ps;
-            const V cp = Scalar(1) + z * pc;
-            lane_round_small<Scalar>(k4, k * Scalar(0.25));
-            const V r = k - Scalar(4) * k4;
-            V ar, odd_test, sin_test, cos_test;
-            lane_abs<Scalar>(ar, r);
-            lane_abs<Scalar>(odd_test, ar - Scalar(1));
-            lane_abs<Scalar>(sin_test, r - Scalar(0.5));
-            lane_abs<Scalar>(cos_test, r + Scalar(0.5));
-            const auto odd = odd_test < Scalar(0.5);
-            const V ss = odd ? cp : sp, cc = odd ? sp : cp;
-            const V so = sin_test > Scalar(1) ? -ss : ss, co = cos_test > Scalar(1) ? -cc : cc;
+            lane_sincos<Scalar>(v, so, co);
             lane_store(s + b + o, so);
             lane_store(c + b + o, co);
         }
@@ -503,36 +570,47 @@ void fast_atan2_portable(const Scalar* y, const Scalar* x, Scalar* a, std::size_
         }
 }
 
-// fast_atan2_portable's arithmetic, one lane block per step (GNU vector types where available).
-template <class Scalar>
-void fast_atan2(const Scalar* y, const Scalar* x, Scalar* a, std::size_t n) noexcept {
 #if defined(LOCO_LANE_VECTORS)
+// fast_atan2_portable's arithmetic on one lane block: v = atan2(yy, xx).
+template <class Scalar>
+EIGEN_ALWAYS_INLINE void lane_atan2(const typename lane_block<Scalar>::type& yy, const typename lane_block<Scalar>::type& xx,
+                                    typename lane_block<Scalar>::type& v) noexcept {
     using T = scalar_traits<Scalar>;
     using V = typename lane_block<Scalar>::type;
     constexpr int terms = fast_trig<Scalar>::atan_terms;
     constexpr const double* coef = terms == 6 ? fast_atan_coef_float : fast_atan_coef_double;
     constexpr Scalar tan_pi_8 = Scalar(0.414213562373095048801688724209698079);
     constexpr Scalar quarter_pi = Scalar(0.785398163397448309615660845819875721);
+    V ax, ay;
+    lane_abs<Scalar>(ax, xx);
+    lane_abs<Scalar>(ay, yy);
+    const auto x_major = ax > ay;
+    const V mx = x_major ? ax : ay, mn = x_major ? ay : ax;
+    const auto big = mn > tan_pi_8 * mx;
+    const V num = big ? mn - mx : mn, den = big ? mn + mx : mx;
+    const auto positive = den > Scalar(0);
+    const V z = positive ? num / (positive ? den : V{} + Scalar(1)) : V{};  // no 0/0 computed in blended-out lanes
+    const V t = z * z;
+    V p = V{} + Scalar(coef[terms - 1]);
+    for (int i = terms - 2; i >= 0; --i) p = p * t + Scalar(coef[i]);
+    v = z * p;
+    v = big ? v + quarter_pi : v;
+    v = ay > ax ? T::half_pi - v : v;
+    v = xx < Scalar(0) ? T::pi - v : v;
+    v = yy < Scalar(0) ? -v : v;
+}
+#endif
+
+// fast_atan2_portable's arithmetic, one lane block per step (GNU vector types where available).
+template <class Scalar>
+void fast_atan2(const Scalar* y, const Scalar* x, Scalar* a, std::size_t n) noexcept {
+#if defined(LOCO_LANE_VECTORS)
+    using V = typename lane_block<Scalar>::type;
     for (std::size_t b = 0; b < n; b += lane_block<Scalar>::width) {
-        V yy, xx, ax, ay;
+        V yy, xx, v;
         lane_load(yy, y + b);
         lane_load(xx, x + b);
-        lane_abs<Scalar>(ax, xx);
-        lane_abs<Scalar>(ay, yy);
-        const auto x_major = ax > ay;
-        const V mx = x_major ? ax : ay, mn = x_major ? ay : ax;
-        const auto big = mn > tan_pi_8 * mx;
-        const V num = big ? mn - mx : mn, den = big ? mn + mx : mx;
-        const auto positive = den > Scalar(0);
-        const V z = positive ? num / (positive ? den : V{} + Scalar(1)) : V{};  // no 0/0 computed in blended-out lanes
-        const V t = z * z;
-        V p = V{} + Scalar(coef[terms - 1]);
-        for (int i = terms - 2; i >= 0; --i) p = p * t + Scalar(coef[i]);
-        V v = z * p;
-        v = big ? v + quarter_pi : v;
-        v = ay > ax ? T::half_pi - v : v;
-        v = xx < Scalar(0) ? T::pi - v : v;
-        v = yy < Scalar(0) ? -v : v;
+        lane_atan2<Scalar>(yy, xx, v);
         lane_store(a + b, v);
     }
 #else
@@ -544,13 +622,52 @@ void fast_atan2(const Scalar* y, const Scalar* x, Scalar* a, std::size_t n) noex
 // is at [q * trig_lanes + l]; a frame's six joints (two legs x hip, knee, ankle) fit one lane block.
 constexpr std::size_t euler_slot = trig_lanes;
 
+#if defined(LOCO_LANE_VECTORS)
+// euler_nearest_batch's arithmetic on one lane block of its three slots (y, x, n, sn, cn, out: slot q = [q]).
+template <class Scalar>
+EIGEN_ALWAYS_INLINE void euler_nearest_block(const typename lane_block<Scalar>::type* y, const typename lane_block<Scalar>::type* x,
+                                             const typename lane_block<Scalar>::type* n,
+                                             const typename lane_block<Scalar>::type* sn,
+                                             const typename lane_block<Scalar>::type* cn,
+                                             typename lane_block<Scalar>::type* out) noexcept {
+    using T = scalar_traits<Scalar>;
+    using V = typename lane_block<Scalar>::type;
+    constexpr Scalar inv_two_pi = Scalar(0.159154943091895335768883763372514362);
+    V dq[3];
+    for (std::size_t q = 0; q < 3; ++q) {
+        const V ry = y[q] * cn[q] - x[q] * sn[q], rx = x[q] * cn[q] + y[q] * sn[q];
+        lane_atan2<Scalar>(ry, rx, dq[q]);
+    }
+    const V &da = dq[0], &db = dq[1], &dc = dq[2];
+    V abs_a, abs_b, abs_c;
+    lane_abs<Scalar>(abs_a, da);
+    lane_abs<Scalar>(abs_b, db);
+    lane_abs<Scalar>(abs_c, dc);
+    const V d0 = abs_a + abs_b + abs_c;
+    const V aa = da > Scalar(0) ? da - T::pi : da + T::pi;
+    const V ac = dc > Scalar(0) ? dc - T::pi : dc + T::pi;
+    const V t = T::pi - Scalar(2) * n[1] - db;
+    V turns;
+    lane_round_small<Scalar>(turns, t * inv_two_pi);
+    const V ab = t - T::two_pi * turns;
+    lane_abs<Scalar>(abs_a, aa);
+    lane_abs<Scalar>(abs_b, ab);
+    lane_abs<Scalar>(abs_c, ac);
+    const V d1 = abs_a + abs_b + abs_c;
+    const auto alt = d1 < d0;
+    out[0] = n[0] + (alt ? aa : da);
+    out[1] = n[1] + (alt ? ab : db);
+    out[2] = n[2] + (alt ? ac : dc);
+}
+#endif
+
 // For each lane: (y_q, x_q) are the atan2 arguments of the principal solution (a, b, c) (|b| <= pi/2); n_q the
 // animated angles, sn_q / cn_q their sines and cosines. Writes to out_q the solution nearest n: each angle on the
 // 2 pi branch nearest n_q, the principal solution or the alternative (a + pi, pi - b, c + pi), whichever has the
 // smaller sum of |out_q - n_q| (euler_nearest's rule). The angle relative to n_q comes straight from atan2 of the
 // argument rotated by -n_q: delta = atan2(y cn - x sn, x cn + y sn) in [-pi, pi], out = n + delta, so no branch
 // alignment is needed; the alternative's offsets are delta -+ pi for a and c and pi - 2 n_b - delta_b (wrapped)
-// for b. y and x are overwritten (the rotated arguments). Branch-free lane loops; 3 trig_lanes scalars each.
+// for b. y and x may be overwritten (the portable loop stores the rotated arguments there). Branch-free lane loops; 3 trig_lanes scalars each.
 // Portable = true: the portable loops even where GNU vector types are available (the test compares both).
 template <class Scalar, bool Portable = false>
 void euler_nearest_batch(Scalar* y, Scalar* x, const Scalar* n, const Scalar* sn, const Scalar* cn, Scalar* out) noexcept {
@@ -561,45 +678,19 @@ void euler_nearest_batch(Scalar* y, Scalar* x, const Scalar* n, const Scalar* sn
 #if defined(LOCO_LANE_VECTORS)
     if (!Portable) {
         using V = typename lane_block<Scalar>::type;
-        for (std::size_t o = 0; o < 3 * L; o += lane_block<Scalar>::width) {
-            V yy, xx, cv, sv;
-            lane_load(yy, y + o);
-            lane_load(xx, x + o);
-            lane_load(cv, cn + o);
-            lane_load(sv, sn + o);
-            const V ry = yy * cv - xx * sv, rx = xx * cv + yy * sv;
-            lane_store(y + o, ry);
-            lane_store(x + o, rx);
-        }
-        fast_atan2<Scalar>(y, x, dl, 3 * L);
         for (std::size_t o = 0; o < L; o += lane_block<Scalar>::width) {
-            V da, db, dc, na, nb, nc, abs_a, abs_b, abs_c;
-            lane_load(da, dl + o);
-            lane_load(db, dl + L + o);
-            lane_load(dc, dl + 2 * L + o);
-            lane_load(na, n + o);
-            lane_load(nb, n + L + o);
-            lane_load(nc, n + 2 * L + o);
-            lane_abs<Scalar>(abs_a, da);
-            lane_abs<Scalar>(abs_b, db);
-            lane_abs<Scalar>(abs_c, dc);
-            const V d0 = abs_a + abs_b + abs_c;
-            const V aa = da > Scalar(0) ? da - T::pi : da + T::pi;
-            const V ac = dc > Scalar(0) ? dc - T::pi : dc + T::pi;
-            const V t = T::pi - Scalar(2) * nb - db;
-            V turns;
-            lane_round_small<Scalar>(turns, t * inv_two_pi);
-            const V ab = t - T::two_pi * turns;
-            lane_abs<Scalar>(abs_a, aa);
-            lane_abs<Scalar>(abs_b, ab);
-            lane_abs<Scalar>(abs_c, ac);
-            const V d1 = abs_a + abs_b + abs_c;
-            const auto alt = d1 < d0;
-            const V oa = na + (alt ? aa : da), ob = nb + (alt ? ab : db), oc = nc + (alt ? ac : dc);
-            lane_store(out + o, oa);
-            lane_store(out + L + o, ob);
-            lane_store(out + 2 * L + o, oc);
+            V yy[3], xx[3], nn[3], ss[3], cc[3], oo[3];
+            for (std::size_t q = 0; q < 3; ++q) {
+                lane_load(yy[q], y + q * L + o);
+                lane_load(xx[q], x + q * L + o);
+                lane_load(nn[q], n + q * L + o);
+                lane_load(ss[q], sn + q * L + o);
+                lane_load(cc[q], cn + q * L + o);
+            }
+            euler_nearest_block<Scalar>(yy, xx, nn, ss, cc, oo);
+            for (std::size_t q = 0; q < 3; ++q) lane_store(out + q * L + o, oo[q]);
         }
+        (void)dl;
         return;
     }
 #endif
@@ -666,14 +757,13 @@ EIGEN_ALWAYS_INLINE void pair_entry(pair_v<Scalar>& r, const pair_v<Scalar>* A, 
     r = A[3 * i] * B[3 * j] + A[3 * i + 1] * B[3 * j + 1] + A[3 * i + 2] * B[3 * j + 2];
 }
 // euler_args_fixed for both legs at once: A, B the two legs' matrices side by side (pair_v, column-major, 9 each);
-// writes lanes l (left) and l + 1 (right). The same operations in the same order, lane-wise.
+// writes slot q's arguments into y[q], x[q] (lanes 0 left, 1 right). The same operations in the same order, lane-wise.
 template <class Scalar, int I, int J, int K>
-EIGEN_ALWAYS_INLINE void euler_args_pair_fixed(const pair_v<Scalar>* A, const pair_v<Scalar>* B, Scalar* y, Scalar* x,
-                                               std::size_t l) noexcept {
+EIGEN_ALWAYS_INLINE void euler_args_pair_fixed(const pair_v<Scalar>* A, const pair_v<Scalar>* B, pair_v<Scalar>* y,
+                                               pair_v<Scalar>* x) noexcept {
     using T = scalar_traits<Scalar>;
     using V = pair_v<Scalar>;
     constexpr Scalar sg = ((J - I + 3) % 3 == 1) ? Scalar(1) : Scalar(-1);
-    constexpr std::size_t L8 = euler_slot;
     V rik, rii, rij, rjk, rkj, rkk, rjj;
     pair_entry<Scalar>(rik, A, B, I, K);
     pair_entry<Scalar>(rii, A, B, I, I);
@@ -685,28 +775,87 @@ EIGEN_ALWAYS_INLINE void euler_args_pair_fixed(const pair_v<Scalar>* A, const pa
     const V sb = sg * rik;
     const V abs_sb = sb < Scalar(0) ? -sb : sb;
     const auto regular = abs_sb < Scalar(1) - Scalar(16) * T::epsilon();
-    const V y0 = regular ? -sg * rjk : sg * rkj, x0 = regular ? rkk : rjj;
-    V x1;
-    pair_sqrt<Scalar>(x1, V(rii * rii + rij * rij));
-    const V y2 = regular ? -sg * rij : V{}, x2 = regular ? rii : V{} + Scalar(1);
-    pair_store<Scalar>(y + l, y0);
-    pair_store<Scalar>(x + l, x0);
-    pair_store<Scalar>(y + L8 + l, sb);
-    pair_store<Scalar>(x + L8 + l, x1);
-    pair_store<Scalar>(y + 2 * L8 + l, y2);
-    pair_store<Scalar>(x + 2 * L8 + l, x2);
+    y[0] = regular ? -sg * rjk : sg * rkj;
+    x[0] = regular ? rkk : rjj;
+    y[1] = sb;
+    pair_sqrt<Scalar>(x[1], V(rii * rii + rij * rij));
+    y[2] = regular ? -sg * rij : V{};
+    x[2] = regular ? rii : V{} + Scalar(1);
 }
 template <class Scalar>
-void euler_args_pair(int order_code, const pair_v<Scalar>* A, const pair_v<Scalar>* B, Scalar* y, Scalar* x,
-                     std::size_t l) noexcept {
+void euler_args_pair(int order_code, const pair_v<Scalar>* A, const pair_v<Scalar>* B, pair_v<Scalar>* y,
+                     pair_v<Scalar>* x) noexcept {
     switch (order_code) {
-        case 5: euler_args_pair_fixed<Scalar, 0, 1, 2>(A, B, y, x, l); break;
-        case 7: euler_args_pair_fixed<Scalar, 0, 2, 1>(A, B, y, x, l); break;
-        case 11: euler_args_pair_fixed<Scalar, 1, 0, 2>(A, B, y, x, l); break;
-        case 15: euler_args_pair_fixed<Scalar, 1, 2, 0>(A, B, y, x, l); break;
-        case 19: euler_args_pair_fixed<Scalar, 2, 0, 1>(A, B, y, x, l); break;
-        default: euler_args_pair_fixed<Scalar, 2, 1, 0>(A, B, y, x, l); break;
+        case 5: euler_args_pair_fixed<Scalar, 0, 1, 2>(A, B, y, x); break;
+        case 7: euler_args_pair_fixed<Scalar, 0, 2, 1>(A, B, y, x); break;
+        case 11: euler_args_pair_fixed<Scalar, 1, 0, 2>(A, B, y, x); break;
+        case 15: euler_args_pair_fixed<Scalar, 1, 2, 0>(A, B, y, x); break;
+        case 19: euler_args_pair_fixed<Scalar, 2, 0, 1>(A, B, y, x); break;
+        default: euler_args_pair_fixed<Scalar, 2, 1, 0>(A, B, y, x); break;
     }
+}
+// The atan2 arguments of both legs' hip, knee and ankle: [joint][slot q].
+template <class Scalar>
+struct pair_euler_args {
+    pair_v<Scalar> y[3][3], x[3][3];
+};
+// euler_args_pair of hip (parent R0, thigh T), knee (T, shin S) and ankle (S, foot R3) when the three share one
+// order.
+template <class Scalar, int I, int J, int K>
+EIGEN_ALWAYS_INLINE void euler_args_pair3_fixed(const pair_v<Scalar>* R0, const pair_v<Scalar>* T, const pair_v<Scalar>* S,
+                                                const pair_v<Scalar>* R3, pair_euler_args<Scalar>& e) noexcept {
+    euler_args_pair_fixed<Scalar, I, J, K>(R0, T, e.y[0], e.x[0]);
+    euler_args_pair_fixed<Scalar, I, J, K>(T, S, e.y[1], e.x[1]);
+    euler_args_pair_fixed<Scalar, I, J, K>(S, R3, e.y[2], e.x[2]);
+}
+template <class Scalar>
+void euler_args_pair3(int order_code, const pair_v<Scalar>* R0, const pair_v<Scalar>* T, const pair_v<Scalar>* S,
+                      const pair_v<Scalar>* R3, pair_euler_args<Scalar>& e) noexcept {
+    switch (order_code) {
+        case 5: euler_args_pair3_fixed<Scalar, 0, 1, 2>(R0, T, S, R3, e); break;
+        case 7: euler_args_pair3_fixed<Scalar, 0, 2, 1>(R0, T, S, R3, e); break;
+        case 11: euler_args_pair3_fixed<Scalar, 1, 0, 2>(R0, T, S, R3, e); break;
+        case 15: euler_args_pair3_fixed<Scalar, 1, 2, 0>(R0, T, S, R3, e); break;
+        case 19: euler_args_pair3_fixed<Scalar, 2, 0, 1>(R0, T, S, R3, e); break;
+        default: euler_args_pair3_fixed<Scalar, 2, 1, 0>(R0, T, S, R3, e); break;
+    }
+}
+// The lane blocks of an Euler batch row from the pairs of hip (h), knee (k) and ankle (a): lanes (hip L, hip R,
+// knee L, knee R, ankle L, ankle R, ankle L, ankle R) of euler_slot = 8 lanes (lanes 6, 7 repeat the ankle: computed
+// and not used), built in registers.
+template <class Scalar>
+EIGEN_ALWAYS_INLINE void pair_row(const pair_v<Scalar>& h, const pair_v<Scalar>& k, const pair_v<Scalar>& a,
+                                  typename lane_block<Scalar>::type* row) noexcept {
+    using V = typename lane_block<Scalar>::type;
+    static_assert(euler_slot == 8, "a row of four leg pairs");
+#if !defined(__clang__) && __GNUC__ < 12  // no __builtin_shufflevector: lane by lane
+    constexpr std::size_t W = lane_block<Scalar>::width;
+    for (std::size_t b = 0; b < euler_slot / W; ++b)
+        for (std::size_t l = 0; l < W; ++l) {
+            const std::size_t j = b * W + l;
+            row[b][l] = (j < 2 ? h : j < 4 ? k : a)[j & 1];
+        }
+#else
+    if constexpr (sizeof(Scalar) == sizeof(float)) {
+        const pair_v<Scalar> hk = __builtin_shufflevector(h, k, 0, 1, 4, 5);
+        if constexpr (sizeof(V) == 32) {
+            row[0] = __builtin_shufflevector(hk, a, 0, 1, 2, 3, 4, 5, 6, 7);
+        } else {
+            row[0] = hk;
+            row[1] = a;
+        }
+    } else {
+        if constexpr (sizeof(V) == 32) {
+            row[0] = __builtin_shufflevector(h, k, 0, 1, 2, 3);
+            row[1] = __builtin_shufflevector(a, a, 0, 1, 0, 1);
+        } else {
+            row[0] = h;
+            row[1] = k;
+            row[2] = a;
+            row[3] = a;
+        }
+    }
+#endif
 }
 #endif
 
@@ -1045,7 +1194,6 @@ public:
                                                                "' is longer than " + std::to_string(max_chain) + " joints");
             leg& L = fl.m_legs[static_cast<std::size_t>(side)];
             L.count = n;
-            std::size_t angles = 0;
             for (int k = 0; k < n; ++k) {
                 const int j = path[n - 1 - k];
                 chain_joint& c = L.joints[static_cast<std::size_t>(k)];
@@ -1055,8 +1203,6 @@ public:
                     c.has_position = c.has_position || c.position_dof[a] >= 0;
                 }
                 c.rotations = s.rotation_count(j);
-                c.angle_offset = k == 0 ? 0 : angles;
-                if (k > 0) angles += static_cast<std::size_t>(c.rotations);
                 for (int i = 0; i < c.rotations; ++i) {
                     c.axis[i] = s.rotation_axis(j, i);
                     c.dof[i] = s.rotation_dof(j, i);
@@ -1074,22 +1220,36 @@ public:
             for (int a = 0; a < 3; ++a) L.toe_position_dof[a] = s.position_dof(j4[3], a);
             L.heel_offset = heel_proxy_offset(s, j4[3], static_cast<double>(options.sole_depth)).template cast<Scalar>();
         }
+        fl.assign_lanes();
         fl.m_paired = fl.pairable();
+        {
+            const leg& L = fl.m_legs[0];
+            const int o = L.joints[static_cast<std::size_t>(L.hip)].order_code;
+            fl.m_leg_order = L.joints[static_cast<std::size_t>(L.knee)].order_code == o &&
+                                     L.joints[static_cast<std::size_t>(L.ankle)].order_code == o
+                                 ? o
+                                 : -1;
+        }
         if (fl.m_paired)
             for (std::size_t si = 0; si < 2; ++si) {
                 const leg& L = fl.m_legs[si];
                 for (int k = 0; k < L.count; ++k)
                     for (int a = 0; a < 3; ++a)
-                        fl.m_pair_offset[static_cast<std::size_t>(k)][a][si] = L.joints[static_cast<std::size_t>(k)].offset[a];
+                        for (std::size_t l = si; l < pair_width; l += 2)
+                            fl.m_pair_offset[static_cast<std::size_t>(k)][a][l] = L.joints[static_cast<std::size_t>(k)].offset[a];
                 for (int a = 0; a < 3; ++a) {
-                    fl.m_pair_toe[a][si] = L.toe_offset[a];
-                    fl.m_pair_heel[a][si] = L.heel_offset[a];
+                    for (std::size_t l = si; l < pair_width; l += 2) {
+                        fl.m_pair_toe[a][l] = L.toe_offset[a];
+                        fl.m_pair_heel[a][l] = L.heel_offset[a];
+                    }
                 }
-                fl.m_pair_len[0][si] = L.lengths.l1;
-                fl.m_pair_len[1][si] = L.lengths.l2;
-                fl.m_pair_len[2][si] = L.lengths.l1s;
-                fl.m_pair_len[3][si] = L.lengths.l2s;
-                fl.m_pair_len[4][si] = std::abs(L.lengths.l1 - L.lengths.l2);
+                for (std::size_t l = si; l < pair_width; l += 2) {
+                    fl.m_pair_len[0][l] = L.lengths.l1;
+                    fl.m_pair_len[1][l] = L.lengths.l2;
+                    fl.m_pair_len[2][l] = L.lengths.l1s;
+                    fl.m_pair_len[3][l] = L.lengths.l2s;
+                    fl.m_pair_len[4][l] = std::abs(L.lengths.l1 - L.lengths.l2);
+                }
             }
         std::size_t slots = 1;
         for (std::size_t i = 0; i < lib.sample_count(); ++i)
@@ -1102,6 +1262,20 @@ public:
             for (std::size_t f = 0; f < 2; ++f)
                 for (std::size_t k = 0; k < lib.sample(i).contacts[f].size(); ++k)
                     fl.m_stance[(i * 2 + f) * slots + k] = lib.sample(i).contacts[f][k];
+        fl.m_stance_rows = lib.sample_count();
+        // The same intervals for the lane test: per sample and slot (start L, start R, end L, end R); at least one
+        // row (stance_both reads row 0 for a missing sample).
+        constexpr std::size_t pw = pair_width;
+        fl.m_stance_pairs.assign(std::max<std::size_t>(lib.sample_count(), 1) * 2 * pw * slots, Scalar(2));
+        for (std::size_t i = 0; i < lib.sample_count(); ++i)
+            for (std::size_t f = 0; f < 2; ++f)
+                for (std::size_t k = 0; k < slots; ++k) {
+                    const phase_interval<Scalar>& iv = fl.m_stance[(i * 2 + f) * slots + k];
+                    for (std::size_t l = f; l < pw; l += 2) {
+                        fl.m_stance_pairs[(i * slots + k) * 2 * pw + l] = iv.start;
+                        fl.m_stance_pairs[(i * slots + k) * 2 * pw + pw + l] = iv.end;
+                    }
+                }
         return fl;
     }
 
@@ -1178,7 +1352,9 @@ private:
         int dof[3] = {-1, -1, -1};
         bool has_position = false;  // some position channel replaces a component of the offset
         int order_code = -1;        // 9 axis[0] + 3 axis[1] + axis[2] for three rotations, else -1
-        std::size_t angle_offset = 0;  // offset of this joint's rotation channels among the chain's (root excluded)
+        // Where rotation channel i of this joint of leg si sits in run_legs' sin/cos batch: lane + lane_stride i + si
+        // (create(): hip, knee, ankle and one joint above the hip in the rows of the Euler batch, others after them).
+        std::size_t lane = 0, lane_stride = 0;
     };
     struct leg {
         std::array<chain_joint, max_chain> joints{};
@@ -1255,9 +1431,50 @@ private:
     }
 
     // blended_stance() of both feet (the same sums in the same order) from the flat table, one pass over the blend.
+#if defined(LOCO_LANE_VECTORS)
+    // stance_both with lane vectors; Slots: m_stance_slots when known at compile time, 0 for any.
+    template <std::size_t Slots>
+    void stance_lanes(const blend_weights<Scalar>& b, Scalar phi, bool* stance) const noexcept {
+        using V = detail::pair_v<Scalar>;
+        using M = detail::pair_mask<Scalar>;
+        const std::size_t n = m_stance_rows, slots = Slots ? Slots : m_stance_slots;
+        V ph;
+        detail::pair_splat<Scalar>(ph, phi);
+        V sum{};
+        for (std::size_t k = 0; k < 4; ++k) {
+            const int sample = b.samples[k];
+            const bool ok = (static_cast<int>(k) < b.count) & (static_cast<std::size_t>(sample) < n);  // sample >= 0 too
+            V w;
+            detail::pair_splat<Scalar>(w, ok ? b.weights[k] : Scalar(0));
+            constexpr std::size_t pw = pair_width;
+            const Scalar* iv = m_stance_pairs.data() + (ok ? static_cast<std::size_t>(sample) : 0) * 2 * pw * slots;
+            M in{};
+            for (std::size_t q = 0; q < slots; ++q) {
+                V s, e;
+                detail::pair_load_full<Scalar>(s, iv + 2 * pw * q);
+                detail::pair_load_full<Scalar>(e, iv + 2 * pw * q + pw);
+                const M ge = ph >= s, lt = ph < e, ordered = s <= e;  // phase_interval::contains, lane-wise
+                in |= (ordered & ge & lt) | (~ordered & (ge | lt));
+            }
+            sum += in ? w : V{};
+        }
+        stance[0] = sum[0] >= m_options.contact_threshold;
+        stance[1] = sum[1] >= m_options.contact_threshold;
+    }
+#endif
+    // stance_now of both feet (the header comment's blended stance indicator; the same sums as blended_stance(), in
+    // the same order). With lane vectors: both feet side by side (lane 0 left, 1 right), four samples always (a
+    // missing or invalid one with weight 0, its row 0 read), no branch; a weight not counted adds +0, which leaves
+    // every sum as the reference's (the sums start at +0).
     void stance_both(const blend_weights<Scalar>& b, Scalar phi, bool* stance) const noexcept {
+#if defined(LOCO_LANE_VECTORS)
+        if (m_stance_slots == 1)
+            stance_lanes<1>(b, phi, stance);
+        else
+            stance_lanes<0>(b, phi, stance);
+#else
         Scalar sum[2] = {0, 0};
-        const std::size_t n = m_lib->sample_count();
+        const std::size_t n = m_stance_rows;
         for (int i = 0; i < b.count && i < 4; ++i) {
             const auto k = static_cast<std::size_t>(i);
             const int sample = b.samples[k];
@@ -1271,6 +1488,7 @@ private:
         }
         stance[0] = sum[0] >= m_options.contact_threshold;
         stance[1] = sum[1] >= m_options.contact_threshold;
+#endif
     }
 
     void start_release(foot_lock_foot<Scalar>& f, foot_lock_release why) const noexcept {
@@ -1283,9 +1501,50 @@ private:
         if (why != foot_lock_release::stance_end) f.blocked = true;
     }
 
-    static constexpr std::size_t max_angles = 3 * (max_chain - 1);
     static constexpr std::size_t lanes_up(std::size_t n) noexcept {
         return (n + detail::trig_lanes - 1) / detail::trig_lanes * detail::trig_lanes;
+    }
+    // The sin/cos batch of run_legs, both legs' chain rotation channels: rows q = 0, 1, 2 of detail::euler_slot lanes,
+    // in which joint slot k (0 hip, 1 knee, 2 ankle, 3 the first joint above the hip with rotation channels) of leg si
+    // is lane 2 k + si, the Euler batch's own layout (so that its animated angles, sines and cosines are read in
+    // place); further joints above the hip after the rows, three angles of both legs interleaved (6 lanes each).
+    static constexpr std::size_t row_lanes = 3 * detail::euler_slot;
+    static constexpr std::size_t max_lanes = lanes_up(row_lanes + 6 * (max_chain - 5));
+    static_assert(detail::euler_slot >= 8, "four joint slots of two legs in a row of the Euler batch");
+    // chain_joint::lane of every joint, m_main_dof, the pre-hip gather list and the batch size.
+    void assign_lanes() noexcept {
+        std::size_t lanes = row_lanes;
+        m_extra_count = 0;
+        for (std::size_t si = 0; si < 2; ++si) {
+            leg& L = m_legs[si];
+            std::size_t extra = 0;
+            bool slot3 = false;
+            for (int k = 1; k < L.count; ++k) {
+                chain_joint& c = L.joints[static_cast<std::size_t>(k)];
+                if (k >= L.hip) {
+                    c.lane = 2 * static_cast<std::size_t>(k - L.hip);
+                    c.lane_stride = detail::euler_slot;
+                    for (std::size_t q = 0; q < 3; ++q)
+                        m_main_dof[si][3 * static_cast<std::size_t>(k - L.hip) + q] = c.dof[q];
+                    continue;
+                }
+                if (c.rotations == 0) continue;
+                if (!slot3) {
+                    c.lane = 6;
+                    c.lane_stride = detail::euler_slot;
+                    slot3 = true;
+                } else {
+                    c.lane = row_lanes + 6 * extra++;
+                    c.lane_stride = 2;
+                }
+                for (int i = 0; i < c.rotations; ++i) {
+                    m_extra_lane[m_extra_count] = c.lane + c.lane_stride * static_cast<std::size_t>(i) + si;
+                    m_extra_dof[m_extra_count++] = c.dof[i];
+                }
+            }
+            lanes = std::max(lanes, row_lanes + 6 * extra);
+        }
+        m_angle_lanes = lanes_up(lanes);
     }
     // R <- R R_axis(angle) from the angle's cosine and sine (post_rotate_axis of skeleton/kinematics.hpp), with the
     // two mixed columns known at compile time.
@@ -1327,30 +1586,70 @@ private:
                 }
         }
     }
-    // chain_fk from the chain's rotation channel cosines and sines (cs, sn, in chain order): the world rotation is
-    // carried in nine local scalars (registers) from joint to joint, each joint's three elementary rotations applied
-    // with their axes known at compile time (one switch on the joint's axis order).
-    void chain_fk_fast(const leg& L, const mat3& r0, const vec3& p0, const Scalar* ch, const Scalar* cs, const Scalar* sn,
-                       mat3* R, vec3* P) const noexcept {
+    // chain_fk of leg si from the cosines and sines of the sin/cos batch (cs, sn; chain_joint::lane): the world
+    // rotation is carried in nine local scalars (registers) from joint to joint, each joint's three elementary
+    // rotations applied with their axes known at compile time (one switch on the joint's axis order).
+    void chain_fk_fast(const leg& L, std::size_t si, const mat3& r0, const vec3& p0, const Scalar* ch, const Scalar* cs,
+                       const Scalar* sn, mat3* R, vec3* P) const noexcept {
         Scalar m[9];
         for (int e = 0; e < 9; ++e) m[e] = r0.data()[e];
         Scalar px = p0.x(), py = p0.y(), pz = p0.z();
         R[0] = r0;
         P[0] = p0;
-        std::size_t a = 0;
         for (int k = 1; k < L.count; ++k) {
             const chain_joint& c = L.joints[static_cast<std::size_t>(k)];
             const vec3 t = c.has_position ? local_translation(c, ch) : c.offset;
             px += m[0] * t.x() + m[3] * t.y() + m[6] * t.z();
             py += m[1] * t.x() + m[4] * t.y() + m[7] * t.z();
             pz += m[2] * t.x() + m[5] * t.y() + m[8] * t.z();
-            const Scalar* co = cs + a;
-            const Scalar* si = sn + a;
-            rotate_joint(c, m, co, si);
-            a += static_cast<std::size_t>(c.rotations);
+            Scalar co[3] = {1, 1, 1}, sv[3] = {0, 0, 0};
+            for (int i = 0; i < c.rotations; ++i) {
+                const std::size_t at = c.lane + c.lane_stride * static_cast<std::size_t>(i) + si;
+                co[i] = cs[at];
+                sv[i] = sn[at];
+            }
+            rotate_joint(c, m, co, sv);
             for (int e = 0; e < 9; ++e) R[k].data()[e] = m[e];
             P[k] = vec3(px, py, pz);
         }
+    }
+
+    // The sin/cos batch when it is the rows alone (no joint above the hip with rotation channels): its lane blocks
+    // built in registers from the channels (no scalar stores read back as vectors), the same arithmetic as
+    // detail::fast_sincos. Returns false, having computed nothing that is used, where it does not apply (or with an
+    // angle outside fast_sincos' range: the caller's batch then takes the C library for that block, as always).
+    bool batch_in_registers(const Scalar* ch, Scalar* ang, Scalar* sn, Scalar* cs) const noexcept {
+#if defined(LOCO_LANE_VECTORS)
+        if (m_extra_count != 0) return false;
+        using LV = typename detail::lane_block<Scalar>::type;
+        using LB = typename detail::lane_block<Scalar>::bits;
+        constexpr std::size_t W = detail::lane_block<Scalar>::width, L8 = detail::euler_slot;
+        LV v[row_lanes / W];
+        LB out{};
+        for (std::size_t o = 0; o < row_lanes; o += W) {
+            LV x{};  // lanes 6 and 7 of a row: no joint (slot 3 is empty)
+            for (std::size_t l = 0; l < W; ++l) {
+                const std::size_t lane = o + l, j = lane % L8, q = lane / L8;
+                if (j < 6) x[l] = ch[static_cast<std::size_t>(m_main_dof[j & 1][3 * (j >> 1) + q])];
+            }
+            LV a;
+            detail::lane_abs<Scalar>(a, x);
+            out |= ~(a <= Scalar(detail::fast_trig_limit));
+            v[o / W] = x;
+        }
+        for (std::size_t o = 0; o < row_lanes; o += W) detail::lane_store(ang + o, v[o / W]);
+        if (detail::lane_any<Scalar>(out)) return false;
+        for (std::size_t o = 0; o < row_lanes; o += W) {
+            LV so, co;
+            detail::lane_sincos<Scalar>(v[o / W], so, co);
+            detail::lane_store(sn + o, so);
+            detail::lane_store(cs + o, co);
+        }
+        return true;
+#else
+        (void)ch, (void)ang, (void)sn, (void)cs;
+        return false;
+#endif
     }
 
     // Per-leg work of one frame.
@@ -1361,20 +1660,13 @@ private:
         bool active = false;  // locked or releasing at the start of the frame, or about to lock
         bool solve = false;   // IK and channel write this frame
     };
-    // Where a leg's chain angles sit in the frame's sin/cos batch: angle j of leg si at base[si] + stride j (one leg
-    // after the other: stride 1; the paired path interleaves them: base {0, 1}, stride 2).
-    struct angle_layout {
-        std::size_t base[2] = {0, 0};
-        std::size_t stride = 1;
-        std::size_t at(std::size_t si, std::size_t j) const noexcept { return base[si] + stride * j; }
-    };
 
-    // Both legs of one frame: the stance bookkeeping of each leg; for the legs that are (or become) locked or fading,
-    // one sincos batch for both chains, chain forward kinematics, the lock state machine and the IK, then one atan2
-    // batch for both legs' Euler angles. Paired: when both legs are active and have the same chain structure
-    // (m_paired), forward kinematics and IK run on both legs at once, one per lane of a two-lane vector (pair_fk,
-    // pair_solve; the per-leg path is the reference, and takes over for a frame in which a solving leg meets one of
-    // the IK's degenerate cases).
+    // Both legs of one frame: the stance bookkeeping of each leg; when a leg is (or becomes) locked or fading, one
+    // sincos batch for both chains (the layout of row_lanes), chain forward kinematics, the lock state machine and the
+    // IK, then one atan2 batch for both legs' Euler angles. Paired (m_paired: both legs have the same chain
+    // structure): forward kinematics and IK run on both legs at once, one per lane of a two-lane vector (pair_fk,
+    // pair_solve), also when only one of them is active (the other's lanes are computed and not used); the per-leg
+    // path is the reference, and takes over for a frame in which a solving leg meets one of the IK's degenerate cases.
     template <foot_lock_path Path>
     void run_legs(foot_lock_state<Scalar>& st, const blend_weights<Scalar>& b,
                   Scalar phase, Scalar dt, const root_transform<Scalar>& root, Scalar* ch,
@@ -1399,50 +1691,30 @@ private:
         }
         if (!any) return;
 #if defined(LOCO_LANE_VECTORS)
-        const bool paired = Path != foot_lock_path::per_leg && m_paired && lf[0].active && lf[1].active;
+        const bool paired = Path != foot_lock_path::per_leg && m_paired;
 #else
         constexpr bool paired = false;
 #endif
+        constexpr std::size_t L8 = detail::euler_slot;
 
-        // Sines and cosines of both chains' rotation channels, one batch.
-        Scalar ang[2 * max_angles + detail::trig_lanes], sn[2 * max_angles + detail::trig_lanes],
-            cs[2 * max_angles + detail::trig_lanes];
-        std::size_t m = 0;
-        angle_layout lay;
-        if (paired) {
-            lay.base[1] = 1;
-            lay.stride = 2;
-            const leg& L0 = m_legs[0];
-            const leg& L1 = m_legs[1];
-            for (int k = 1; k < L0.count; ++k) {
-                const chain_joint& c0 = L0.joints[static_cast<std::size_t>(k)];
-                const chain_joint& c1 = L1.joints[static_cast<std::size_t>(k)];
-                for (int i = 0; i < c0.rotations; ++i) {
-                    ang[m++] = ch[static_cast<std::size_t>(c0.dof[i])];
-                    ang[m++] = ch[static_cast<std::size_t>(c1.dof[i])];
-                }
-            }
-        } else {
-            for (std::size_t si = 0; si < 2; ++si) {
-                if (!lf[si].active) continue;
-                lay.base[si] = m;
-                const leg& L = m_legs[si];
-                for (int k = 1; k < L.count; ++k) {
-                    const chain_joint& c = L.joints[static_cast<std::size_t>(k)];
-                    for (int i = 0; i < c.rotations; ++i) ang[m++] = ch[static_cast<std::size_t>(c.dof[i])];
-                }
-            }
+        // Sines and cosines of both chains' rotation channels (both legs, active or not), one batch.
+        Scalar ang[max_lanes], sn[max_lanes], cs[max_lanes];
+        if (!batch_in_registers(ch, ang, sn, cs)) {
+            for (std::size_t i = 0; i < row_lanes; ++i) ang[i] = Scalar(0);
+            for (std::size_t i = row_lanes; i < m_angle_lanes; ++i) ang[i] = Scalar(0);
+            for (std::size_t si = 0; si < 2; ++si)
+                for (std::size_t j = 0; j < 9; ++j)
+                    ang[(j % 3) * L8 + 2 * (j / 3) + si] = ch[static_cast<std::size_t>(m_main_dof[si][j])];
+            for (std::size_t e = 0; e < m_extra_count; ++e) ang[m_extra_lane[e]] = ch[static_cast<std::size_t>(m_extra_dof[e])];
+            detail::fast_sincos<Scalar>(ang, sn, cs, m_angle_lanes);
         }
-        const std::size_t mp = lanes_up(m);
-        for (std::size_t i = m; i < mp; ++i) ang[i] = Scalar(0);
-        detail::fast_sincos<Scalar>(ang, sn, cs, mp);
         const mat3 root_rotation = root.rotation.toRotationMatrix();
 
 #if defined(LOCO_LANE_VECTORS)
         pair_frame pf;
         if (paired) {
             pair_fk(root_rotation, root.position, cs, sn, pf);
-            for (std::size_t si = 0; si < 2; ++si) lf[si].p = pair_points(pf, si);
+            for (std::size_t si = 0; si < 2; ++si) pair_points(pf, si, lf[si].p);
         }
 #endif
         // The stages below run over both legs in turn (FK, then the lock state, then the IK, then the new local
@@ -1452,7 +1724,7 @@ private:
                 leg_frame& w = lf[si];
                 if (!w.active) continue;
                 const leg& L = m_legs[si];
-                chain_fk_fast(L, root_rotation, root.position, ch, cs + lay.base[si], sn + lay.base[si], w.R, w.P);
+                chain_fk_fast(L, si, root_rotation, root.position, ch, cs, sn, w.R, w.P);
                 w.p = points(L, ch, w.R, w.P);
             }
         detail::two_bone_lengths<Scalar> len[2];
@@ -1471,26 +1743,50 @@ private:
         }
         if (!any_solve) return;
         // New local rotations of hip, knee and ankle (A^T B each) -> the atan2 arguments of their Euler angles, one
-        // joint lane each (detail::euler_nearest_batch: lane 2 joint + leg), with the animated angles as the branch
-        // reference; one batch for both legs.
-        constexpr std::size_t L8 = detail::euler_slot;
-        Scalar ey[3 * L8], ex[3 * L8], near[3 * L8], nsn[3 * L8], ncs[3 * L8], out[3 * L8];
-        for (std::size_t i = 0; i < 3 * L8; ++i) {
-            ey[i] = near[i] = nsn[i] = Scalar(0);
-            ex[i] = ncs[i] = Scalar(1);
-        }
+        // joint lane each (detail::euler_nearest_batch: lane 2 joint + leg), with the animated angles (the first rows
+        // of the sin/cos batch) as the branch reference; one batch for both legs.
+        Scalar out[3 * L8];
         bool solved = false;
 #if defined(LOCO_LANE_VECTORS)
         if (paired) {
             const bool solve[2] = {lf[0].solve, lf[1].solve};
-            solved = Path != foot_lock_path::paired_fallback && pair_solve(pf, d, reach, solve, ey, ex);
+            detail::pair_euler_args<Scalar> e;
+            solved = Path != foot_lock_path::paired_fallback && pair_solve(pf, d, reach, solve, e);
             rep.paired = solved;
-            if (!solved)
+            if (solved) {
+                // The Euler batch from the pairs in registers (its rows built by shuffles, not read back from
+                // scalar stores), the animated angles from the sin/cos batch.
+                using LV = typename detail::lane_block<Scalar>::type;
+                constexpr std::size_t W = detail::lane_block<Scalar>::width, B = L8 / W;
+                LV ry[3][B], rx[3][B];
+                for (std::size_t q = 0; q < 3; ++q) {
+                    detail::pair_row<Scalar>(e.y[0][q], e.y[1][q], e.y[2][q], ry[q]);
+                    detail::pair_row<Scalar>(e.x[0][q], e.x[1][q], e.x[2][q], rx[q]);
+                }
+                for (std::size_t o = 0; o < B; ++o) {
+                    LV yy[3], xx[3], nn[3], ss[3], cc[3], oo[3];
+                    for (std::size_t q = 0; q < 3; ++q) {
+                        yy[q] = ry[q][o];
+                        xx[q] = rx[q][o];
+                        detail::lane_load(nn[q], ang + q * L8 + o * W);
+                        detail::lane_load(ss[q], sn + q * L8 + o * W);
+                        detail::lane_load(cc[q], cs + q * L8 + o * W);
+                    }
+                    detail::euler_nearest_block<Scalar>(yy, xx, nn, ss, cc, oo);
+                    for (std::size_t q = 0; q < 3; ++q) detail::lane_store(out + q * L8 + o * W, oo[q]);
+                }
+            } else {
                 for (std::size_t si = 0; si < 2; ++si)
                     if (lf[si].solve) unpair(pf, si, lf[si]);
+            }
         }
 #endif
         if (!solved) {
+            Scalar ey[3 * L8], ex[3 * L8];
+            for (std::size_t i = 0; i < 3 * L8; ++i) {
+                ey[i] = Scalar(0);
+                ex[i] = Scalar(1);
+            }
             detail::two_bone_rotations<Scalar> iks[2];
             for (std::size_t si = 0; si < 2; ++si)
                 if (lf[si].solve) {
@@ -1499,31 +1795,11 @@ private:
                 }
             for (std::size_t si = 0; si < 2; ++si)
                 if (lf[si].solve) leg_euler_args(m_legs[si], lf[si].R, iks[si], si, ey, ex);
+            detail::euler_nearest_batch<Scalar>(ey, ex, ang, sn, cs, out);
         }
         for (std::size_t si = 0; si < 2; ++si) {
             if (!lf[si].solve) continue;
-            const leg& L = m_legs[si];
-            const int idx[3] = {L.hip, L.knee, L.ankle};
-            for (std::size_t k = 0; k < 3; ++k) {
-                const chain_joint& c = L.joints[static_cast<std::size_t>(idx[k])];
-                const std::size_t lane = 2 * k + si;
-                for (std::size_t q = 0; q < 3; ++q) {
-                    const std::size_t a = lay.at(si, c.angle_offset + q);
-                    near[q * L8 + lane] = ang[a];
-                    nsn[q * L8 + lane] = sn[a];
-                    ncs[q * L8 + lane] = cs[a];
-                }
-            }
-        }
-        detail::euler_nearest_batch<Scalar>(ey, ex, near, nsn, ncs, out);
-        for (std::size_t si = 0; si < 2; ++si) {
-            if (!lf[si].solve) continue;
-            const leg& L = m_legs[si];
-            const int idx[3] = {L.hip, L.knee, L.ankle};
-            for (std::size_t k = 0; k < 3; ++k) {
-                const chain_joint& c = L.joints[static_cast<std::size_t>(idx[k])];
-                for (std::size_t q = 0; q < 3; ++q) ch[static_cast<std::size_t>(c.dof[q])] = out[q * L8 + 2 * k + si];
-            }
+            for (std::size_t j = 0; j < 9; ++j) ch[static_cast<std::size_t>(m_main_dof[si][j])] = out[(j % 3) * L8 + 2 * (j / 3) + si];
         }
     }
 
@@ -1553,58 +1829,76 @@ private:
         pv P[3][3];
         pv toe[3], heel[3];
     };
-    // chain_fk_fast and points() of both legs (the same axis orders, offsets side by side: m_pair_offset).
+    // chain_fk_fast and points() of both legs (the same axis orders, offsets side by side: m_pair_offset): the joints
+    // above the hip one by one, then hip, knee and ankle unrolled, their shared axis order (m_leg_order) a template
+    // argument where they have one (no switch per joint).
     void pair_fk(const mat3& r0, const vec3& p0, const Scalar* cs, const Scalar* sn, pair_frame& w) const noexcept {
+        switch (m_leg_order) {
+            case 5: pair_fk_order<5>(r0, p0, cs, sn, w); break;
+            case 7: pair_fk_order<7>(r0, p0, cs, sn, w); break;
+            case 11: pair_fk_order<11>(r0, p0, cs, sn, w); break;
+            case 15: pair_fk_order<15>(r0, p0, cs, sn, w); break;
+            case 19: pair_fk_order<19>(r0, p0, cs, sn, w); break;
+            case 21: pair_fk_order<21>(r0, p0, cs, sn, w); break;
+            default: pair_fk_order<-1>(r0, p0, cs, sn, w); break;
+        }
+    }
+    // Order: the order code of hip, knee and ankle, or -1 (each joint's own, rotate_joint).
+    template <int Order>
+    void pair_fk_order(const mat3& r0, const vec3& p0, const Scalar* cs, const Scalar* sn, pair_frame& w) const noexcept {
         const leg& L = m_legs[0];
-        pv m[9];
-        for (int e = 0; e < 9; ++e) m[e] = pv{} + r0.data()[e];
-        pv px = pv{} + p0.x(), py = pv{} + p0.y(), pz = pv{} + p0.z();
-        if (L.hip == 1)
-            for (int e = 0; e < 9; ++e) w.R[0][e] = m[e];
-        std::size_t a = 0;
-        for (int k = 1; k < L.count; ++k) {
-            const auto ku = static_cast<std::size_t>(k);
-            const chain_joint& c = L.joints[ku];
-            pv t[3];
-            for (std::size_t i = 0; i < 3; ++i) detail::pair_load<Scalar>(t[i], m_pair_offset[ku][i]);
-            px += m[0] * t[0] + m[3] * t[1] + m[6] * t[2];
-            py += m[1] * t[0] + m[4] * t[1] + m[7] * t[2];
-            pz += m[2] * t[0] + m[5] * t[1] + m[8] * t[2];
-            pv co[3], si[3];
-            for (int i = 0; i < c.rotations; ++i) {
-                detail::pair_load<Scalar>(co[i], cs + 2 * (a + static_cast<std::size_t>(i)));
-                detail::pair_load<Scalar>(si[i], sn + 2 * (a + static_cast<std::size_t>(i)));
-            }
-            rotate_joint(c, m, co, si);
-            a += static_cast<std::size_t>(c.rotations);
-            const int slot = k - (L.hip - 1);  // 0 parent, 1 hip, 2 knee, 3 ankle (the last three joints)
-            if (slot >= 0) {
-                const auto su = static_cast<std::size_t>(slot);
-                for (int e = 0; e < 9; ++e) w.R[su][e] = m[e];
-                if (slot > 0) {
-                    w.P[su - 1][0] = px;
-                    w.P[su - 1][1] = py;
-                    w.P[su - 1][2] = pz;
-                }
-            }
+        pv m[9], p[3];
+        for (int e = 0; e < 9; ++e) detail::pair_splat<Scalar>(m[e], r0.data()[e]);
+        for (int i = 0; i < 3; ++i) detail::pair_splat<Scalar>(p[i], p0[i]);
+        const auto H = static_cast<std::size_t>(L.hip);
+        for (std::size_t k = 1; k < H; ++k) pair_joint<-1>(k, cs, sn, m, p);
+        for (int e = 0; e < 9; ++e) w.R[0][e] = m[e];
+        for (std::size_t j = 0; j < 3; ++j) {
+            pair_joint<Order>(H + j, cs, sn, m, p);
+            for (int e = 0; e < 9; ++e) w.R[j + 1][e] = m[e];
+            for (std::size_t i = 0; i < 3; ++i) w.P[j][i] = p[i];
         }
         pv t[3], o[3];
-        for (std::size_t i = 0; i < 3; ++i) detail::pair_load<Scalar>(t[i], m_pair_toe[i]);
+        for (std::size_t i = 0; i < 3; ++i) detail::pair_load_full<Scalar>(t[i], m_pair_toe[i]);
         detail::pair_mv<Scalar>(w.R[3], t, o);
         for (std::size_t i = 0; i < 3; ++i) w.toe[i] = w.P[2][i] + o[i];
-        for (std::size_t i = 0; i < 3; ++i) detail::pair_load<Scalar>(t[i], m_pair_heel[i]);
+        for (std::size_t i = 0; i < 3; ++i) detail::pair_load_full<Scalar>(t[i], m_pair_heel[i]);
         detail::pair_mv<Scalar>(w.R[3], t, o);
         for (std::size_t i = 0; i < 3; ++i) w.heel[i] = w.P[2][i] + o[i];
     }
-    static leg_points pair_points(const pair_frame& w, std::size_t si) noexcept {
-        const auto get = [si](const pv* v) { return vec3(v[0][si], v[1][si], v[2][si]); };
-        leg_points p;
-        p.hip = get(w.P[0]);
-        p.knee = get(w.P[1]);
-        p.ankle = get(w.P[2]);
-        p.toe = get(w.toe);
-        p.heel = get(w.heel);
-        return p;
+    // Chain joint k of both legs: p += m offset, m <- m R_k (Order: its order code, or -1: rotate_joint).
+    template <int Order>
+    EIGEN_ALWAYS_INLINE void pair_joint(std::size_t k, const Scalar* cs, const Scalar* sn, pv* m, pv* p) const noexcept {
+        const chain_joint& c = m_legs[0].joints[k];
+        pv t[3];
+        for (std::size_t i = 0; i < 3; ++i) detail::pair_load_full<Scalar>(t[i], m_pair_offset[k][i]);
+        p[0] += m[0] * t[0] + m[3] * t[1] + m[6] * t[2];
+        p[1] += m[1] * t[0] + m[4] * t[1] + m[7] * t[2];
+        p[2] += m[2] * t[0] + m[5] * t[1] + m[8] * t[2];
+        if constexpr (Order >= 0) {
+            pv co[3], si[3];
+            for (std::size_t i = 0; i < 3; ++i) {
+                detail::pair_load<Scalar>(co[i], cs + c.lane + c.lane_stride * i);
+                detail::pair_load<Scalar>(si[i], sn + c.lane + c.lane_stride * i);
+            }
+            post_rotate3<Order / 9, Order / 3 % 3, Order % 3>(m, co, si);
+        } else {
+            pv co[3] = {pv{} + Scalar(1), pv{} + Scalar(1), pv{} + Scalar(1)}, si[3] = {pv{}, pv{}, pv{}};
+            for (int i = 0; i < c.rotations; ++i) {
+                detail::pair_load<Scalar>(co[i], cs + c.lane + c.lane_stride * static_cast<std::size_t>(i));
+                detail::pair_load<Scalar>(si[i], sn + c.lane + c.lane_stride * static_cast<std::size_t>(i));
+            }
+            rotate_joint(c, m, co, si);
+        }
+    }
+    static void pair_points(const pair_frame& w, std::size_t si, leg_points& p) noexcept {
+        for (int i = 0; i < 3; ++i) {
+            p.hip[i] = w.P[0][i][si];
+            p.knee[i] = w.P[1][i][si];
+            p.ankle[i] = w.P[2][i][si];
+            p.toe[i] = w.toe[i][si];
+            p.heel[i] = w.heel[i][si];
+        }
     }
     // Leg si of the pair as the per-leg path's frame (its fallback): the rotations leg_euler_args reads.
     void unpair(const pair_frame& w, std::size_t si, leg_frame& f) const noexcept {
@@ -1618,7 +1912,7 @@ private:
     // caller then takes the per-leg path. (create() admitted the pair only with bone lengths above place_two_bone's
     // tolerance.)
     bool pair_solve(const pair_frame& w, const Scalar (&d)[2][2], const Scalar (&reach)[2], const bool (&solve)[2],
-                    Scalar* ey, Scalar* ex) const noexcept {
+                    detail::pair_euler_args<Scalar>& e) const noexcept {
         const leg& L = m_legs[0];
         const auto H = static_cast<std::size_t>(L.hip), K = static_cast<std::size_t>(L.knee),
                    A = static_cast<std::size_t>(L.ankle);
@@ -1628,8 +1922,8 @@ private:
         pv dx, dy, rch, lens[5];
         detail::pair_load<Scalar>(dx, d[0][0], d[1][0]);
         detail::pair_load<Scalar>(dy, d[0][1], d[1][1]);
-        detail::pair_load<Scalar>(rch, reach);
-        for (std::size_t i = 0; i < 5; ++i) detail::pair_load<Scalar>(lens[i], m_pair_len[i]);
+        detail::pair_load<Scalar>(rch, reach[0], reach[1]);
+        for (std::size_t i = 0; i < 5; ++i) detail::pair_load_full<Scalar>(lens[i], m_pair_len[i]);
         pmask live;
         for (std::size_t l = 0; l < sizeof(pv) / sizeof(Scalar); ++l) live[l] = solve[l & 1] ? -1 : 0;
         pv D1[9], D2[9];
@@ -1641,9 +1935,13 @@ private:
         detail::pair_mul<Scalar>(D1, w.R[1], thigh);
         detail::pair_mul<Scalar>(D1, w.R[2], tk);
         detail::pair_mul<Scalar>(D2, tk, shin);
-        detail::euler_args_pair<Scalar>(L.joints[H].order_code, w.R[0], thigh, ey, ex, 0);
-        detail::euler_args_pair<Scalar>(L.joints[K].order_code, thigh, shin, ey, ex, 2);
-        detail::euler_args_pair<Scalar>(L.joints[A].order_code, shin, w.R[3], ey, ex, 4);
+        if (m_leg_order >= 0) {  // one switch for the three joints
+            detail::euler_args_pair3<Scalar>(m_leg_order, w.R[0], thigh, shin, w.R[3], e);
+        } else {
+            detail::euler_args_pair<Scalar>(L.joints[H].order_code, w.R[0], thigh, e.y[0], e.x[0]);
+            detail::euler_args_pair<Scalar>(L.joints[K].order_code, thigh, shin, e.y[1], e.x[1]);
+            detail::euler_args_pair<Scalar>(L.joints[A].order_code, shin, w.R[3], e.y[2], e.x[2]);
+        }
         return true;
     }
 #endif
@@ -1723,6 +2021,14 @@ private:
     }
 
     const motion_library<Scalar>* m_lib = nullptr;  // not owned; must outlive the foot lock
+    // The sin/cos batch (assign_lanes): its size (a multiple of detail::trig_lanes, >= row_lanes), the DOFs of the
+    // rotation channels of hip, knee and ankle of each leg ([si][3 joint + q], joint 0 hip, 1 knee, 2 ankle; also
+    // where the new angles are written), and the channels of the joints above the hip (lane, DOF).
+    std::size_t m_angle_lanes = row_lanes;
+    int m_main_dof[2][9] = {};
+    std::size_t m_extra_count = 0;
+    std::size_t m_extra_lane[2 * 3 * max_chain] = {};
+    int m_extra_dof[2 * 3 * max_chain] = {};
     foot_lock_options<Scalar> m_options;
     std::size_t m_dofs = 0;
     std::array<leg, 2> m_legs{};
@@ -1730,13 +2036,19 @@ private:
     // [(sample * 2 + foot) * m_stance_slots + k]; unused slots are empty ([2, 2) contains no phase).
     std::vector<phase_interval<Scalar>> m_stance;
     std::size_t m_stance_slots = 0;
+    std::size_t m_stance_rows = 0;         // the library's sample count
+    // m_stance for the lane test, per sample and slot k: pair_width starts (left, right repeated), pair_width ends.
+    std::vector<Scalar> m_stance_pairs;
     // The paired path (run_legs): both legs with the same chain (joint count, rotation axes per joint, no position
     // channels in it or at the toe, bone lengths above place_two_bone's tolerance); their constants side by side,
     // [..][0] left, [..][1] right.
     bool m_paired = false;
-    Scalar m_pair_offset[max_chain][3][2] = {};  // chain joint k's offset from its parent, per axis
-    Scalar m_pair_toe[3][2] = {}, m_pair_heel[3][2] = {};
-    Scalar m_pair_len[5][2] = {};  // l1, l2, l1^2, l2^2, |l1 - l2| (two_bone_lengths, place_two_bone's dmin)
+    int m_leg_order = -1;    // the order code shared by hip, knee and ankle (the same on both legs when paired), else -1
+    // (pair_width lanes each: left, right repeated, so that one 16-byte load gives detail::pair_v.)
+    static constexpr std::size_t pair_width = 16 / sizeof(Scalar);
+    Scalar m_pair_offset[max_chain][3][pair_width] = {};  // chain joint k's offset from its parent, per axis
+    Scalar m_pair_toe[3][pair_width] = {}, m_pair_heel[3][pair_width] = {};
+    Scalar m_pair_len[5][pair_width] = {};  // l1, l2, l1^2, l2^2, |l1 - l2| (two_bone_lengths, place_two_bone's dmin)
 };
 
 }  // namespace loco
