@@ -53,6 +53,27 @@ void bm_kernel(benchmark::State& state) {
     state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
 }
 
+// controller::advance: the level-of-detail step (crowd::set_pose_interval) with the root residual alone.
+template <class Scalar>
+void bm_advance(benchmark::State& state) {
+    const auto lib = loco_bench::random_library<Scalar>(static_cast<std::size_t>(state.range(0)), static_cast<int>(state.range(1)));
+    const auto space = loco::control_space<Scalar>::build(lib).value();
+    loco::controller<Scalar> ctrl(lib, space);
+    loco::controller_context<Scalar> ctx;
+    ctrl.resize(ctx);
+    loco::root_transform<Scalar> root;
+    std::vector<std::array<Scalar, 3>> inputs(4096);
+    for (std::size_t i = 0; i < inputs.size(); ++i) inputs[i] = loco_bench::drifting_input<Scalar>(i);
+    std::size_t i = 0;
+    for (auto _ : state) {
+        auto rep = ctrl.advance(ctx, Scalar(1) / Scalar(60), inputs[i++ & 4095], root);
+        benchmark::DoNotOptimize(rep);
+        benchmark::DoNotOptimize(root);
+        benchmark::ClobberMemory();
+    }
+    state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
+}
+
 void sizes(benchmark::internal::Benchmark* b) {
     b->Args({20, 8})->Args({60, 8})->Args({60, 16})->Args({120, 8});
 }
@@ -63,3 +84,5 @@ BENCHMARK_TEMPLATE(bm_step, float)->Apply(sizes);
 BENCHMARK_TEMPLATE(bm_step, double)->Apply(sizes);
 BENCHMARK_TEMPLATE(bm_kernel, float)->Apply(sizes);
 BENCHMARK_TEMPLATE(bm_kernel, double)->Apply(sizes);
+BENCHMARK_TEMPLATE(bm_advance, float)->Apply(sizes);
+BENCHMARK_TEMPLATE(bm_advance, double)->Apply(sizes);

@@ -3,14 +3,16 @@
 #include "runtime/analytic_library.hpp"
 #include "support/test_support.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 // (The basis recurrence itself is checked against direct cos/sin in tests/signal/test_dft.cpp.)
 
 TEST_CASE_TEMPLATE("blend: fused kernel equals the weighted sum of direct per-sample evaluations", Scalar, float, double) {
     for (int k : {0, 1, 4, 8, 16}) {
         loco_test::analytic_options opt;
-        opt.joint_channels = 37;  // stride 48, not a multiple of the channel count
+        opt.joint_channels = 37;  // 43 channels: stride 48 (float) / 44 (double), not a multiple of the channel count
         opt.harmonics = k;
         opt.seed = loco_test::logged_seed(100 + static_cast<std::uint64_t>(k), "kernel");
         const auto lib = loco_test::analytic_library<Scalar>(opt);
@@ -64,4 +66,40 @@ TEST_CASE("blend: trends accumulate only on drifting channels") {
     CHECK(acc[6] == doctest::Approx(expect).epsilon(1e-14));
     for (std::size_t j = 0; j < acc.size(); ++j)
         if (j != 6) CHECK(acc[j] == 0.0);
+}
+
+TEST_CASE_TEMPLATE("blend: a partial evaluation gives the full evaluation's bits in the columns it returns", Scalar, float,
+                   double) {
+    // controller::advance evaluates the root residual alone (columns = 6); the crowd's level of detail relies on its
+    // root being bit-identical to a full step's. Libraries narrower and wider than one group of the kernel's main loop.
+    std::size_t checked = 0;
+    for (std::size_t joints : {2u, 12u, 30u, 60u, 100u}) {
+        loco_test::analytic_options opt;
+        opt.joint_channels = joints;
+        opt.harmonics = 8;
+        opt.seed = loco_test::logged_seed(300 + joints, "partial blend");
+        const auto lib = loco_test::analytic_library<Scalar>(opt);
+        loco::splitmix64 rng(opt.seed);
+        std::vector<Scalar> full(lib.stride()), part(lib.stride());
+        for (int trial = 0; trial < 20; ++trial) {
+            loco::blend_weights<Scalar> b;
+            b.count = 4;
+            for (std::size_t i = 0; i < 4; ++i) {
+                b.samples[i] = static_cast<int>(rng.below(lib.sample_count()));
+                b.weights[i] = static_cast<Scalar>(0.25);
+            }
+            const auto phi = static_cast<Scalar>(rng.uniform(0.0, 1.0));
+            loco::evaluate_blend(lib, b, phi, full.data());
+            for (std::size_t columns : {std::size_t(6), std::size_t(8), std::size_t(17), std::size_t(33), lib.stride() - 1}) {
+                std::fill(part.begin(), part.end(), Scalar(-7));
+                loco::evaluate_blend(lib, b, phi, part.data(), columns);
+                const std::size_t n = std::min(columns, lib.stride());
+                for (std::size_t j = 0; j < n; ++j) {
+                    REQUIRE(part[j] == full[j]);
+                    ++checked;
+                }
+            }
+        }
+    }
+    MESSAGE(checked << " columns of partial evaluations equal to the full evaluation");
 }

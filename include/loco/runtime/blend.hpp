@@ -12,6 +12,9 @@
 #include <loco/runtime/motion_library.hpp>
 #include <loco/signal/fourier_series.hpp>
 
+#include <Eigen/Core>
+
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstddef>
@@ -36,9 +39,27 @@ Scalar blended_period(const motion_library<Scalar>& lib, const blend_weights<Sca
     return t;
 }
 
+// Blocks lane blocks of evaluate_blend's main loop from column j0: out[j] = sum over m of g[m] rowp[m][j], one
+// chain per column in the order of m.
+template <class Scalar, int Blocks>
+EIGEN_ALWAYS_INLINE void blend_group(const Scalar* g, const Scalar* const* rowp, std::size_t n, std::size_t j0,
+                                     Scalar* out) noexcept {
+    constexpr std::size_t lane = motion_library<Scalar>::k_lane;
+    using block = Eigen::Matrix<Scalar, static_cast<int>(lane), 1>;
+    using cmap = Eigen::Map<const block>;
+    block a[Blocks];
+    for (int q = 0; q < Blocks; ++q) a[q] = block::Zero();
+    for (std::size_t m = 0; m < n; ++m) {
+        const Scalar gm = g[m];
+        const Scalar* p = rowp[m] + j0;
+        for (int q = 0; q < Blocks; ++q) a[q].noalias() += gm * cmap(p + static_cast<std::size_t>(q) * lane);
+    }
+    for (int q = 0; q < Blocks; ++q) Eigen::Map<block>(out + j0 + static_cast<std::size_t>(q) * lane) = a[q];
+}
+
 // out[j] = sum_i w_i sum_r C_i[r][j] basis_r(phi) for j < lib.stride(). `out` holds lib.stride() scalars.
 // `columns` (rounded up to whole lanes, at most stride) limits the evaluation to the first columns, e.g. 6 for the
-// root residual only.
+// root residual only; those come out bit-identical to a full evaluation's.
 template <class Scalar>
 void evaluate_blend(const motion_library<Scalar>& lib, const blend_weights<Scalar>& b, Scalar phi, Scalar* out,
                     std::size_t columns = static_cast<std::size_t>(-1)) noexcept {
@@ -65,27 +86,27 @@ void evaluate_blend(const motion_library<Scalar>& lib, const blend_weights<Scala
             ++n;
         }
     }
-    // Columns in blocks of 4 lanes held in registers (fixed-size Eigen vectors: explicit SIMD packets at any -O
-    // level), accumulating g[m] * row_m over every (sample, row) pair m: 4 (2K+1) multiply-adds per column, four
-    // independent accumulator chains so the adds' latency overlaps. Remaining single lanes use four chains over m.
+    // Columns [0, main_end) in groups of 4 lane blocks held in registers (fixed-size Eigen vectors: explicit SIMD
+    // packets at any -O level), accumulating g[m] * row_m over every (sample, row) pair m: 4 (2K+1) multiply-adds
+    // per column, four independent accumulator chains so the adds' latency overlaps; the lane blocks after them
+    // with four chains over m each. The split depends on the stride alone, not on `columns`: a partial evaluation
+    // (the root residual of controller::advance) gives the bits of the full one (a group cut short by `end` keeps
+    // its one chain per column).
+    const std::size_t main_end = stride / (4 * lane) * (4 * lane);
+    std::size_t j0 = 0;
+    for (; j0 + 4 * lane <= end && j0 + 4 * lane <= main_end; j0 += 4 * lane) blend_group<Scalar, 4>(g, rowp, n, j0, out);
+    if (j0 < end && j0 < main_end) {  // a group cut short by `end`
+        const std::size_t blocks = (end - j0) / lane;
+        if (blocks == 1)
+            blend_group<Scalar, 1>(g, rowp, n, j0, out);
+        else if (blocks == 2)
+            blend_group<Scalar, 2>(g, rowp, n, j0, out);
+        else
+            blend_group<Scalar, 3>(g, rowp, n, j0, out);
+        return;
+    }
     using block = Eigen::Matrix<Scalar, static_cast<int>(lane), 1>;
     using cmap = Eigen::Map<const block>;
-    std::size_t j0 = 0;
-    for (; j0 + 4 * lane <= end; j0 += 4 * lane) {
-        block a0 = block::Zero(), a1 = block::Zero(), a2 = block::Zero(), a3 = block::Zero();
-        for (std::size_t m = 0; m < n; ++m) {
-            const Scalar gm = g[m];
-            const Scalar* p = rowp[m] + j0;
-            a0.noalias() += gm * cmap(p);
-            a1.noalias() += gm * cmap(p + lane);
-            a2.noalias() += gm * cmap(p + 2 * lane);
-            a3.noalias() += gm * cmap(p + 3 * lane);
-        }
-        Eigen::Map<block>(out + j0) = a0;
-        Eigen::Map<block>(out + j0 + lane) = a1;
-        Eigen::Map<block>(out + j0 + 2 * lane) = a2;
-        Eigen::Map<block>(out + j0 + 3 * lane) = a3;
-    }
     for (; j0 < end; j0 += lane) {
         block a0 = block::Zero(), a1 = block::Zero(), a2 = block::Zero(), a3 = block::Zero();
         std::size_t m = 0;
