@@ -10,6 +10,10 @@
 
 #include <doctest/doctest.h>
 
+#if defined(__SSE2__)
+#include <xmmintrin.h>
+#endif
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -84,6 +88,38 @@ TEST_CASE_TEMPLATE("controller foot lock: step() with the option gives the bits 
     CHECK(differs_from_off > 300);  // ...and really changes the pose
     CHECK(cb.foot_lock().started);
 }
+
+#if defined(__SSE2__)
+TEST_CASE_TEMPLATE("controller foot lock: the per-frame path computes no subnormal number (x86 MXCSR flags)", Scalar, float,
+                   double) {
+    // A subnormal result or operand costs a microcode assist of ~100 cycles on x86 (without flush-to-zero); the
+    // synthetic walker's knees have channels of ~1e-18 rad, whose cubes are subnormal floats. The MXCSR's sticky
+    // underflow (UE) and denormal-operand (DE) flags over 720 steps with the lock on must stay clear.
+    quality_fixture<Scalar> fx;
+    loco::controller_options<Scalar> co;
+    co.foot_lock = true;
+    auto on = loco::controller<Scalar>::create(fx.lib, *fx.space, co);
+    REQUIRE_MESSAGE(on.ok(), on.err().to_string());
+    loco::controller_context<Scalar> ctx;
+    REQUIRE(on->resize(ctx));
+    std::vector<Scalar> ch(fx.lib.dof_count(), Scalar(0));
+    loco::root_transform<Scalar> root;
+    const Scalar dt = Scalar(1) / Scalar(60);
+    std::size_t solved = 0;
+    constexpr unsigned ue = 1u << 4, de = 1u << 1;
+    _mm_setcsr(_mm_getcsr() & ~(ue | de));
+    for (std::size_t f = 0; f < 720; ++f) {
+        const auto rep = on->step(ctx, dt, command<Scalar>(f), loco::span<Scalar>(ch), root);
+        solved += rep.foot_lock.mode[0] != loco::foot_lock_mode::free ? 1 : 0;
+    }
+    const unsigned flags = _mm_getcsr() & (ue | de);
+    MESSAGE("MXCSR underflow " << ((flags & ue) != 0) << ", denormal operand " << ((flags & de) != 0) << " over 720 steps, "
+                               << solved << " with the left foot locked or fading");
+    CHECK(solved > 200);
+    CHECK((flags & ue) == 0);
+    CHECK((flags & de) == 0);
+}
+#endif
 
 TEST_CASE_TEMPLATE("controller foot lock: a copied context carries the lock; with advance() between steps feet stay locked",
                    Scalar, float, double) {

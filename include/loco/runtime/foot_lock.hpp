@@ -265,6 +265,12 @@ constexpr std::size_t trig_lanes = 8;
 // |x| (radians) above which fast_sincos uses the C library.
 constexpr double fast_trig_limit = 1000;
 
+// Float: below this |y| (2^-20) sin y rounds to y and cos y to 1, and y^3 would be subnormal for |y| < 2^-42 (a
+// knee channel of 1e-18 rad, say), which x86 computes in a slow microcode assist; fast_sincos then takes y^2 = 0
+// (y * 0 keeps the sign of zero), with the same results. Double: not needed (|y| < 1e-103).
+template <class Scalar>
+constexpr Scalar fast_trig_tiny = Scalar(0x1p-20);
+
 // v rounded to the nearest integer (ties to even) for |v| < 2^22 (float) / 2^51 (double).
 template <class Scalar>
 inline Scalar round_small(Scalar v) noexcept {
@@ -451,6 +457,7 @@ template <class Scalar>
 void fast_sincos_portable(const Scalar* x, Scalar* s, Scalar* c, std::size_t n) noexcept {
     using F = fast_trig<Scalar>;
     constexpr Scalar two_over_pi = Scalar(0.636619772367581343075535053490057448);
+    constexpr Scalar tiny_y = fast_trig_tiny<Scalar>;
     for (std::size_t b = 0; b < n; b += trig_lanes) {
         if (!in_fast_trig_range(x + b)) {  // huge or non-finite input in this block: the C library
             for (std::size_t l = 0; l < trig_lanes; ++l) {
@@ -465,12 +472,13 @@ void fast_sincos_portable(const Scalar* x, Scalar* s, Scalar* c, std::size_t n) 
             Scalar y = v - k * F::p1;
             y -= k * F::p2;
             y -= k * F::p3;
-            const Scalar z = y * y;
+            const Scalar yc = sizeof(Scalar) == sizeof(float) && std::abs(y) < tiny_y ? y * Scalar(0) : y;
+            const Scalar z = yc * yc;
             Scalar ps = Scalar(F::sin_coef[F::sin_terms - 1]);
             for (int i = F::sin_terms - 2; i >= 0; --i) ps = ps * z + Scalar(F::sin_coef[i]);
             Scalar pc = Scalar(F::cos_coef[F::cos_terms - 1]);
             for (int i = F::cos_terms - 2; i >= 0; --i) pc = pc * z + Scalar(F::cos_coef[i]);
-            const Scalar sp = y + y * z * ps;
+            const Scalar sp = y + yc * z * ps;
             const Scalar cp = Scalar(1) + z * pc;
             const Scalar r = k - Scalar(4) * round_small(k * Scalar(0.25));  // quadrant k mod 4 as -2 .. 2
             const bool odd = std::abs(std::abs(r) - Scalar(1)) < Scalar(0.5);  // r = -1, 1: quadrants 1, 3 swap
@@ -490,17 +498,24 @@ EIGEN_ALWAYS_INLINE void lane_sincos(const typename lane_block<Scalar>::type& v,
     using F = fast_trig<Scalar>;
     using V = typename lane_block<Scalar>::type;
     constexpr Scalar two_over_pi = Scalar(0.636619772367581343075535053490057448);
+    constexpr Scalar tiny_y = fast_trig_tiny<Scalar>;
     V k, k4;
     lane_round_small<Scalar>(k, v * two_over_pi);
     V y = v - k * F::p1;
     y -= k * F::p2;
     y -= k * F::p3;
-    const V z = y * y;
+    V yc = y;
+    if constexpr (sizeof(Scalar) == sizeof(float)) {
+        V ay;
+        lane_abs<Scalar>(ay, y);
+        yc = ay < tiny_y ? y * Scalar(0) : y;
+    }
+    const V z = yc * yc;
     V ps = V{} + Scalar(F::sin_coef[F::sin_terms - 1]);
     for (int i = F::sin_terms - 2; i >= 0; --i) ps = ps * z + Scalar(F::sin_coef[i]);
     V pc = V{} + Scalar(F::cos_coef[F::cos_terms - 1]);
     for (int i = F::cos_terms - 2; i >= 0; --i) pc = pc * z + Scalar(F::cos_coef[i]);
-    const V sp = y + y * z * ps;
+    const V sp = y + yc * z * ps;
     const V cp = Scalar(1) + z * pc;
     lane_round_small<Scalar>(k4, k * Scalar(0.25));
     const V r = k - Scalar(4) * k4;
@@ -859,6 +874,27 @@ EIGEN_ALWAYS_INLINE void pair_row(const pair_v<Scalar>& h, const pair_v<Scalar>&
 }
 #endif
 
+// Quaternion::toRotationMatrix's formulas, scalar and inlined (the unit quaternion q of the root).
+template <class Scalar>
+EIGEN_ALWAYS_INLINE Eigen::Matrix<Scalar, 3, 3> quaternion_matrix(const Eigen::Quaternion<Scalar>& q) noexcept {
+    const Scalar tx = Scalar(2) * q.x(), ty = Scalar(2) * q.y(), tz = Scalar(2) * q.z();
+    const Scalar twx = tx * q.w(), twy = ty * q.w(), twz = tz * q.w();
+    const Scalar txx = tx * q.x(), txy = ty * q.x(), txz = tz * q.x();
+    const Scalar tyy = ty * q.y(), tyz = tz * q.y(), tzz = tz * q.z();
+    Eigen::Matrix<Scalar, 3, 3> r;
+    Scalar* m = r.data();  // column-major
+    m[0] = Scalar(1) - (tyy + tzz);
+    m[1] = txy + twz;
+    m[2] = txz - twy;
+    m[3] = txy - twz;
+    m[4] = Scalar(1) - (txx + tzz);
+    m[5] = tyz + twx;
+    m[6] = txz + twy;
+    m[7] = tyz - twx;
+    m[8] = Scalar(1) - (txx + tyy);
+    return r;
+}
+
 // 3x3 products on the column-major storage, always inlined (the per-frame path's few matrix products).
 template <class Scalar>
 EIGEN_ALWAYS_INLINE Eigen::Matrix<Scalar, 3, 3> mul3(const Eigen::Matrix<Scalar, 3, 3>& a,
@@ -1104,11 +1140,12 @@ EIGEN_ALWAYS_INLINE void lock_leg_ik_pair(pair_mask<Scalar>& bad, const pair_v<S
     pair_mv<Scalar>(D1, cb, v2);
     pair_rotation_between<Scalar>(v2, lower, l2s, D2, bad_r);
     bad |= valid & bad_r;
-    for (int e = 0; e < 9; ++e) {
-        const V id = V{} + ((e % 4 == 0) ? Scalar(1) : Scalar(0));
-        D1[e] = valid ? D1[e] : id;
-        D2[e] = valid ? D2[e] : id;
-    }
+    if (pair_any<Scalar>(~valid))  // rare: kept off the usual frame
+        for (int e = 0; e < 9; ++e) {
+            const V id = V{} + ((e % 4 == 0) ? Scalar(1) : Scalar(0));
+            D1[e] = valid ? D1[e] : id;
+            D2[e] = valid ? D2[e] : id;
+        }
 }
 #endif
 }  // namespace detail
@@ -1624,18 +1661,22 @@ private:
         using LV = typename detail::lane_block<Scalar>::type;
         using LB = typename detail::lane_block<Scalar>::bits;
         constexpr std::size_t W = detail::lane_block<Scalar>::width, L8 = detail::euler_slot;
+        // (Scalar loads, lane inserts: the step has just written the channels with scalar stores, which a wider
+        // load would wait for.)
         LV v[row_lanes / W];
-        LB out{};
         for (std::size_t o = 0; o < row_lanes; o += W) {
             LV x{};  // lanes 6 and 7 of a row: no joint (slot 3 is empty)
             for (std::size_t l = 0; l < W; ++l) {
                 const std::size_t lane = o + l, j = lane % L8, q = lane / L8;
                 if (j < 6) x[l] = ch[static_cast<std::size_t>(m_main_dof[j & 1][3 * (j >> 1) + q])];
             }
-            LV a;
-            detail::lane_abs<Scalar>(a, x);
-            out |= ~(a <= Scalar(detail::fast_trig_limit));
             v[o / W] = x;
+        }
+        LB out{};
+        for (std::size_t o = 0; o < row_lanes; o += W) {
+            LV a;
+            detail::lane_abs<Scalar>(a, v[o / W]);
+            out |= ~(a <= Scalar(detail::fast_trig_limit));
         }
         for (std::size_t o = 0; o < row_lanes; o += W) detail::lane_store(ang + o, v[o / W]);
         if (detail::lane_any<Scalar>(out)) return false;
@@ -1708,7 +1749,7 @@ private:
             for (std::size_t e = 0; e < m_extra_count; ++e) ang[m_extra_lane[e]] = ch[static_cast<std::size_t>(m_extra_dof[e])];
             detail::fast_sincos<Scalar>(ang, sn, cs, m_angle_lanes);
         }
-        const mat3 root_rotation = root.rotation.toRotationMatrix();
+        const mat3 root_rotation = detail::quaternion_matrix(root.rotation);
 
 #if defined(LOCO_LANE_VECTORS)
         pair_frame pf;
@@ -1851,7 +1892,7 @@ private:
         for (int e = 0; e < 9; ++e) detail::pair_splat<Scalar>(m[e], r0.data()[e]);
         for (int i = 0; i < 3; ++i) detail::pair_splat<Scalar>(p[i], p0[i]);
         const auto H = static_cast<std::size_t>(L.hip);
-        for (std::size_t k = 1; k < H; ++k) pair_joint<-1>(k, cs, sn, m, p);
+        if (H > 1) pair_above_hip(cs, sn, m, p);
         for (int e = 0; e < 9; ++e) w.R[0][e] = m[e];
         for (std::size_t j = 0; j < 3; ++j) {
             pair_joint<Order>(H + j, cs, sn, m, p);
@@ -1865,6 +1906,11 @@ private:
         for (std::size_t i = 0; i < 3; ++i) detail::pair_load_full<Scalar>(t[i], m_pair_heel[i]);
         detail::pair_mv<Scalar>(w.R[3], t, o);
         for (std::size_t i = 0; i < 3; ++i) w.heel[i] = w.P[2][i] + o[i];
+    }
+    // The joints between the root and the hip (not inlined: the usual chain has none).
+    EIGEN_DONT_INLINE void pair_above_hip(const Scalar* cs, const Scalar* sn, pv* m, pv* p) const noexcept {
+        const auto H = static_cast<std::size_t>(m_legs[0].hip);
+        for (std::size_t k = 1; k < H; ++k) pair_joint<-1>(k, cs, sn, m, p);
     }
     // Chain joint k of both legs: p += m offset, m <- m R_k (Order: its order code, or -1: rotate_joint).
     template <int Order>
@@ -1948,7 +1994,7 @@ private:
 
     // The lock state machine of one active foot (header comment: lock, release), from the animated leg's points.
     // Writes the horizontal correction to apply into d; returns false when the foot ends the frame free.
-    bool update_state(foot_lock_foot<Scalar>& f, const leg_points& p, Scalar reach, Scalar dt,
+    EIGEN_ALWAYS_INLINE bool update_state(foot_lock_foot<Scalar>& f, const leg_points& p, Scalar reach, Scalar dt,
                       foot_lock_report<Scalar>& rep, std::size_t si, Scalar* d) const noexcept {
         const bool stance = rep.stance[si];
         const Scalar sole = m_options.sole_depth;
