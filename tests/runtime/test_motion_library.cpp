@@ -17,7 +17,7 @@ TEST_CASE_TEMPLATE("motion_library: create derives padded tables equal to the da
     CHECK(lib.channel_count() == 19);
     CHECK(lib.dof_count() == 19);
     CHECK(lib.rows() == 9);
-    CHECK(lib.stride() == (sizeof(Scalar) == 4 ? 24u : 20u));  // 19 channels padded to 8 floats / 4 doubles
+    CHECK(lib.stride() == 24);
     CHECK(lib.validate().ok());
     const auto& d = lib.data();
     for (std::size_t s = 0; s < lib.sample_count(); ++s) {

@@ -150,10 +150,8 @@ template <class Scalar>
 class motion_library {
 public:
     using scalar = Scalar;
-    // Column count of the runtime tables is padded to a multiple of this: one AVX register, 8 floats or 4 doubles
-    // (a double table padded to 8 would be up to 7 % larger for nothing: the blend's working set of four samples is
-    // close to a first-level cache, e.g. 37 KB for the synthetic library's 66 channels, K = 8).
-    static constexpr std::size_t k_lane = 32 / sizeof(Scalar);
+    // Column count of the runtime tables is padded to a multiple of this (8 floats = one AVX register).
+    static constexpr std::size_t k_lane = 8;
 
     motion_library() = default;
 
