@@ -12,7 +12,7 @@
 TEST_CASE_TEMPLATE("blend: fused kernel equals the weighted sum of direct per-sample evaluations", Scalar, float, double) {
     for (int k : {0, 1, 4, 8, 16}) {
         loco_test::analytic_options opt;
-        opt.joint_channels = 37;  // 43 channels: stride 48 (float) / 44 (double), not a multiple of the channel count
+        opt.joint_channels = 37;  // 43 channels: stride 48, not a multiple of the channel count
         opt.harmonics = k;
         opt.seed = loco_test::logged_seed(100 + static_cast<std::uint64_t>(k), "kernel");
         const auto lib = loco_test::analytic_library<Scalar>(opt);
