@@ -47,12 +47,14 @@
 //   angles of hip, knee and ankle of both legs one lane batch (detail::euler_args, detail::euler_nearest_batch: one
 //   polynomial atan2 per angle of its argument rotated by the animated angle, so the result is already on the
 //   branch nearest the animation; the middle angle as atan2(sin b, cos b), no asin). Both match the C library to a
-//   few ulp (tested); the stance test reads a flat table of the library's stance intervals made by create(). When
-//   both legs are locked or fading and have the same chain (foot_lock::paired(); g++ and clang), their forward
-//   kinematics and IK run side by side in the two lanes of a 16-byte vector (detail::pair_v), the same operations
-//   in the same order as one leg at a time (bit-identical where no multiply-add is contracted; tested): about 40 ns
-//   less per step than the legs one after the other (bench_foot_lock, AVX-512); a frame in which a solving leg
-//   meets one of the IK's degenerate cases takes the per-leg path (foot_lock_path). The
+//   few ulp (tested); the stance test reads a flat table of the library's stance intervals made by create() (both
+//   feet in the lanes of a vector, no branch). When the two legs have the same chain (foot_lock::paired(); g++ and
+//   clang), their forward kinematics and IK run side by side in the two lanes of a 16-byte vector (detail::pair_v)
+//   whenever a leg is active, the same operations in the same order as one leg at a time (bit-identical where no
+//   multiply-add is contracted; tested); a frame in which a solving leg meets one of the IK's degenerate cases takes
+//   the per-leg path (foot_lock_path). The sin/cos batch is laid out as the Euler batch's rows (lane 2 joint + leg)
+//   and, without joints above the hip, built in registers from the channels, and the paired path's Euler arguments
+//   are shuffled into those rows in registers: no scalar stores read back as vectors (store-forwarding stalls). The
 //   lane loops run as vector code on SSE2 and AVX2 targets and at -O2 too: with g++ and clang they are written on
 //   GNU vector types (LOCO_LANE_VECTORS); the portable loops (other compilers, LOCO_NO_LANE_VECTORS) have no integer
 //   arithmetic or control flow in the sin/cos loop, so -O3 vectorises that one anywhere.
@@ -92,6 +94,7 @@
 #include <cstring>
 #include <limits>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 namespace loco {
@@ -123,8 +126,8 @@ enum class foot_lock_release : std::uint8_t { none, stance_end, max_correction, 
 
 // How foot_lock::apply_path() computes a frame (apply() is automatic; the others are for tests and benchmarks).
 enum class foot_lock_path : std::uint8_t {
-    automatic,        // both legs side by side in the lanes of a vector when both are active and foot_lock::paired(),
-                      // else one after the other
+    automatic,        // both legs side by side in the lanes of a vector when foot_lock::paired() (also when only one
+                      // of them is active: the other's lanes are computed and not used), else one after the other
     per_leg,          // the legs one after the other (the reference of the paired path)
     paired_fallback,  // paired forward kinematics, then the per-leg IK: what a paired frame does when a solving leg
                       // meets a degenerate case of the IK
@@ -159,7 +162,7 @@ struct foot_lock_report {
     std::array<Scalar, 2> correction{{0, 0}};  // |applied horizontal correction|, m
     std::array<foot_lock_release, 2> released{{foot_lock_release::none, foot_lock_release::none}};  // this frame
     bool applied = false;                      // false: nothing was done (bad input)
-    bool paired = false;  // both legs' IK computed side by side this frame (foot_lock::paired(), run_legs)
+    bool paired = false;  // this frame's IK ran in the lanes of the paired path (foot_lock::paired(), run_legs)
 };
 
 // Blended stance indicator of foot `foot` (0 left, 1 right) at phase phi: sum_i w_i [phi in stance_i], in [0, 1].
@@ -751,19 +754,28 @@ EIGEN_ALWAYS_INLINE void euler_args_fixed(const Scalar* A, const Scalar* B, Scal
     y[2 * L8 + l] = regular ? -sg * rij : Scalar(0);
     x[2 * L8 + l] = regular ? rii : Scalar(1);
 }
+// f(I, J, K) with the axes of the Tait-Bryan order code 9 I + 3 J + K as std::integral_constant arguments (one
+// switch; create() admits only these six codes, any other takes ZYX).
+template <class F>
+EIGEN_ALWAYS_INLINE void with_axis_order(int order_code, F&& f) noexcept {
+    using std::integral_constant;
+    switch (order_code) {
+        case 5: f(integral_constant<int, 0>{}, integral_constant<int, 1>{}, integral_constant<int, 2>{}); break;
+        case 7: f(integral_constant<int, 0>{}, integral_constant<int, 2>{}, integral_constant<int, 1>{}); break;
+        case 11: f(integral_constant<int, 1>{}, integral_constant<int, 0>{}, integral_constant<int, 2>{}); break;
+        case 15: f(integral_constant<int, 1>{}, integral_constant<int, 2>{}, integral_constant<int, 0>{}); break;
+        case 19: f(integral_constant<int, 2>{}, integral_constant<int, 0>{}, integral_constant<int, 1>{}); break;
+        default: f(integral_constant<int, 2>{}, integral_constant<int, 1>{}, integral_constant<int, 0>{}); break;
+    }
+}
 template <class Scalar>
 void euler_args(int order_code, const Eigen::Matrix<Scalar, 3, 3>& a, const Eigen::Matrix<Scalar, 3, 3>& b, Scalar* y,
                 Scalar* x, std::size_t l) noexcept {
     const Scalar* A = a.data();
     const Scalar* B = b.data();
-    switch (order_code) {  // 9 axis[0] + 3 axis[1] + axis[2]; create() admits only these six
-        case 5: euler_args_fixed<Scalar, 0, 1, 2>(A, B, y, x, l); break;
-        case 7: euler_args_fixed<Scalar, 0, 2, 1>(A, B, y, x, l); break;
-        case 11: euler_args_fixed<Scalar, 1, 0, 2>(A, B, y, x, l); break;
-        case 15: euler_args_fixed<Scalar, 1, 2, 0>(A, B, y, x, l); break;
-        case 19: euler_args_fixed<Scalar, 2, 0, 1>(A, B, y, x, l); break;
-        default: euler_args_fixed<Scalar, 2, 1, 0>(A, B, y, x, l); break;
-    }
+    with_axis_order(order_code, [&](auto i, auto j, auto k) {
+        euler_args_fixed<Scalar, decltype(i)::value, decltype(j)::value, decltype(k)::value>(A, B, y, x, l);
+    });
 }
 #if defined(LOCO_LANE_VECTORS)
 // Entry (i, j) of A^T B (column i of A . column j of B; euler_args_fixed's r(i, j)) for both legs.
@@ -800,14 +812,9 @@ EIGEN_ALWAYS_INLINE void euler_args_pair_fixed(const pair_v<Scalar>* A, const pa
 template <class Scalar>
 void euler_args_pair(int order_code, const pair_v<Scalar>* A, const pair_v<Scalar>* B, pair_v<Scalar>* y,
                      pair_v<Scalar>* x) noexcept {
-    switch (order_code) {
-        case 5: euler_args_pair_fixed<Scalar, 0, 1, 2>(A, B, y, x); break;
-        case 7: euler_args_pair_fixed<Scalar, 0, 2, 1>(A, B, y, x); break;
-        case 11: euler_args_pair_fixed<Scalar, 1, 0, 2>(A, B, y, x); break;
-        case 15: euler_args_pair_fixed<Scalar, 1, 2, 0>(A, B, y, x); break;
-        case 19: euler_args_pair_fixed<Scalar, 2, 0, 1>(A, B, y, x); break;
-        default: euler_args_pair_fixed<Scalar, 2, 1, 0>(A, B, y, x); break;
-    }
+    with_axis_order(order_code, [&](auto i, auto j, auto k) {
+        euler_args_pair_fixed<Scalar, decltype(i)::value, decltype(j)::value, decltype(k)::value>(A, B, y, x);
+    });
 }
 // The atan2 arguments of both legs' hip, knee and ankle: [joint][slot q].
 template <class Scalar>
@@ -816,24 +823,15 @@ struct pair_euler_args {
 };
 // euler_args_pair of hip (parent R0, thigh T), knee (T, shin S) and ankle (S, foot R3) when the three share one
 // order.
-template <class Scalar, int I, int J, int K>
-EIGEN_ALWAYS_INLINE void euler_args_pair3_fixed(const pair_v<Scalar>* R0, const pair_v<Scalar>* T, const pair_v<Scalar>* S,
-                                                const pair_v<Scalar>* R3, pair_euler_args<Scalar>& e) noexcept {
-    euler_args_pair_fixed<Scalar, I, J, K>(R0, T, e.y[0], e.x[0]);
-    euler_args_pair_fixed<Scalar, I, J, K>(T, S, e.y[1], e.x[1]);
-    euler_args_pair_fixed<Scalar, I, J, K>(S, R3, e.y[2], e.x[2]);
-}
 template <class Scalar>
 void euler_args_pair3(int order_code, const pair_v<Scalar>* R0, const pair_v<Scalar>* T, const pair_v<Scalar>* S,
                       const pair_v<Scalar>* R3, pair_euler_args<Scalar>& e) noexcept {
-    switch (order_code) {
-        case 5: euler_args_pair3_fixed<Scalar, 0, 1, 2>(R0, T, S, R3, e); break;
-        case 7: euler_args_pair3_fixed<Scalar, 0, 2, 1>(R0, T, S, R3, e); break;
-        case 11: euler_args_pair3_fixed<Scalar, 1, 0, 2>(R0, T, S, R3, e); break;
-        case 15: euler_args_pair3_fixed<Scalar, 1, 2, 0>(R0, T, S, R3, e); break;
-        case 19: euler_args_pair3_fixed<Scalar, 2, 0, 1>(R0, T, S, R3, e); break;
-        default: euler_args_pair3_fixed<Scalar, 2, 1, 0>(R0, T, S, R3, e); break;
-    }
+    with_axis_order(order_code, [&](auto i, auto j, auto k) {
+        constexpr int I = decltype(i)::value, J = decltype(j)::value, K = decltype(k)::value;
+        euler_args_pair_fixed<Scalar, I, J, K>(R0, T, e.y[0], e.x[0]);
+        euler_args_pair_fixed<Scalar, I, J, K>(T, S, e.y[1], e.x[1]);
+        euler_args_pair_fixed<Scalar, I, J, K>(S, R3, e.y[2], e.x[2]);
+    });
 }
 // The lane blocks of an Euler batch row from the pairs of hip (h), knee (k) and ankle (a): lanes (hip L, hip R,
 // knee L, knee R, ankle L, ankle R, ankle L, ankle R) of euler_slot = 8 lanes (lanes 6, 7 repeat the ankle: computed
