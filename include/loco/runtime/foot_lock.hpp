@@ -429,11 +429,6 @@ template <class Scalar>
 EIGEN_ALWAYS_INLINE void pair_load_full(pair_v<Scalar>& v, const Scalar* p) noexcept {
     std::memcpy(&v, p, sizeof(v));
 }
-// p[0], p[1] = lanes 0 and 1.
-template <class Scalar>
-EIGEN_ALWAYS_INLINE void pair_store(Scalar* p, const pair_v<Scalar>& v) noexcept {
-    std::memcpy(p, &v, 2 * sizeof(Scalar));
-}
 // r = sqrt(v) lane-wise (correctly rounded, as std::sqrt).
 template <class Scalar>
 EIGEN_ALWAYS_INLINE void pair_sqrt(pair_v<Scalar>& r, const pair_v<Scalar>& v) noexcept {
@@ -1290,22 +1285,14 @@ public:
         for (std::size_t i = 0; i < lib.sample_count(); ++i)
             for (const auto& foot : lib.sample(i).contacts) slots = std::max(slots, foot.size());
         fl.m_stance_slots = slots;
-        phase_interval<Scalar> none;
-        none.start = none.end = Scalar(2);
-        fl.m_stance.assign(lib.sample_count() * 2 * slots, none);
-        for (std::size_t i = 0; i < lib.sample_count(); ++i)
-            for (std::size_t f = 0; f < 2; ++f)
-                for (std::size_t k = 0; k < lib.sample(i).contacts[f].size(); ++k)
-                    fl.m_stance[(i * 2 + f) * slots + k] = lib.sample(i).contacts[f][k];
         fl.m_stance_rows = lib.sample_count();
-        // The same intervals for the lane test: per sample and slot (start L, start R, end L, end R); at least one
-        // row (stance_both reads row 0 for a missing sample).
+        // At least one row (stance_lanes reads row 0 for a missing sample); unused slots stay empty ([2, 2)).
         constexpr std::size_t pw = pair_width;
         fl.m_stance_pairs.assign(std::max<std::size_t>(lib.sample_count(), 1) * 2 * pw * slots, Scalar(2));
         for (std::size_t i = 0; i < lib.sample_count(); ++i)
             for (std::size_t f = 0; f < 2; ++f)
-                for (std::size_t k = 0; k < slots; ++k) {
-                    const phase_interval<Scalar>& iv = fl.m_stance[(i * 2 + f) * slots + k];
+                for (std::size_t k = 0; k < lib.sample(i).contacts[f].size(); ++k) {
+                    const phase_interval<Scalar>& iv = lib.sample(i).contacts[f][k];
                     for (std::size_t l = f; l < pw; l += 2) {
                         fl.m_stance_pairs[(i * slots + k) * 2 * pw + l] = iv.start;
                         fl.m_stance_pairs[(i * slots + k) * 2 * pw + pw + l] = iv.end;
@@ -1514,10 +1501,16 @@ private:
             const auto k = static_cast<std::size_t>(i);
             const int sample = b.samples[k];
             if (sample < 0 || static_cast<std::size_t>(sample) >= n) continue;
-            const phase_interval<Scalar>* iv = m_stance.data() + static_cast<std::size_t>(sample) * 2 * m_stance_slots;
+            constexpr std::size_t pw = pair_width;
+            const Scalar* iv = m_stance_pairs.data() + static_cast<std::size_t>(sample) * 2 * pw * m_stance_slots;
             for (std::size_t f = 0; f < 2; ++f) {
                 bool in = false;
-                for (std::size_t q = 0; q < m_stance_slots; ++q) in = in || iv[f * m_stance_slots + q].contains(phi);
+                for (std::size_t q = 0; q < m_stance_slots; ++q) {
+                    phase_interval<Scalar> slot;
+                    slot.start = iv[2 * pw * q + f];
+                    slot.end = iv[2 * pw * q + pw + f];
+                    in = in || slot.contains(phi);
+                }
                 if (in) sum[f] += b.weights[k];
             }
         }
@@ -1739,8 +1732,7 @@ private:
         // Sines and cosines of both chains' rotation channels (both legs, active or not), one batch.
         Scalar ang[max_lanes], sn[max_lanes], cs[max_lanes];
         if (!batch_in_registers(ch, ang, sn, cs)) {
-            for (std::size_t i = 0; i < row_lanes; ++i) ang[i] = Scalar(0);
-            for (std::size_t i = row_lanes; i < m_angle_lanes; ++i) ang[i] = Scalar(0);
+            for (std::size_t i = 0; i < m_angle_lanes; ++i) ang[i] = Scalar(0);
             for (std::size_t si = 0; si < 2; ++si)
                 for (std::size_t j = 0; j < 9; ++j)
                     ang[(j % 3) * L8 + 2 * (j / 3) + si] = ch[static_cast<std::size_t>(m_main_dof[si][j])];
@@ -1872,15 +1864,13 @@ private:
     // above the hip one by one, then hip, knee and ankle unrolled, their shared axis order (m_leg_order) a template
     // argument where they have one (no switch per joint).
     void pair_fk(const mat3& r0, const vec3& p0, const Scalar* cs, const Scalar* sn, pair_frame& w) const noexcept {
-        switch (m_leg_order) {
-            case 5: pair_fk_order<5>(r0, p0, cs, sn, w); break;
-            case 7: pair_fk_order<7>(r0, p0, cs, sn, w); break;
-            case 11: pair_fk_order<11>(r0, p0, cs, sn, w); break;
-            case 15: pair_fk_order<15>(r0, p0, cs, sn, w); break;
-            case 19: pair_fk_order<19>(r0, p0, cs, sn, w); break;
-            case 21: pair_fk_order<21>(r0, p0, cs, sn, w); break;
-            default: pair_fk_order<-1>(r0, p0, cs, sn, w); break;
+        if (m_leg_order < 0) {
+            pair_fk_order<-1>(r0, p0, cs, sn, w);
+            return;
         }
+        detail::with_axis_order(m_leg_order, [&](auto i, auto j, auto k) {  // a Tait-Bryan code (create())
+            pair_fk_order<9 * decltype(i)::value + 3 * decltype(j)::value + decltype(k)::value>(r0, p0, cs, sn, w);
+        });
     }
     // Order: the order code of hip, knee and ankle, or -1 (each joint's own, rotate_joint).
     template <int Order>
@@ -2076,12 +2066,11 @@ private:
     foot_lock_options<Scalar> m_options;
     std::size_t m_dofs = 0;
     std::array<leg, 2> m_legs{};
-    // The library's stance intervals, flat (one contiguous block per sample, read by stance_both() every frame):
-    // [(sample * 2 + foot) * m_stance_slots + k]; unused slots are empty ([2, 2) contains no phase).
-    std::vector<phase_interval<Scalar>> m_stance;
+    // The library's stance intervals, flat (one contiguous block per sample, read by stance_both() every frame): per
+    // sample and slot k (m_stance_slots per foot), pair_width starts (left, right repeated), then pair_width ends;
+    // unused slots are empty ([2, 2) contains no phase).
     std::size_t m_stance_slots = 0;
-    std::size_t m_stance_rows = 0;         // the library's sample count
-    // m_stance for the lane test, per sample and slot k: pair_width starts (left, right repeated), pair_width ends.
+    std::size_t m_stance_rows = 0;  // the library's sample count
     std::vector<Scalar> m_stance_pairs;
     // The paired path (run_legs): both legs with the same chain (joint count, rotation axes per joint, no position
     // channels in it or at the toe, bone lengths above place_two_bone's tolerance); their constants side by side,
