@@ -621,7 +621,7 @@ TEST_CASE_TEMPLATE("foot lock: the lane-wise leg IK agrees with lock_leg_ik and 
         Scalar reach;
     };
     auto solve = [](const leg (&g)[2], bool (&bad)[2], double& worst, int& identical) {
-        V hip[3], knee[3], ank[3], toe[3], dx, dy, reach, len[5];
+        V hip[3], knee[3], ank[3], toe[3], dx, dy, reach, len[7];
         loco::detail::two_bone_lengths<Scalar> ls[2];
         for (std::size_t s = 0; s < 2; ++s)
             ls[s] = loco::detail::two_bone_lengths<Scalar>::from_squares(loco::detail::dot3<Scalar>(g[s].knee - g[s].hip, g[s].knee - g[s].hip),
@@ -640,6 +640,8 @@ TEST_CASE_TEMPLATE("foot lock: the lane-wise leg IK agrees with lock_leg_ik and 
         loco::detail::pair_load<Scalar>(len[2], ls[0].l1s, ls[1].l1s);
         loco::detail::pair_load<Scalar>(len[3], ls[0].l2s, ls[1].l2s);
         loco::detail::pair_load<Scalar>(len[4], std::abs(ls[0].l1 - ls[0].l2), std::abs(ls[1].l1 - ls[1].l2));
+        loco::detail::pair_load<Scalar>(len[5], Scalar(1) / ls[0].l1s, Scalar(1) / ls[1].l1s);
+        loco::detail::pair_load<Scalar>(len[6], Scalar(1) / ls[0].l2s, Scalar(1) / ls[1].l2s);
         V D1[9], D2[9];
         loco::detail::pair_mask<Scalar> m;
         loco::detail::lock_leg_ik_pair<Scalar>(m, hip, knee, ank, toe, dx, dy, reach, len, D1, D2);

@@ -88,22 +88,13 @@ void evaluate_blend(const motion_library<Scalar>& lib, const blend_weights<Scala
     // Columns [0, main_end) in groups of 4 lane blocks held in registers (fixed-size Eigen vectors: explicit SIMD
     // packets at any -O level), accumulating g[m] * row_m over every (sample, row) pair m: 4 (2K+1) multiply-adds
     // per column, four independent accumulator chains so the adds' latency overlaps; the lane blocks after them
-    // with four chains over m each. The split depends on the stride alone, not on `columns`: a partial evaluation
-    // (the root residual of controller::advance) gives the bits of the full one (a group cut short by `end` keeps
-    // its one chain per column).
+    // with four chains over m each. The split depends on the stride alone, not on `columns`, and a group that
+    // `end` cuts is computed whole by the same loop: a partial evaluation (the root residual of controller::advance)
+    // runs the very instructions of the full one on its columns, so it gives their bits with any compiler flags
+    // (with -march=native a separately compiled shorter group was contracted into multiply-adds differently).
     const std::size_t main_end = stride / (4 * lane) * (4 * lane);
     std::size_t j0 = 0;
-    for (; j0 + 4 * lane <= end && j0 + 4 * lane <= main_end; j0 += 4 * lane) blend_group<Scalar, 4>(g, rowp, n, j0, out);
-    if (j0 < end && j0 < main_end) {  // a group cut short by `end`
-        const std::size_t blocks = (end - j0) / lane;
-        if (blocks == 1)
-            blend_group<Scalar, 1>(g, rowp, n, j0, out);
-        else if (blocks == 2)
-            blend_group<Scalar, 2>(g, rowp, n, j0, out);
-        else
-            blend_group<Scalar, 3>(g, rowp, n, j0, out);
-        return;
-    }
+    for (; j0 < end && j0 + 4 * lane <= main_end; j0 += 4 * lane) blend_group<Scalar, 4>(g, rowp, n, j0, out);
     using block = Eigen::Matrix<Scalar, static_cast<int>(lane), 1>;
     using cmap = Eigen::Map<const block>;
     for (; j0 < end; j0 += lane) {

@@ -305,6 +305,13 @@ constexpr std::size_t lane_bytes = 32;
 #else
 constexpr std::size_t lane_bytes = 16;
 #endif
+// Double with AVX-512: a row of trig_lanes doubles is one 64-byte register (half the instructions of two 32-byte
+// blocks); float rows of 8 lanes are one 32-byte block already.
+#if defined(__AVX512F__)
+constexpr std::size_t lane_bytes_double = 64;
+#else
+constexpr std::size_t lane_bytes_double = lane_bytes;
+#endif
 template <class Scalar>
 struct lane_block;
 template <>
@@ -315,12 +322,28 @@ struct lane_block<float> {
 };
 template <>
 struct lane_block<double> {
-    typedef double type __attribute__((vector_size(lane_bytes)));
-    typedef std::int64_t bits __attribute__((vector_size(lane_bytes)));
-    static constexpr std::size_t width = lane_bytes / sizeof(double);
+    typedef double type __attribute__((vector_size(lane_bytes_double)));
+    typedef std::int64_t bits __attribute__((vector_size(lane_bytes_double)));
+    static constexpr std::size_t width = lane_bytes_double / sizeof(double);
 };
 static_assert(trig_lanes % lane_block<double>::width == 0 && trig_lanes % lane_block<float>::width == 0,
               "a lane block is a whole number of vector blocks");
+// Float with AVX-512 (and __builtin_shufflevector): two 8-lane float rows joined in one 64-byte register for the
+// lane-wise sin/cos and atan2 (the 24 lanes of three rows in two registers instead of three).
+#if defined(__AVX512F__) && (defined(__clang__) || __GNUC__ >= 12) && !defined(LOCO_NO_LANE_WIDE_FLOAT)
+#define LOCO_LANE_WIDE_FLOAT 1
+typedef float lane_wide_float __attribute__((vector_size(64)));
+typedef float lane_row_float __attribute__((vector_size(32)));
+static_assert(sizeof(lane_block<float>::type) == 32, "a float row is one 32-byte block");
+// The two rows a, b as one register and back.
+EIGEN_ALWAYS_INLINE void lane_join(lane_wide_float& w, const lane_row_float& a, const lane_row_float& b) noexcept {
+    w = __builtin_shufflevector(a, b, 0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+}
+EIGEN_ALWAYS_INLINE void lane_split(const lane_wide_float& w, lane_row_float& a, lane_row_float& b) noexcept {
+    a = __builtin_shufflevector(w, w, 0, 1, 2, 3, 4, 5, 6, 7);
+    b = __builtin_shufflevector(w, w, 8, 9, 10, 11, 12, 13, 14, 15);
+}
+#endif
 // Helpers take and give lane blocks by reference only (a vector passed or returned by value would depend on the
 // target's ABI, -Wpsabi).
 template <class V, class Scalar>
@@ -332,17 +355,17 @@ EIGEN_ALWAYS_INLINE void lane_store(Scalar* p, const V& v) noexcept {
     std::memcpy(p, &v, sizeof(V));
 }
 // r = |v| by clearing the sign bits (as std::abs).
-template <class Scalar>
-EIGEN_ALWAYS_INLINE void lane_abs(typename lane_block<Scalar>::type& r, const typename lane_block<Scalar>::type& v) noexcept {
-    using V = typename lane_block<Scalar>::type;
-    using B = typename lane_block<Scalar>::bits;
+// (V: a GNU vector of Scalar, by default the lane block.)
+template <class Scalar, class V = typename lane_block<Scalar>::type>
+EIGEN_ALWAYS_INLINE void lane_abs(V& r, const V& v) noexcept {
+    using B = decltype(V{} < V{});
     const V zero{};
     const B sign = (B)(-zero);  // -0: only the sign bits set
     r = (V)((B)v & ~sign);
 }
 // r = round_small(v) lane-wise.
-template <class Scalar>
-EIGEN_ALWAYS_INLINE void lane_round_small(typename lane_block<Scalar>::type& r, const typename lane_block<Scalar>::type& v) noexcept {
+template <class Scalar, class V = typename lane_block<Scalar>::type>
+EIGEN_ALWAYS_INLINE void lane_round_small(V& r, const V& v) noexcept {
     constexpr Scalar m = fast_trig<Scalar>::round_magic;
     r = (v + m) - m;
 }
@@ -353,6 +376,9 @@ EIGEN_ALWAYS_INLINE bool lane_any(const typename lane_block<Scalar>::bits& m) no
     using B = typename lane_block<Scalar>::bits;
 #if defined(__AVX__)
     if constexpr (sizeof(B) == 32) return _mm256_testz_si256((__m256i)m, (__m256i)m) == 0;
+#endif
+#if defined(__AVX512F__)
+    if constexpr (sizeof(B) == 64) return _mm512_test_epi64_mask((__m512i)m, (__m512i)m) != 0;
 #endif
 #if defined(__SSE4_1__)
     if constexpr (sizeof(B) == 16) return _mm_testz_si128((__m128i)m, (__m128i)m) == 0;
@@ -441,9 +467,19 @@ EIGEN_ALWAYS_INLINE void pair_sqrt(pair_v<Scalar>& r, const pair_v<Scalar>& v) n
     pair_load<Scalar>(r, std::sqrt(v[0]), std::sqrt(v[1]));
 #endif
 }
+// Whether lane 0 or 1 of a mask is set (float: lanes 2 and 3, the repeats, are not looked at).
 template <class Scalar>
 EIGEN_ALWAYS_INLINE bool pair_any(const pair_mask<Scalar>& m) noexcept {
+#if defined(__SSE4_1__)
+    if constexpr (sizeof(Scalar) == sizeof(float)) {
+        const __m128i low = _mm_set_epi32(0, 0, -1, -1);
+        return _mm_testz_si128((__m128i)m, low) == 0;
+    } else {
+        return _mm_testz_si128((__m128i)m, (__m128i)m) == 0;
+    }
+#else
     return (m[0] | m[1]) != 0;
+#endif
 }
 #endif
 
@@ -490,22 +526,21 @@ void fast_sincos_portable(const Scalar* x, Scalar* s, Scalar* c, std::size_t n) 
 
 #if defined(LOCO_LANE_VECTORS)
 // fast_sincos_portable's arithmetic on one lane block v (in range: lane_in_fast_trig_range).
-template <class Scalar>
-EIGEN_ALWAYS_INLINE void lane_sincos(const typename lane_block<Scalar>::type& v, typename lane_block<Scalar>::type& so,
-                                     typename lane_block<Scalar>::type& co) noexcept {
+// (V: a GNU vector of Scalar, by default the lane block.)
+template <class Scalar, class V = typename lane_block<Scalar>::type>
+EIGEN_ALWAYS_INLINE void lane_sincos(const V& v, V& so, V& co) noexcept {
     using F = fast_trig<Scalar>;
-    using V = typename lane_block<Scalar>::type;
     constexpr Scalar two_over_pi = Scalar(0.636619772367581343075535053490057448);
     constexpr Scalar tiny_y = fast_trig_tiny<Scalar>;
     V k, k4;
-    lane_round_small<Scalar>(k, v * two_over_pi);
+    lane_round_small<Scalar, V>(k, v * two_over_pi);
     V y = v - k * F::p1;
     y -= k * F::p2;
     y -= k * F::p3;
     V yc = y;
     if constexpr (sizeof(Scalar) == sizeof(float)) {
         V ay;
-        lane_abs<Scalar>(ay, y);
+        lane_abs<Scalar, V>(ay, y);
         yc = ay < tiny_y ? y * Scalar(0) : y;
     }
     const V z = yc * yc;
@@ -515,13 +550,13 @@ EIGEN_ALWAYS_INLINE void lane_sincos(const typename lane_block<Scalar>::type& v,
     for (int i = F::cos_terms - 2; i >= 0; --i) pc = pc * z + Scalar(F::cos_coef[i]);
     const V sp = y + yc * z * ps;
     const V cp = Scalar(1) + z * pc;
-    lane_round_small<Scalar>(k4, k * Scalar(0.25));
+    lane_round_small<Scalar, V>(k4, k * Scalar(0.25));
     const V r = k - Scalar(4) * k4;
     V ar, odd_test, sin_test, cos_test;
-    lane_abs<Scalar>(ar, r);
-    lane_abs<Scalar>(odd_test, ar - Scalar(1));
-    lane_abs<Scalar>(sin_test, r - Scalar(0.5));
-    lane_abs<Scalar>(cos_test, r + Scalar(0.5));
+    lane_abs<Scalar, V>(ar, r);
+    lane_abs<Scalar, V>(odd_test, ar - Scalar(1));
+    lane_abs<Scalar, V>(sin_test, r - Scalar(0.5));
+    lane_abs<Scalar, V>(cos_test, r + Scalar(0.5));
     const auto odd = odd_test < Scalar(0.5);
     const V ss = odd ? cp : sp, cc = odd ? sp : cp;
     so = sin_test > Scalar(1) ? -ss : ss;
@@ -585,18 +620,17 @@ void fast_atan2_portable(const Scalar* y, const Scalar* x, Scalar* a, std::size_
 
 #if defined(LOCO_LANE_VECTORS)
 // fast_atan2_portable's arithmetic on one lane block: v = atan2(yy, xx).
-template <class Scalar>
-EIGEN_ALWAYS_INLINE void lane_atan2(const typename lane_block<Scalar>::type& yy, const typename lane_block<Scalar>::type& xx,
-                                    typename lane_block<Scalar>::type& v) noexcept {
+// (V: a GNU vector of Scalar, by default the lane block.)
+template <class Scalar, class V = typename lane_block<Scalar>::type>
+EIGEN_ALWAYS_INLINE void lane_atan2(const V& yy, const V& xx, V& v) noexcept {
     using T = scalar_traits<Scalar>;
-    using V = typename lane_block<Scalar>::type;
     constexpr int terms = fast_trig<Scalar>::atan_terms;
     constexpr const double* coef = terms == 6 ? fast_atan_coef_float : fast_atan_coef_double;
     constexpr Scalar tan_pi_8 = Scalar(0.414213562373095048801688724209698079);
     constexpr Scalar quarter_pi = Scalar(0.785398163397448309615660845819875721);
     V ax, ay;
-    lane_abs<Scalar>(ax, xx);
-    lane_abs<Scalar>(ay, yy);
+    lane_abs<Scalar, V>(ax, xx);
+    lane_abs<Scalar, V>(ay, yy);
     const auto x_major = ax > ay;
     const V mx = x_major ? ax : ay, mn = x_major ? ay : ax;
     const auto big = mn > tan_pi_8 * mx;
@@ -646,11 +680,22 @@ EIGEN_ALWAYS_INLINE void euler_nearest_block(const typename lane_block<Scalar>::
     using T = scalar_traits<Scalar>;
     using V = typename lane_block<Scalar>::type;
     constexpr Scalar inv_two_pi = Scalar(0.159154943091895335768883763372514362);
-    V dq[3];
+    V dq[3], ry[3], rx[3];
     for (std::size_t q = 0; q < 3; ++q) {
-        const V ry = y[q] * cn[q] - x[q] * sn[q], rx = x[q] * cn[q] + y[q] * sn[q];
-        lane_atan2<Scalar>(ry, rx, dq[q]);
+        ry[q] = y[q] * cn[q] - x[q] * sn[q];
+        rx[q] = x[q] * cn[q] + y[q] * sn[q];
     }
+#if defined(LOCO_LANE_WIDE_FLOAT)
+    if constexpr (sizeof(Scalar) == sizeof(float)) {  // rows 0 and 1 in one register
+        lane_wide_float wy, wx, wd;
+        lane_join(wy, ry[0], ry[1]);
+        lane_join(wx, rx[0], rx[1]);
+        lane_atan2<Scalar, lane_wide_float>(wy, wx, wd);
+        lane_split(wd, dq[0], dq[1]);
+        lane_atan2<Scalar>(ry[2], rx[2], dq[2]);
+    } else
+#endif
+        for (std::size_t q = 0; q < 3; ++q) lane_atan2<Scalar>(ry[q], rx[q], dq[q]);
     const V &da = dq[0], &db = dq[1], &dc = dq[2];
     V abs_a, abs_b, abs_c;
     lane_abs<Scalar>(abs_a, da);
@@ -786,19 +831,24 @@ EIGEN_ALWAYS_INLINE void euler_args_pair_fixed(const pair_v<Scalar>* A, const pa
     using T = scalar_traits<Scalar>;
     using V = pair_v<Scalar>;
     constexpr Scalar sg = ((J - I + 3) % 3 == 1) ? Scalar(1) : Scalar(-1);
-    V rik, rii, rij, rjk, rkj, rkk, rjj;
+    V rik, rii, rij, rjk, rkk;
     pair_entry<Scalar>(rik, A, B, I, K);
     pair_entry<Scalar>(rii, A, B, I, I);
     pair_entry<Scalar>(rij, A, B, I, J);
     pair_entry<Scalar>(rjk, A, B, J, K);
-    pair_entry<Scalar>(rkj, A, B, K, J);
     pair_entry<Scalar>(rkk, A, B, K, K);
-    pair_entry<Scalar>(rjj, A, B, J, J);
     const V sb = sg * rik;
     const V abs_sb = sb < Scalar(0) ? -sb : sb;
     const auto regular = abs_sb < Scalar(1) - Scalar(16) * T::epsilon();
-    y[0] = regular ? -sg * rjk : sg * rkj;
-    x[0] = regular ? rkk : rjj;
+    y[0] = -sg * rjk;
+    x[0] = rkk;
+    if (pair_any<Scalar>(~regular)) {  // gimbal lock in a lane (rare): the entries of its case
+        V rkj, rjj;
+        pair_entry<Scalar>(rkj, A, B, K, J);
+        pair_entry<Scalar>(rjj, A, B, J, J);
+        y[0] = regular ? y[0] : sg * rkj;
+        x[0] = regular ? x[0] : rjj;
+    }
     y[1] = sb;
     pair_sqrt<Scalar>(x[1], V(rii * rii + rij * rij));
     y[2] = regular ? -sg * rij : V{};
@@ -853,7 +903,11 @@ EIGEN_ALWAYS_INLINE void pair_row(const pair_v<Scalar>& h, const pair_v<Scalar>&
             row[1] = a;
         }
     } else {
-        if constexpr (sizeof(V) == 32) {
+        if constexpr (sizeof(V) == 64) {
+            typedef Scalar quad __attribute__((vector_size(32)));
+            const quad hk = __builtin_shufflevector(h, k, 0, 1, 2, 3), aa = __builtin_shufflevector(a, a, 0, 1, 0, 1);
+            row[0] = __builtin_shufflevector(hk, aa, 0, 1, 2, 3, 4, 5, 6, 7);
+        } else if constexpr (sizeof(V) == 32) {
             row[0] = __builtin_shufflevector(h, k, 0, 1, 2, 3);
             row[1] = __builtin_shufflevector(a, a, 0, 1, 0, 1);
         } else {
@@ -864,6 +918,20 @@ EIGEN_ALWAYS_INLINE void pair_row(const pair_v<Scalar>& h, const pair_v<Scalar>&
         }
     }
 #endif
+}
+#endif
+
+#if defined(LOCO_LANE_VECTORS) && (defined(__clang__) || __GNUC__ >= 12)
+// Leg SI's nine new angles (hip, knee, ankle x slots 0, 1, 2: lane 2 joint + SI of the rows o[q], one lane block of 8
+// each) to its nine consecutive channels at c, in that order: two shuffles, an 8-lane store and one scalar.
+template <class Scalar, int SI>
+EIGEN_ALWAYS_INLINE void write_leg_row(const typename lane_block<Scalar>::type* o, Scalar* c) noexcept {
+    using V = typename lane_block<Scalar>::type;
+    static_assert(sizeof(V) / sizeof(Scalar) == 8 && euler_slot == 8, "one 8-lane block per row");
+    const V t = __builtin_shufflevector(o[0], o[1], SI, 8 + SI, 2 + SI, 10 + SI, 4 + SI, 12 + SI, 0, 0);
+    const V u = __builtin_shufflevector(t, o[2], 0, 1, 8 + SI, 2, 3, 10 + SI, 4, 5);
+    lane_store(c, u);
+    c[8] = o[2][4 + SI];
 }
 #endif
 
@@ -1022,17 +1090,18 @@ EIGEN_ALWAYS_INLINE void pair_mul(const pair_v<Scalar>* A, const pair_v<Scalar>*
     for (int j = 0; j < 3; ++j)
         for (int i = 0; i < 3; ++i) C[i + 3 * j] = A[i] * B[3 * j] + A[i + 3] * B[3 * j + 1] + A[i + 6] * B[3 * j + 2];
 }
-// rotation_between(u, v, nn) lane-wise (column-major into r); bad: the lanes of its opposite-directions case, which
-// this does not compute (nn > 0 and finite is the caller's precondition).
+// rotation_between(u, v, nn) lane-wise (column-major into r), inv = 1 / nn given (the same division, done once);
+// bad: the lanes of its opposite-directions case, which this does not compute (nn > 0 and finite is the caller's
+// precondition).
 template <class Scalar>
 EIGEN_ALWAYS_INLINE void pair_rotation_between(const pair_v<Scalar>* u, const pair_v<Scalar>* v, const pair_v<Scalar>& nn,
-                                               pair_v<Scalar>* r, pair_mask<Scalar>& bad) noexcept {
+                                               const pair_v<Scalar>& inv, pair_v<Scalar>* r, pair_mask<Scalar>& bad) noexcept {
     using V = pair_v<Scalar>;
     V dot;
     pair_dot<Scalar>(dot, u, v);
     bad = dot < (Scalar(-1) + scalar_traits<Scalar>::dummy_precision()) * nn;
     const V ex = u[1] * v[2] - u[2] * v[1], ey = u[2] * v[0] - u[0] * v[2], ez = u[0] * v[1] - u[1] * v[0];
-    const V inv = Scalar(1) / nn, k = Scalar(1) / (nn * (nn + dot));
+    const V k = Scalar(1) / (nn * (nn + dot));
     const V c = dot * inv, wx = ex * inv, wy = ey * inv, wz = ez * inv;
     r[0] = c + k * ex * ex;
     r[1] = k * ey * ex + wz;
@@ -1046,7 +1115,7 @@ EIGEN_ALWAYS_INLINE void pair_rotation_between(const pair_v<Scalar>* u, const pa
 }
 // lock_leg_ik of two legs at once, lane-wise, the same operations in the same order (bit-identical results where
 // the compiler contracts no multiply-add, e.g. without FMA): hip, knee, ankle, toe 3 pairs each; len = (l1, l2,
-// l1^2, l2^2, |l1 - l2|) pairs, with l1, l2 above place_two_bone's tolerance and their squares finite (the caller's
+// l1^2, l2^2, |l1 - l2|, 1 / l1^2, 1 / l2^2) pairs, with l1, l2 above place_two_bone's tolerance and their squares finite (the caller's
 // precondition). Writes the deltas (column-major) into D1 (about the hip) and D2 (about the new
 // knee): the identity where the placement is not valid, as two_bone_ik_rotations. Sets `bad` in the lanes in which
 // two_bone_ik_rotations would take one of its degenerate branches (no bend plane: the side from the upper bone or any
@@ -1056,7 +1125,7 @@ template <class Scalar>
 EIGEN_ALWAYS_INLINE void lock_leg_ik_pair(pair_mask<Scalar>& bad, const pair_v<Scalar>* hip, const pair_v<Scalar>* knee,
                                           const pair_v<Scalar>* ank, const pair_v<Scalar>* toe, const pair_v<Scalar>& dx,
                                           const pair_v<Scalar>& dy, const pair_v<Scalar>& reach,
-                                          const pair_v<Scalar> (&len)[5], pair_v<Scalar>* D1, pair_v<Scalar>* D2) noexcept {
+                                          const pair_v<Scalar> (&len)[7], pair_v<Scalar>* D1, pair_v<Scalar>* D2) noexcept {
     using V = pair_v<Scalar>;
     using M = pair_mask<Scalar>;
     const V &l1 = len[0], &l2 = len[1], &l1s = len[2], &l2s = len[3], &dmin = len[4];
@@ -1127,11 +1196,11 @@ EIGEN_ALWAYS_INLINE void lock_leg_ik_pair(pair_mask<Scalar>& bad, const pair_v<S
     }
     V cb[3], v2[3];
     M bad_r;
-    pair_rotation_between<Scalar>(u1, upper, l1s, D1, bad_r);
+    pair_rotation_between<Scalar>(u1, upper, l1s, len[5], D1, bad_r);
     bad |= valid & bad_r;
     for (std::size_t i = 0; i < 3; ++i) cb[i] = ank[i] - knee[i];
     pair_mv<Scalar>(D1, cb, v2);
-    pair_rotation_between<Scalar>(v2, lower, l2s, D2, bad_r);
+    pair_rotation_between<Scalar>(v2, lower, l2s, len[6], D2, bad_r);
     bad |= valid & bad_r;
     if (pair_any<Scalar>(~valid))  // rare: kept off the usual frame
         for (int e = 0; e < 9; ++e) {
@@ -1279,6 +1348,8 @@ public:
                     fl.m_pair_len[2][l] = L.lengths.l1s;
                     fl.m_pair_len[3][l] = L.lengths.l2s;
                     fl.m_pair_len[4][l] = std::abs(L.lengths.l1 - L.lengths.l2);
+                    fl.m_pair_len[5][l] = Scalar(1) / L.lengths.l1s;  // rotation_between's 1 / nn, as it computes it
+                    fl.m_pair_len[6][l] = Scalar(1) / L.lengths.l2s;
                 }
             }
         std::size_t slots = 1;
@@ -1573,6 +1644,12 @@ private:
             lanes = std::max(lanes, row_lanes + 6 * extra);
         }
         m_angle_lanes = lanes_up(lanes);
+        m_leg_base[0] = m_leg_base[1] = -1;
+        for (std::size_t si = 0; si < 2; ++si) {
+            bool contiguous = m_main_dof[si][0] >= 0;
+            for (std::size_t j = 1; j < 9; ++j) contiguous = contiguous && m_main_dof[si][j] == m_main_dof[si][0] + static_cast<int>(j);
+            if (contiguous) m_leg_base[si] = m_main_dof[si][0];
+        }
     }
     // R <- R R_axis(angle) from the angle's cosine and sine (post_rotate_axis of skeleton/kinematics.hpp), with the
     // two mixed columns known at compile time.
@@ -1655,13 +1732,25 @@ private:
         // (Scalar loads, lane inserts: the step has just written the channels with scalar stores, which a wider
         // load would wait for.)
         LV v[row_lanes / W];
-        for (std::size_t o = 0; o < row_lanes; o += W) {
-            LV x{};  // lanes 6 and 7 of a row: no joint (slot 3 is empty)
-            for (std::size_t l = 0; l < W; ++l) {
-                const std::size_t lane = o + l, j = lane % L8, q = lane / L8;
-                if (j < 6) x[l] = ch[static_cast<std::size_t>(m_main_dof[j & 1][3 * (j >> 1) + q])];
+        if (m_leg_base[0] >= 0 && m_leg_base[1] >= 0) {
+            const Scalar* leg_ch[2] = {ch + m_leg_base[0], ch + m_leg_base[1]};
+            for (std::size_t o = 0; o < row_lanes; o += W) {
+                LV x{};  // lanes 6 and 7 of a row: no joint (slot 3 is empty)
+                for (std::size_t l = 0; l < W; ++l) {
+                    const std::size_t lane = o + l, j = lane % L8, q = lane / L8;
+                    if (j < 6) x[l] = leg_ch[j & 1][3 * (j >> 1) + q];
+                }
+                v[o / W] = x;
             }
-            v[o / W] = x;
+        } else {
+            for (std::size_t o = 0; o < row_lanes; o += W) {
+                LV x{};
+                for (std::size_t l = 0; l < W; ++l) {
+                    const std::size_t lane = o + l, j = lane % L8, q = lane / L8;
+                    if (j < 6) x[l] = ch[static_cast<std::size_t>(m_main_dof[j & 1][3 * (j >> 1) + q])];
+                }
+                v[o / W] = x;
+            }
         }
         LB out{};
         for (std::size_t o = 0; o < row_lanes; o += W) {
@@ -1671,6 +1760,21 @@ private:
         }
         for (std::size_t o = 0; o < row_lanes; o += W) detail::lane_store(ang + o, v[o / W]);
         if (detail::lane_any<Scalar>(out)) return false;
+#if defined(LOCO_LANE_WIDE_FLOAT)
+        if constexpr (sizeof(Scalar) == sizeof(float)) {  // rows 0 and 1 in one register
+            static_assert(row_lanes == 3 * W, "three rows");
+            detail::lane_wide_float w, ws, wc;
+            detail::lane_join(w, v[0], v[1]);
+            detail::lane_sincos<Scalar, detail::lane_wide_float>(w, ws, wc);
+            detail::lane_store(sn, ws);
+            detail::lane_store(cs, wc);
+            LV so, co;
+            detail::lane_sincos<Scalar>(v[2], so, co);
+            detail::lane_store(sn + 2 * W, so);
+            detail::lane_store(cs + 2 * W, co);
+            return true;
+        }
+#endif
         for (std::size_t o = 0; o < row_lanes; o += W) {
             LV so, co;
             detail::lane_sincos<Scalar>(v[o / W], so, co);
@@ -1804,6 +1908,15 @@ private:
                         detail::lane_load(cc[q], cs + q * L8 + o * W);
                     }
                     detail::euler_nearest_block<Scalar>(yy, xx, nn, ss, cc, oo);
+#if defined(__clang__) || __GNUC__ >= 12
+                    if constexpr (B == 1) {
+                        if (m_leg_base[0] >= 0 && m_leg_base[1] >= 0) {  // the new angles from registers
+                            if (lf[0].solve) detail::write_leg_row<Scalar, 0>(oo, ch + m_leg_base[0]);
+                            if (lf[1].solve) detail::write_leg_row<Scalar, 1>(oo, ch + m_leg_base[1]);
+                            return;
+                        }
+                    }
+#endif
                     for (std::size_t q = 0; q < 3; ++q) detail::lane_store(out + q * L8 + o * W, oo[q]);
                 }
             } else {
@@ -1830,7 +1943,12 @@ private:
         }
         for (std::size_t si = 0; si < 2; ++si) {
             if (!lf[si].solve) continue;
-            for (std::size_t j = 0; j < 9; ++j) ch[static_cast<std::size_t>(m_main_dof[si][j])] = out[(j % 3) * L8 + 2 * (j / 3) + si];
+            if (m_leg_base[si] >= 0) {
+                Scalar* c = ch + m_leg_base[si];
+                for (std::size_t j = 0; j < 9; ++j) c[j] = out[(j % 3) * L8 + 2 * (j / 3) + si];
+            } else {
+                for (std::size_t j = 0; j < 9; ++j) ch[static_cast<std::size_t>(m_main_dof[si][j])] = out[(j % 3) * L8 + 2 * (j / 3) + si];
+            }
         }
     }
 
@@ -1953,11 +2071,11 @@ private:
         const pv* hip = w.P[0];
         const pv* knee = w.P[1];
         const pv* ank = w.P[2];
-        pv dx, dy, rch, lens[5];
+        pv dx, dy, rch, lens[7];
         detail::pair_load<Scalar>(dx, d[0][0], d[1][0]);
         detail::pair_load<Scalar>(dy, d[0][1], d[1][1]);
         detail::pair_load<Scalar>(rch, reach[0], reach[1]);
-        for (std::size_t i = 0; i < 5; ++i) detail::pair_load_full<Scalar>(lens[i], m_pair_len[i]);
+        for (std::size_t i = 0; i < 7; ++i) detail::pair_load_full<Scalar>(lens[i], m_pair_len[i]);
         pmask live;
         for (std::size_t l = 0; l < sizeof(pv) / sizeof(Scalar); ++l) live[l] = solve[l & 1] ? -1 : 0;
         pv D1[9], D2[9];
@@ -2060,6 +2178,9 @@ private:
     // where the new angles are written), and the channels of the joints above the hip (lane, DOF).
     std::size_t m_angle_lanes = row_lanes;
     int m_main_dof[2][9] = {};
+    // m_main_dof[si][0] where leg si's nine channels are consecutive (m_main_dof[si][j] = base + j; the usual BVH
+    // layout), else -1: read and written at known offsets from one base (no index table).
+    int m_leg_base[2] = {-1, -1};
     std::size_t m_extra_count = 0;
     std::size_t m_extra_lane[2 * 3 * max_chain] = {};
     int m_extra_dof[2 * 3 * max_chain] = {};
@@ -2081,7 +2202,8 @@ private:
     static constexpr std::size_t pair_width = 16 / sizeof(Scalar);
     Scalar m_pair_offset[max_chain][3][pair_width] = {};  // chain joint k's offset from its parent, per axis
     Scalar m_pair_toe[3][pair_width] = {}, m_pair_heel[3][pair_width] = {};
-    Scalar m_pair_len[5][pair_width] = {};  // l1, l2, l1^2, l2^2, |l1 - l2| (two_bone_lengths, place_two_bone's dmin)
+    // l1, l2, l1^2, l2^2, |l1 - l2| (two_bone_lengths, place_two_bone's dmin), 1 / l1^2, 1 / l2^2
+    Scalar m_pair_len[7][pair_width] = {};
 };
 
 }  // namespace loco
