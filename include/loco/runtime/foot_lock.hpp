@@ -935,14 +935,15 @@ EIGEN_ALWAYS_INLINE void write_leg_row(const typename lane_block<Scalar>::type* 
 }
 #endif
 
-// Quaternion::toRotationMatrix's formulas, scalar and inlined (the unit quaternion (x, y, z, w) of the root), into
-// m column-major. T: Scalar, or pair_v (the paired path: the matrix made in its lanes, no splat afterwards).
-template <class Scalar, class T>
-EIGEN_ALWAYS_INLINE void quaternion_entries(const T& x, const T& y, const T& z, const T& w, T* m) noexcept {
-    const T tx = Scalar(2) * x, ty = Scalar(2) * y, tz = Scalar(2) * z;
-    const T twx = tx * w, twy = ty * w, twz = tz * w;
-    const T txx = tx * x, txy = ty * x, txz = tz * x;
-    const T tyy = ty * y, tyz = tz * y, tzz = tz * z;
+// Quaternion::toRotationMatrix's formulas, scalar and inlined (the unit quaternion q of the root).
+template <class Scalar>
+EIGEN_ALWAYS_INLINE Eigen::Matrix<Scalar, 3, 3> quaternion_matrix(const Eigen::Quaternion<Scalar>& q) noexcept {
+    const Scalar tx = Scalar(2) * q.x(), ty = Scalar(2) * q.y(), tz = Scalar(2) * q.z();
+    const Scalar twx = tx * q.w(), twy = ty * q.w(), twz = tz * q.w();
+    const Scalar txx = tx * q.x(), txy = ty * q.x(), txz = tz * q.x();
+    const Scalar tyy = ty * q.y(), tyz = tz * q.y(), tzz = tz * q.z();
+    Eigen::Matrix<Scalar, 3, 3> r;
+    Scalar* m = r.data();  // column-major
     m[0] = Scalar(1) - (tyy + tzz);
     m[1] = txy + twz;
     m[2] = txz - twy;
@@ -952,11 +953,6 @@ EIGEN_ALWAYS_INLINE void quaternion_entries(const T& x, const T& y, const T& z, 
     m[6] = txz + twy;
     m[7] = tyz - twx;
     m[8] = Scalar(1) - (txx + tyy);
-}
-template <class Scalar>
-EIGEN_ALWAYS_INLINE Eigen::Matrix<Scalar, 3, 3> quaternion_matrix(const Eigen::Quaternion<Scalar>& q) noexcept {
-    Eigen::Matrix<Scalar, 3, 3> r;
-    quaternion_entries<Scalar>(q.x(), q.y(), q.z(), q.w(), r.data());
     return r;
 }
 
@@ -1228,15 +1224,6 @@ public:
     // World positions of the points of one leg, from a pose (foot_points()).
     struct leg_points {
         vec3 hip = vec3::Zero(), knee = vec3::Zero(), ankle = vec3::Zero(), toe = vec3::Zero(), heel = vec3::Zero();
-    };
-    // What update_state reads of a leg's points: from a leg_points (the per-leg path), or straight from the lanes of
-    // the paired path's frame (points_of_pair, below: no copy).
-    struct points_of_leg {
-        const leg_points& p;
-        vec3 hip() const noexcept { return p.hip; }
-        vec3 ankle() const noexcept { return p.ankle; }
-        vec3 toe() const noexcept { return p.toe; }
-        vec3 heel() const noexcept { return p.heel; }
     };
 
     foot_lock() = default;
@@ -1856,17 +1843,18 @@ private:
             for (std::size_t e = 0; e < m_extra_count; ++e) ang[m_extra_lane[e]] = ch[static_cast<std::size_t>(m_extra_dof[e])];
             detail::fast_sincos<Scalar>(ang, sn, cs, m_angle_lanes);
         }
+        const mat3 root_rotation = detail::quaternion_matrix(root.rotation);
 
 #if defined(LOCO_LANE_VECTORS)
         pair_frame pf;
         if (paired) {
-            pair_fk(root.rotation, root.position, cs, sn, pf);
+            pair_fk(root_rotation, root.position, cs, sn, pf);
+            for (std::size_t si = 0; si < 2; ++si) pair_points(pf, si, lf[si].p);
         }
 #endif
         // The stages below run over both legs in turn (FK, then the lock state, then the IK, then the new local
         // rotations), so that the two legs' independent dependency chains overlap in the processor.
-        if (!paired) {
-            const mat3 root_rotation = detail::quaternion_matrix(root.rotation);
+        if (!paired)
             for (std::size_t si = 0; si < 2; ++si) {
                 leg_frame& w = lf[si];
                 if (!w.active) continue;
@@ -1874,7 +1862,6 @@ private:
                 chain_fk_fast(L, si, root_rotation, root.position, ch, cs, sn, w.R, w.P);
                 w.p = points(L, ch, w.R, w.P);
             }
-        }
         detail::two_bone_lengths<Scalar> len[2];
         Scalar reach[2] = {0, 0}, d[2][2] = {{0, 0}, {0, 0}};
         bool any_solve = false;
@@ -1886,12 +1873,7 @@ private:
                                       : detail::two_bone_lengths<Scalar>::from_squares((w.p.knee - w.p.hip).squaredNorm(),
                                                                                       (w.p.ankle - w.p.knee).squaredNorm());
             reach[si] = m_options.max_reach * (len[si].l1 + len[si].l2);
-#if defined(LOCO_LANE_VECTORS)
-            if (paired) {
-                if (!update_state(st.feet[si], points_of_pair{pf, si}, reach[si], dt, rep, si, d[si])) continue;
-            } else
-#endif
-                if (!update_state(st.feet[si], points_of_leg{w.p}, reach[si], dt, rep, si, d[si])) continue;
+            if (!update_state(st.feet[si], w.p, reach[si], dt, rep, si, d[si])) continue;
             w.solve = any_solve = true;
         }
         if (!any_solve) return;
@@ -1939,10 +1921,7 @@ private:
                 }
             } else {
                 for (std::size_t si = 0; si < 2; ++si)
-                    if (lf[si].solve) {
-                        unpair(pf, si, lf[si]);
-                        pair_points(pf, si, lf[si].p);
-                    }
+                    if (lf[si].solve) unpair(pf, si, lf[si]);
             }
         }
 #endif
@@ -2002,8 +1981,7 @@ private:
     // chain_fk_fast and points() of both legs (the same axis orders, offsets side by side: m_pair_offset): the joints
     // above the hip one by one, then hip, knee and ankle unrolled, their shared axis order (m_leg_order) a template
     // argument where they have one (no switch per joint).
-    void pair_fk(const Eigen::Quaternion<Scalar>& r0, const vec3& p0, const Scalar* cs, const Scalar* sn,
-                 pair_frame& w) const noexcept {
+    void pair_fk(const mat3& r0, const vec3& p0, const Scalar* cs, const Scalar* sn, pair_frame& w) const noexcept {
         if (m_leg_order < 0) {
             pair_fk_order<-1>(r0, p0, cs, sn, w);
             return;
@@ -2014,12 +1992,10 @@ private:
     }
     // Order: the order code of hip, knee and ankle, or -1 (each joint's own, rotate_joint).
     template <int Order>
-    void pair_fk_order(const Eigen::Quaternion<Scalar>& r0, const vec3& p0, const Scalar* cs, const Scalar* sn,
-                       pair_frame& w) const noexcept {
+    void pair_fk_order(const mat3& r0, const vec3& p0, const Scalar* cs, const Scalar* sn, pair_frame& w) const noexcept {
         const leg& L = m_legs[0];
-        pv m[9], p[3], q[4];
-        for (int i = 0; i < 4; ++i) detail::pair_splat<Scalar>(q[i], r0.coeffs()[i]);  // x, y, z, w
-        detail::quaternion_entries<Scalar>(q[0], q[1], q[2], q[3], m);  // quaternion_matrix, lane-wise
+        pv m[9], p[3];
+        for (int e = 0; e < 9; ++e) detail::pair_splat<Scalar>(m[e], r0.data()[e]);
         for (int i = 0; i < 3; ++i) detail::pair_splat<Scalar>(p[i], p0[i]);
         const auto H = static_cast<std::size_t>(L.hip);
         if (H > 1) pair_above_hip(cs, sn, m, p);
@@ -2067,15 +2043,6 @@ private:
             rotate_joint(c, m, co, si);
         }
     }
-    struct points_of_pair {
-        const pair_frame& w;
-        std::size_t si;
-        static vec3 at(const pv* v, std::size_t l) noexcept { return vec3(v[0][l], v[1][l], v[2][l]); }
-        vec3 hip() const noexcept { return at(w.P[0], si); }
-        vec3 ankle() const noexcept { return at(w.P[2], si); }
-        vec3 toe() const noexcept { return at(w.toe, si); }
-        vec3 heel() const noexcept { return at(w.heel, si); }
-    };
     static void pair_points(const pair_frame& w, std::size_t si, leg_points& p) noexcept {
         for (int i = 0; i < 3; ++i) {
             p.hip[i] = w.P[0][i][si];
@@ -2133,13 +2100,8 @@ private:
 
     // The lock state machine of one active foot (header comment: lock, release), from the animated leg's points.
     // Writes the horizontal correction to apply into d; returns false when the foot ends the frame free.
-    // Pts: points_of_leg or points_of_pair (the points read where they are).
-    template <class Pts>
-    EIGEN_ALWAYS_INLINE bool update_state(foot_lock_foot<Scalar>& f, const Pts& pts, Scalar reach, Scalar dt,
+    EIGEN_ALWAYS_INLINE bool update_state(foot_lock_foot<Scalar>& f, const leg_points& p, Scalar reach, Scalar dt,
                       foot_lock_report<Scalar>& rep, std::size_t si, Scalar* d) const noexcept {
-        struct {
-            vec3 toe, heel;
-        } p = {pts.toe(), pts.heel()};
         const bool stance = rep.stance[si];
         const Scalar sole = m_options.sole_depth;
         if (f.mode == foot_lock_mode::locked && !stance) {
@@ -2177,10 +2139,9 @@ private:
             const vec3& s = f.toe_support ? p.toe : p.heel;
             d[0] = f.anchor[0] - s.x();
             d[1] = f.anchor[1] - s.y();
-            const vec3 ankle = pts.ankle();
-            const vec3 target(ankle.x() + d[0], ankle.y() + d[1], ankle.z());
+            const vec3 target(p.ankle.x() + d[0], p.ankle.y() + d[1], p.ankle.z());
             const bool too_far = d[0] * d[0] + d[1] * d[1] > m_options.max_correction * m_options.max_correction;
-            const bool out_of_reach = (target - pts.hip()).squaredNorm() > reach * reach;
+            const bool out_of_reach = (target - p.hip).squaredNorm() > reach * reach;
             if (too_far || out_of_reach) {
                 const foot_lock_release why = too_far ? foot_lock_release::max_correction : foot_lock_release::reach;
                 start_release(f, why);
