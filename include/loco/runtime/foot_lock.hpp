@@ -328,22 +328,6 @@ struct lane_block<double> {
 };
 static_assert(trig_lanes % lane_block<double>::width == 0 && trig_lanes % lane_block<float>::width == 0,
               "a lane block is a whole number of vector blocks");
-// Float with AVX-512 (and __builtin_shufflevector): two 8-lane float rows joined in one 64-byte register for the
-// lane-wise sin/cos and atan2 (the 24 lanes of three rows in two registers instead of three).
-#if defined(__AVX512F__) && (defined(__clang__) || __GNUC__ >= 12) && !defined(LOCO_NO_LANE_WIDE_FLOAT)
-#define LOCO_LANE_WIDE_FLOAT 1
-typedef float lane_wide_float __attribute__((vector_size(64)));
-typedef float lane_row_float __attribute__((vector_size(32)));
-static_assert(sizeof(lane_block<float>::type) == 32, "a float row is one 32-byte block");
-// The two rows a, b as one register and back.
-EIGEN_ALWAYS_INLINE void lane_join(lane_wide_float& w, const lane_row_float& a, const lane_row_float& b) noexcept {
-    w = __builtin_shufflevector(a, b, 0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
-}
-EIGEN_ALWAYS_INLINE void lane_split(const lane_wide_float& w, lane_row_float& a, lane_row_float& b) noexcept {
-    a = __builtin_shufflevector(w, w, 0, 1, 2, 3, 4, 5, 6, 7);
-    b = __builtin_shufflevector(w, w, 8, 9, 10, 11, 12, 13, 14, 15);
-}
-#endif
 // Helpers take and give lane blocks by reference only (a vector passed or returned by value would depend on the
 // target's ABI, -Wpsabi).
 template <class V, class Scalar>
@@ -355,17 +339,17 @@ EIGEN_ALWAYS_INLINE void lane_store(Scalar* p, const V& v) noexcept {
     std::memcpy(p, &v, sizeof(V));
 }
 // r = |v| by clearing the sign bits (as std::abs).
-// (V: a GNU vector of Scalar, by default the lane block.)
-template <class Scalar, class V = typename lane_block<Scalar>::type>
-EIGEN_ALWAYS_INLINE void lane_abs(V& r, const V& v) noexcept {
-    using B = decltype(V{} < V{});
+template <class Scalar>
+EIGEN_ALWAYS_INLINE void lane_abs(typename lane_block<Scalar>::type& r, const typename lane_block<Scalar>::type& v) noexcept {
+    using V = typename lane_block<Scalar>::type;
+    using B = typename lane_block<Scalar>::bits;
     const V zero{};
     const B sign = (B)(-zero);  // -0: only the sign bits set
     r = (V)((B)v & ~sign);
 }
 // r = round_small(v) lane-wise.
-template <class Scalar, class V = typename lane_block<Scalar>::type>
-EIGEN_ALWAYS_INLINE void lane_round_small(V& r, const V& v) noexcept {
+template <class Scalar>
+EIGEN_ALWAYS_INLINE void lane_round_small(typename lane_block<Scalar>::type& r, const typename lane_block<Scalar>::type& v) noexcept {
     constexpr Scalar m = fast_trig<Scalar>::round_magic;
     r = (v + m) - m;
 }
@@ -526,21 +510,22 @@ void fast_sincos_portable(const Scalar* x, Scalar* s, Scalar* c, std::size_t n) 
 
 #if defined(LOCO_LANE_VECTORS)
 // fast_sincos_portable's arithmetic on one lane block v (in range: lane_in_fast_trig_range).
-// (V: a GNU vector of Scalar, by default the lane block.)
-template <class Scalar, class V = typename lane_block<Scalar>::type>
-EIGEN_ALWAYS_INLINE void lane_sincos(const V& v, V& so, V& co) noexcept {
+template <class Scalar>
+EIGEN_ALWAYS_INLINE void lane_sincos(const typename lane_block<Scalar>::type& v, typename lane_block<Scalar>::type& so,
+                                     typename lane_block<Scalar>::type& co) noexcept {
     using F = fast_trig<Scalar>;
+    using V = typename lane_block<Scalar>::type;
     constexpr Scalar two_over_pi = Scalar(0.636619772367581343075535053490057448);
     constexpr Scalar tiny_y = fast_trig_tiny<Scalar>;
     V k, k4;
-    lane_round_small<Scalar, V>(k, v * two_over_pi);
+    lane_round_small<Scalar>(k, v * two_over_pi);
     V y = v - k * F::p1;
     y -= k * F::p2;
     y -= k * F::p3;
     V yc = y;
     if constexpr (sizeof(Scalar) == sizeof(float)) {
         V ay;
-        lane_abs<Scalar, V>(ay, y);
+        lane_abs<Scalar>(ay, y);
         yc = ay < tiny_y ? y * Scalar(0) : y;
     }
     const V z = yc * yc;
@@ -550,13 +535,13 @@ EIGEN_ALWAYS_INLINE void lane_sincos(const V& v, V& so, V& co) noexcept {
     for (int i = F::cos_terms - 2; i >= 0; --i) pc = pc * z + Scalar(F::cos_coef[i]);
     const V sp = y + yc * z * ps;
     const V cp = Scalar(1) + z * pc;
-    lane_round_small<Scalar, V>(k4, k * Scalar(0.25));
+    lane_round_small<Scalar>(k4, k * Scalar(0.25));
     const V r = k - Scalar(4) * k4;
     V ar, odd_test, sin_test, cos_test;
-    lane_abs<Scalar, V>(ar, r);
-    lane_abs<Scalar, V>(odd_test, ar - Scalar(1));
-    lane_abs<Scalar, V>(sin_test, r - Scalar(0.5));
-    lane_abs<Scalar, V>(cos_test, r + Scalar(0.5));
+    lane_abs<Scalar>(ar, r);
+    lane_abs<Scalar>(odd_test, ar - Scalar(1));
+    lane_abs<Scalar>(sin_test, r - Scalar(0.5));
+    lane_abs<Scalar>(cos_test, r + Scalar(0.5));
     const auto odd = odd_test < Scalar(0.5);
     const V ss = odd ? cp : sp, cc = odd ? sp : cp;
     so = sin_test > Scalar(1) ? -ss : ss;
@@ -620,17 +605,18 @@ void fast_atan2_portable(const Scalar* y, const Scalar* x, Scalar* a, std::size_
 
 #if defined(LOCO_LANE_VECTORS)
 // fast_atan2_portable's arithmetic on one lane block: v = atan2(yy, xx).
-// (V: a GNU vector of Scalar, by default the lane block.)
-template <class Scalar, class V = typename lane_block<Scalar>::type>
-EIGEN_ALWAYS_INLINE void lane_atan2(const V& yy, const V& xx, V& v) noexcept {
+template <class Scalar>
+EIGEN_ALWAYS_INLINE void lane_atan2(const typename lane_block<Scalar>::type& yy, const typename lane_block<Scalar>::type& xx,
+                                    typename lane_block<Scalar>::type& v) noexcept {
     using T = scalar_traits<Scalar>;
+    using V = typename lane_block<Scalar>::type;
     constexpr int terms = fast_trig<Scalar>::atan_terms;
     constexpr const double* coef = terms == 6 ? fast_atan_coef_float : fast_atan_coef_double;
     constexpr Scalar tan_pi_8 = Scalar(0.414213562373095048801688724209698079);
     constexpr Scalar quarter_pi = Scalar(0.785398163397448309615660845819875721);
     V ax, ay;
-    lane_abs<Scalar, V>(ax, xx);
-    lane_abs<Scalar, V>(ay, yy);
+    lane_abs<Scalar>(ax, xx);
+    lane_abs<Scalar>(ay, yy);
     const auto x_major = ax > ay;
     const V mx = x_major ? ax : ay, mn = x_major ? ay : ax;
     const auto big = mn > tan_pi_8 * mx;
@@ -680,22 +666,11 @@ EIGEN_ALWAYS_INLINE void euler_nearest_block(const typename lane_block<Scalar>::
     using T = scalar_traits<Scalar>;
     using V = typename lane_block<Scalar>::type;
     constexpr Scalar inv_two_pi = Scalar(0.159154943091895335768883763372514362);
-    V dq[3], ry[3], rx[3];
+    V dq[3];
     for (std::size_t q = 0; q < 3; ++q) {
-        ry[q] = y[q] * cn[q] - x[q] * sn[q];
-        rx[q] = x[q] * cn[q] + y[q] * sn[q];
+        const V ry = y[q] * cn[q] - x[q] * sn[q], rx = x[q] * cn[q] + y[q] * sn[q];
+        lane_atan2<Scalar>(ry, rx, dq[q]);
     }
-#if defined(LOCO_LANE_WIDE_FLOAT)
-    if constexpr (sizeof(Scalar) == sizeof(float)) {  // rows 0 and 1 in one register
-        lane_wide_float wy, wx, wd;
-        lane_join(wy, ry[0], ry[1]);
-        lane_join(wx, rx[0], rx[1]);
-        lane_atan2<Scalar, lane_wide_float>(wy, wx, wd);
-        lane_split(wd, dq[0], dq[1]);
-        lane_atan2<Scalar>(ry[2], rx[2], dq[2]);
-    } else
-#endif
-        for (std::size_t q = 0; q < 3; ++q) lane_atan2<Scalar>(ry[q], rx[q], dq[q]);
     const V &da = dq[0], &db = dq[1], &dc = dq[2];
     V abs_a, abs_b, abs_c;
     lane_abs<Scalar>(abs_a, da);
@@ -1760,21 +1735,6 @@ private:
         }
         for (std::size_t o = 0; o < row_lanes; o += W) detail::lane_store(ang + o, v[o / W]);
         if (detail::lane_any<Scalar>(out)) return false;
-#if defined(LOCO_LANE_WIDE_FLOAT)
-        if constexpr (sizeof(Scalar) == sizeof(float)) {  // rows 0 and 1 in one register
-            static_assert(row_lanes == 3 * W, "three rows");
-            detail::lane_wide_float w, ws, wc;
-            detail::lane_join(w, v[0], v[1]);
-            detail::lane_sincos<Scalar, detail::lane_wide_float>(w, ws, wc);
-            detail::lane_store(sn, ws);
-            detail::lane_store(cs, wc);
-            LV so, co;
-            detail::lane_sincos<Scalar>(v[2], so, co);
-            detail::lane_store(sn + 2 * W, so);
-            detail::lane_store(cs + 2 * W, co);
-            return true;
-        }
-#endif
         for (std::size_t o = 0; o < row_lanes; o += W) {
             LV so, co;
             detail::lane_sincos<Scalar>(v[o / W], so, co);
