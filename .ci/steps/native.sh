@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The runtime and quality tests built for this machine's CPU (-O2 -march=native): the vector paths that the portable
 # -O2 build of the README's test command does not compile (the foot lock's AVX2 / AVX-512 lane blocks: 64-byte
-# double rows, joined float rows, the new angles written from registers) and the compiler's multiply-add contraction
+# double rows, the new angles written from registers) and the compiler's multiply-add contraction
 # (the blend's partial evaluation must keep the full evaluation's bits there too).
 set -eu
 cd "$(dirname "$0")/../.."

@@ -1707,25 +1707,13 @@ private:
         // (Scalar loads, lane inserts: the step has just written the channels with scalar stores, which a wider
         // load would wait for.)
         LV v[row_lanes / W];
-        if (m_leg_base[0] >= 0 && m_leg_base[1] >= 0) {
-            const Scalar* leg_ch[2] = {ch + m_leg_base[0], ch + m_leg_base[1]};
-            for (std::size_t o = 0; o < row_lanes; o += W) {
-                LV x{};  // lanes 6 and 7 of a row: no joint (slot 3 is empty)
-                for (std::size_t l = 0; l < W; ++l) {
-                    const std::size_t lane = o + l, j = lane % L8, q = lane / L8;
-                    if (j < 6) x[l] = leg_ch[j & 1][3 * (j >> 1) + q];
-                }
-                v[o / W] = x;
+        for (std::size_t o = 0; o < row_lanes; o += W) {
+            LV x{};  // lanes 6 and 7 of a row: no joint (slot 3 is empty)
+            for (std::size_t l = 0; l < W; ++l) {
+                const std::size_t lane = o + l, j = lane % L8, q = lane / L8;
+                if (j < 6) x[l] = ch[static_cast<std::size_t>(m_main_dof[j & 1][3 * (j >> 1) + q])];
             }
-        } else {
-            for (std::size_t o = 0; o < row_lanes; o += W) {
-                LV x{};
-                for (std::size_t l = 0; l < W; ++l) {
-                    const std::size_t lane = o + l, j = lane % L8, q = lane / L8;
-                    if (j < 6) x[l] = ch[static_cast<std::size_t>(m_main_dof[j & 1][3 * (j >> 1) + q])];
-                }
-                v[o / W] = x;
-            }
+            v[o / W] = x;
         }
         LB out{};
         for (std::size_t o = 0; o < row_lanes; o += W) {
@@ -1870,7 +1858,7 @@ private:
                     detail::euler_nearest_block<Scalar>(yy, xx, nn, ss, cc, oo);
 #if defined(__clang__) || __GNUC__ >= 12
                     if constexpr (B == 1) {
-                        if (m_leg_base[0] >= 0 && m_leg_base[1] >= 0) {  // the new angles from registers
+                        if (m_leg_base[0] >= 0 && m_leg_base[1] >= 0) {  // the new angles from registers (else through `out`)
                             if (lf[0].solve) detail::write_leg_row<Scalar, 0>(oo, ch + m_leg_base[0]);
                             if (lf[1].solve) detail::write_leg_row<Scalar, 1>(oo, ch + m_leg_base[1]);
                             return;
@@ -1903,12 +1891,7 @@ private:
         }
         for (std::size_t si = 0; si < 2; ++si) {
             if (!lf[si].solve) continue;
-            if (m_leg_base[si] >= 0) {
-                Scalar* c = ch + m_leg_base[si];
-                for (std::size_t j = 0; j < 9; ++j) c[j] = out[(j % 3) * L8 + 2 * (j / 3) + si];
-            } else {
-                for (std::size_t j = 0; j < 9; ++j) ch[static_cast<std::size_t>(m_main_dof[si][j])] = out[(j % 3) * L8 + 2 * (j / 3) + si];
-            }
+            for (std::size_t j = 0; j < 9; ++j) ch[static_cast<std::size_t>(m_main_dof[si][j])] = out[(j % 3) * L8 + 2 * (j / 3) + si];
         }
     }
 
@@ -2139,7 +2122,7 @@ private:
     std::size_t m_angle_lanes = row_lanes;
     int m_main_dof[2][9] = {};
     // m_main_dof[si][0] where leg si's nine channels are consecutive (m_main_dof[si][j] = base + j; the usual BVH
-    // layout), else -1: read and written at known offsets from one base (no index table).
+    // layout), else -1: the paired path then writes the new angles from registers (write_leg_row).
     int m_leg_base[2] = {-1, -1};
     std::size_t m_extra_count = 0;
     std::size_t m_extra_lane[2 * 3 * max_chain] = {};
