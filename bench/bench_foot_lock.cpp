@@ -60,6 +60,18 @@ std::array<Scalar, 3> drift(std::size_t i) {
     return {{static_cast<Scalar>(0.9 + 0.4 * std::sin(0.31 * t)), static_cast<Scalar>(0.35 * std::sin(0.17 * t)),
              static_cast<Scalar>(0.12 * std::sin(0.23 * t))}};
 }
+// The step benchmarks read their inputs from this table (4096 frames, 68 s, then from the start again), as
+// bench_controller does: drift() itself (three sines in double) costs ~28 ns, which would otherwise be counted as
+// part of every step and lower the lock's share of it.
+template <class Scalar>
+const std::vector<std::array<Scalar, 3>>& drift_table() {
+    static const std::vector<std::array<Scalar, 3>> t = [] {
+        std::vector<std::array<Scalar, 3>> v(4096);
+        for (std::size_t i = 0; i < v.size(); ++i) v[i] = drift<Scalar>(i);
+        return v;
+    }();
+    return t;
+}
 
 template <class Scalar, bool Lock>
 void bm_step(benchmark::State& state) {
@@ -70,10 +82,11 @@ void bm_step(benchmark::State& state) {
     std::vector<Scalar> ch(s.lib.dof_count(), Scalar(0));
     loco::root_transform<Scalar> root;
     const Scalar dt = Scalar(1) / Scalar(60);
+    const auto& inputs = drift_table<Scalar>();
     std::size_t i = 0;
     std::size_t locked = 0;
     for (auto _ : state) {
-        const auto rep = ctrl.step(ctx, dt, drift<Scalar>(i++), loco::span<Scalar>(ch), root);
+        const auto rep = ctrl.step(ctx, dt, inputs[i++ & 4095], loco::span<Scalar>(ch), root);
         locked += rep.foot_lock.mode[0] == loco::foot_lock_mode::locked ? 1 : 0;
         benchmark::DoNotOptimize(ch.data());
         benchmark::DoNotOptimize(root);
@@ -94,9 +107,10 @@ void bm_step_by_hand(benchmark::State& state) {
     loco::root_transform<Scalar> root;
     loco::foot_lock_state<Scalar> fls;
     const Scalar dt = Scalar(1) / Scalar(60);
+    const auto& inputs = drift_table<Scalar>();
     std::size_t i = 0;
     for (auto _ : state) {
-        const auto rep = s.ctrl->step(ctx, dt, drift<Scalar>(i++), loco::span<Scalar>(ch), root);
+        const auto rep = s.ctrl->step(ctx, dt, inputs[i++ & 4095], loco::span<Scalar>(ch), root);
         const auto lr = s.lock->apply_path(Path, fls, rep.blend, rep.phase, dt, root, loco::span<Scalar>(ch));
         benchmark::DoNotOptimize(lr);
         benchmark::DoNotOptimize(ch.data());
