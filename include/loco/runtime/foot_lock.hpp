@@ -228,10 +228,12 @@ Scalar smoothstep01(Scalar x) noexcept {
 //             (float; fit errors 2.0e-8, 3.1e-10, i.e. < 1.3e-8 resp. 2e-10 of the result) or 6 and 7 (double; 2.0e-17,
 //             2.0e-19: < 1.3e-17 resp. 1.3e-19) coefficients, one or two fewer than Taylor series of the same accuracy;
 //             the quadrant k mod 4 swaps and negates them. |x| > fast_trig_limit or non-finite: std::sin/std::cos.
+//             S and C evaluated as poly_estrin (pairs of terms, then Horner in t^2).
 //   atan2:    r = min(|x|, |y|) / max(|x|, |y|) in [0, 1]; for r > tan(pi/8), atan r = pi/4 + atan((r - 1)/(r + 1)),
 //             so that the argument z (one division: (min - max)/(min + max)) has |z| <= tan(pi/8); atan z = z P(z^2), P the Chebyshev fit (mpmath.chebyfit)
 //             of atan(sqrt t)/sqrt t on t in [0, tan^2(pi/8)] with 6 (float; fit error 6.2e-10) or 12 (double;
-//             1.3e-18) coefficients; then the octant: pi/2 - a when |y| > |x|, pi - a when x < 0, -a when y < 0.
+//             1.3e-18) coefficients (poly_estrin); then the octant (pi/2 - a when |y| > |x|, pi - a when x < 0, -a when
+//             y < 0) as one multiply-add, base +- z P (atan2_octant).
 template <class Scalar>
 struct fast_trig;
 template <>
@@ -262,6 +264,34 @@ constexpr double fast_atan_coef_double[12] = {
     0.999999999999999998737,  -0.333333333333331211634, 0.199999999999408914622,  -0.14285714279250244942,
     0.111111107449196582369,  -0.0909089680906402707612, 0.0769204533090222495211, -0.0666295181362919008814,
     0.0584687829733087252005, -0.0503510245660155184283, 0.037965257453865936236,  -0.0178053972054194452284};
+
+// p = c[0] + c[1] t + ... + c[N - 1] t^(N - 1), the first levels of Estrin's scheme: the pairs q_i = c[2 i] + c[2 i + 1] t
+// (independent), then Horner's rule in t^2 over the pairs; with 12 terms the pairs of pairs r_j = q_2j + t^2 q_2j+1,
+// then Horner in t^4 over those. The dependency chain is 3 to 4 multiply-adds deep instead of Horner's N - 1 (12
+// terms: 4 instead of 11), which the foot lock's frame waits on at its end (atan2) and its start (sin/cos). No higher
+// power than t^2 (t^4 for 12 terms, double only) is formed: with t = z^2 or y^2, float z^8 would be subnormal below
+// |z| = 1.7e-5 — a joint whose angle the IK barely changes — and x86 computes subnormal results in a slow microcode
+// assist (measured: +18 ns a frame with a t^4 term in float atan2). The same expression tree for scalars and lane
+// blocks (T: Scalar or a GNU vector of Scalar), so both give the same bits where the compiler contracts alike.
+template <int N, class Scalar, class T>
+EIGEN_ALWAYS_INLINE void poly_estrin(const T& t, const double* c, T& p) noexcept {
+    static_assert(N >= 2 && N <= 12, "poly_estrin: 2 to 12 terms");
+    const T t2 = t * t;
+    if constexpr (N == 12) {
+        const T q0 = Scalar(c[1]) * t + Scalar(c[0]), q1 = Scalar(c[3]) * t + Scalar(c[2]),
+                q2 = Scalar(c[5]) * t + Scalar(c[4]), q3 = Scalar(c[7]) * t + Scalar(c[6]),
+                q4 = Scalar(c[9]) * t + Scalar(c[8]), q5 = Scalar(c[11]) * t + Scalar(c[10]);
+        const T t4 = t2 * t2;
+        const T r0 = t2 * q1 + q0, r1 = t2 * q3 + q2, r2 = t2 * q5 + q4;
+        p = t4 * (t4 * r2 + r1) + r0;
+    } else {
+        // The highest pair (or the last coefficient alone, N odd), then down to q_0.
+        constexpr int top = (N - 1) / 2;
+        T acc = (N % 2 == 1) ? (T{} + Scalar(c[N - 1])) : (Scalar(c[N - 1]) * t + Scalar(c[N - 2]));
+        for (int i = top - 1; i >= 0; --i) acc = t2 * acc + (Scalar(c[2 * i + 1]) * t + Scalar(c[2 * i]));
+        p = acc;
+    }
+}
 
 // Lanes of one batch: the lane loops have this fixed trip count (buffers are padded to a multiple of it).
 constexpr std::size_t trig_lanes = 8;
@@ -492,10 +522,9 @@ void fast_sincos_portable(const Scalar* x, Scalar* s, Scalar* c, std::size_t n) 
             y -= k * F::p3;
             const Scalar yc = sizeof(Scalar) == sizeof(float) && std::abs(y) < tiny_y ? y * Scalar(0) : y;
             const Scalar z = yc * yc;
-            Scalar ps = Scalar(F::sin_coef[F::sin_terms - 1]);
-            for (int i = F::sin_terms - 2; i >= 0; --i) ps = ps * z + Scalar(F::sin_coef[i]);
-            Scalar pc = Scalar(F::cos_coef[F::cos_terms - 1]);
-            for (int i = F::cos_terms - 2; i >= 0; --i) pc = pc * z + Scalar(F::cos_coef[i]);
+            Scalar ps, pc;
+            poly_estrin<F::sin_terms, Scalar>(z, F::sin_coef, ps);
+            poly_estrin<F::cos_terms, Scalar>(z, F::cos_coef, pc);
             const Scalar sp = y + yc * z * ps;
             const Scalar cp = Scalar(1) + z * pc;
             const Scalar r = k - Scalar(4) * round_small(k * Scalar(0.25));  // quadrant k mod 4 as -2 .. 2
@@ -529,10 +558,9 @@ EIGEN_ALWAYS_INLINE void lane_sincos(const typename lane_block<Scalar>::type& v,
         yc = ay < tiny_y ? y * Scalar(0) : y;
     }
     const V z = yc * yc;
-    V ps = V{} + Scalar(F::sin_coef[F::sin_terms - 1]);
-    for (int i = F::sin_terms - 2; i >= 0; --i) ps = ps * z + Scalar(F::sin_coef[i]);
-    V pc = V{} + Scalar(F::cos_coef[F::cos_terms - 1]);
-    for (int i = F::cos_terms - 2; i >= 0; --i) pc = pc * z + Scalar(F::cos_coef[i]);
+    V ps, pc;
+    poly_estrin<F::sin_terms, Scalar>(z, F::sin_coef, ps);
+    poly_estrin<F::cos_terms, Scalar>(z, F::cos_coef, pc);
     const V sp = y + yc * z * ps;
     const V cp = Scalar(1) + z * pc;
     lane_round_small<Scalar>(k4, k * Scalar(0.25));
@@ -573,6 +601,23 @@ void fast_sincos(const Scalar* x, Scalar* s, Scalar* c, std::size_t n) noexcept 
 #endif
 }
 
+// Float: below this |z| (2^-20) atan z rounds to z (z^3 / 3 < 2^-41 z), and poly_estrin's t^2 = z^4 would be subnormal for
+// |z| < 3.4e-10 (the argument of a joint the IK leaves as it is); fast_atan2 then takes t = z^2 = 0 (z * 0 keeps
+// the sign of zero), with the same results. Double: not needed (z^8 subnormal only below |z| = 1e-38).
+template <class Scalar>
+constexpr Scalar atan_tiny = Scalar(0x1p-20);
+
+// atan2's octant, folded into one multiply-add at the end: with a = atan z (z = mn/mx, or (mn - mx)/(mn + mx) for
+// mn/mx > tan(pi/8), whose atan is a - pi/4), the principal value is base + s a with base in {0, pi/4, pi/2, 3pi/4,
+// pi} (correctly rounded constants) from the octant's tests and s = -1 when an odd number of |y| > |x|, x < 0,
+// y < 0 hold, both negated for y < 0 — instead of four dependent corrections (+ pi/4, pi/2 - v, pi - v, -v) after
+// the polynomial.
+template <class Scalar>
+struct atan2_octant {
+    Scalar quarter_pi = Scalar(0.785398163397448309615660845819875721);
+    Scalar three_quarter_pi = Scalar(2.35619449019234492884698253745962716);
+};
+
 // a[i] = atan2(y[i], x[i]) in [-pi, pi]; n a multiple of trig_lanes. atan2(0, 0) = 0. The portable lane loop: g++
 // vectorises it only where it can mask the arithmetic of its selects (AVX-512); fast_atan2 below is the same
 // arithmetic on GNU vector types where the compiler has them.
@@ -582,24 +627,24 @@ void fast_atan2_portable(const Scalar* y, const Scalar* x, Scalar* a, std::size_
     constexpr int terms = fast_trig<Scalar>::atan_terms;
     constexpr const double* coef = terms == 6 ? fast_atan_coef_float : fast_atan_coef_double;
     constexpr Scalar tan_pi_8 = Scalar(0.414213562373095048801688724209698079);
-    constexpr Scalar quarter_pi = Scalar(0.785398163397448309615660845819875721);
+    constexpr atan2_octant<Scalar> c{};
     for (std::size_t b = 0; b < n; b += trig_lanes)
         for (std::size_t l = 0; l < trig_lanes; ++l) {
             const Scalar yy = y[b + l], xx = x[b + l];
             const Scalar ax = std::abs(xx), ay = std::abs(yy);
             const Scalar mx = ax > ay ? ax : ay, mn = ax > ay ? ay : ax;
-            // z = r or (r - 1)/(r + 1) with r = mn/mx, as one division.
+            // z = r or (r - 1)/(r + 1) with r = mn/mx.
             const bool big = mn > tan_pi_8 * mx;
-            const Scalar num = big ? mn - mx : mn, den = big ? mn + mx : mx;
-            const Scalar z = den > Scalar(0) ? num / den : Scalar(0);
-            const Scalar t = z * z;
-            Scalar p = Scalar(coef[terms - 1]);
-            for (int i = terms - 2; i >= 0; --i) p = p * t + Scalar(coef[i]);
-            Scalar v = z * p;
-            v = big ? v + quarter_pi : v;
-            v = ay > ax ? T::half_pi - v : v;
-            v = xx < Scalar(0) ? T::pi - v : v;
-            a[b + l] = yy < Scalar(0) ? -v : v;
+            const Scalar z = mx > Scalar(0) ? (big ? (mn - mx) / (mn + mx) : mn / mx) : Scalar(0);
+            const Scalar t = sizeof(Scalar) == sizeof(float) && std::abs(z) < atan_tiny<Scalar> ? z * Scalar(0) : z * z;
+            Scalar p;
+            poly_estrin<terms, Scalar>(t, coef, p);
+            // atan z = z p; the octant as base + (+-1) atan z (atan2_octant).
+            const bool y_major = ay > ax, x_neg = xx < Scalar(0), y_neg = yy < Scalar(0);
+            const Scalar base = big ? (x_neg ? c.three_quarter_pi : c.quarter_pi)
+                                    : (y_major ? T::half_pi : (x_neg ? T::pi : Scalar(0)));
+            const Scalar zs = (y_major != x_neg) != y_neg ? -z : z;
+            a[b + l] = (y_neg ? -base : base) + zs * p;
         }
 }
 
@@ -613,24 +658,38 @@ EIGEN_ALWAYS_INLINE void lane_atan2(const typename lane_block<Scalar>::type& yy,
     constexpr int terms = fast_trig<Scalar>::atan_terms;
     constexpr const double* coef = terms == 6 ? fast_atan_coef_float : fast_atan_coef_double;
     constexpr Scalar tan_pi_8 = Scalar(0.414213562373095048801688724209698079);
-    constexpr Scalar quarter_pi = Scalar(0.785398163397448309615660845819875721);
+    constexpr atan2_octant<Scalar> c{};
     V ax, ay;
     lane_abs<Scalar>(ax, xx);
     lane_abs<Scalar>(ay, yy);
     const auto x_major = ax > ay;
     const V mx = x_major ? ax : ay, mn = x_major ? ay : ax;
     const auto big = mn > tan_pi_8 * mx;
-    const V num = big ? mn - mx : mn, den = big ? mn + mx : mx;
-    const auto positive = den > Scalar(0);
-    const V z = positive ? num / (positive ? den : V{} + Scalar(1)) : V{};  // no 0/0 computed in blended-out lanes
-    const V t = z * z;
-    V p = V{} + Scalar(coef[terms - 1]);
-    for (int i = terms - 2; i >= 0; --i) p = p * t + Scalar(coef[i]);
-    v = z * p;
-    v = big ? v + quarter_pi : v;
-    v = ay > ax ? T::half_pi - v : v;
-    v = xx < Scalar(0) ? T::pi - v : v;
-    v = yy < Scalar(0) ? -v : v;
+    // No 0/0 computed: mx = 0 divides by 1. Float: both quotients, so that neither division waits for `big` (double:
+    // one, its divisions are slow enough that a second one costs more than the wait).
+    const auto positive = mx > Scalar(0);
+    const V mxs = positive ? mx : V{} + Scalar(1);
+    V z;
+    if constexpr (sizeof(Scalar) == sizeof(float)) {
+        const V zr = mn / mxs, zb = (mn - mx) / (mn + mxs);
+        z = positive ? (big ? zb : zr) : V{};
+    } else {
+        const V num = big ? mn - mx : mn, den = big ? mn + mxs : mxs;
+        z = positive ? num / den : V{};
+    }
+    V t = z * z;
+    if constexpr (sizeof(Scalar) == sizeof(float)) {  // atan_tiny
+        V az;
+        lane_abs<Scalar>(az, z);
+        t = az < atan_tiny<Scalar> ? z * Scalar(0) : t;
+    }
+    V p;
+    poly_estrin<terms, Scalar>(t, coef, p);
+    const auto y_major = ay > ax, x_neg = xx < Scalar(0), y_neg = yy < Scalar(0);
+    const V base = big ? (x_neg ? V{} + c.three_quarter_pi : V{} + c.quarter_pi)
+                       : (y_major ? V{} + T::half_pi : (x_neg ? V{} + T::pi : V{}));
+    const V zs = ((y_major ^ x_neg) ^ y_neg) ? -z : z;
+    v = (y_neg ? -base : base) + zs * p;
 }
 #endif
 
