@@ -643,8 +643,10 @@ TEST_CASE_TEMPLATE("foot lock: the lane-wise leg IK agrees with lock_leg_ik and 
         loco::detail::pair_load<Scalar>(len[5], Scalar(1) / ls[0].l1s, Scalar(1) / ls[1].l1s);
         loco::detail::pair_load<Scalar>(len[6], Scalar(1) / ls[0].l2s, Scalar(1) / ls[1].l2s);
         V D1[9], D2[9];
+        loco::detail::pair_terms<Scalar> T2;
         loco::detail::pair_mask<Scalar> m;
-        loco::detail::lock_leg_ik_pair<Scalar>(m, hip, knee, ank, toe, dx, dy, reach, len, D1, D2);
+        loco::detail::lock_leg_ik_pair<Scalar>(m, hip, knee, ank, toe, dx, dy, reach, len, D1, T2);
+        loco::detail::pair_between_matrix<Scalar>(T2, D2);  // the knee delta as lock_leg_ik forms it
         for (std::size_t s = 0; s < 2; ++s) {
             bad[s] = m[s] != 0;
             if (bad[s]) continue;

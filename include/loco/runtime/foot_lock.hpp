@@ -1014,25 +1014,64 @@ EIGEN_ALWAYS_INLINE Eigen::Matrix<Scalar, 3, 1> mv3(const Eigen::Matrix<Scalar, 
 // trigonometry): R = c I + [w]x + w w^T / (1 + c), w = (u x v) / nn, c = u.v / nn; with e = u x v,
 // w w^T / (1 + c) = e e^T / (nn (nn + u.v)), so the two divisions are independent. Opposite directions: the half turn
 // about an axis perpendicular to u. nn = 0 (a zero vector) or not finite: identity.
+// between_terms: c, k = 1 / (nn (nn + u.v)), e and w, from which between_matrix forms R and between_apply rotates a
+// vector, R x = (c x + w x x) + k (e . x) e: only the last term waits for the division k, so a vector rotated this
+// way is ready a matrix-vector product sooner than through R (the foot lock's IK: its second rotation's input and
+// the new shin). half_turn: the opposite-directions case, whose R only rotation_between gives (the terms are then
+// the identity's, as they are for nn = 0).
 template <class Scalar>
-EIGEN_ALWAYS_INLINE Eigen::Matrix<Scalar, 3, 3> rotation_between(const Eigen::Matrix<Scalar, 3, 1>& u,
+struct between_terms {
+    Scalar c = 1, k = 0;
+    Scalar e[3] = {0, 0, 0}, w[3] = {0, 0, 0};
+    bool half_turn = false;
+};
+template <class Scalar>
+EIGEN_ALWAYS_INLINE between_terms<Scalar> rotation_between_terms(const Eigen::Matrix<Scalar, 3, 1>& u,
                                                                  const Eigen::Matrix<Scalar, 3, 1>& v, Scalar nn) noexcept {
-    using mat3 = Eigen::Matrix<Scalar, 3, 3>;
-    using vec3 = Eigen::Matrix<Scalar, 3, 1>;
-    if (!(nn > Scalar(0)) || !std::isfinite(nn)) return mat3::Identity();
+    between_terms<Scalar> t;
+    if (!(nn > Scalar(0)) || !std::isfinite(nn)) return t;
     const Scalar dot = u.x() * v.x() + u.y() * v.y() + u.z() * v.z();
     if (dot < (Scalar(-1) + scalar_traits<Scalar>::dummy_precision()) * nn) {
-        const vec3 a = u.unitOrthogonal();
-        return Scalar(2) * a * a.transpose() - mat3::Identity();
+        t.half_turn = true;
+        return t;
     }
-    const Scalar ex = u.y() * v.z() - u.z() * v.y(), ey = u.z() * v.x() - u.x() * v.z(), ez = u.x() * v.y() - u.y() * v.x();
-    const Scalar inv = Scalar(1) / nn, k = Scalar(1) / (nn * (nn + dot));
-    const Scalar c = dot * inv, wx = ex * inv, wy = ey * inv, wz = ez * inv;
-    mat3 r;
+    t.e[0] = u.y() * v.z() - u.z() * v.y();
+    t.e[1] = u.z() * v.x() - u.x() * v.z();
+    t.e[2] = u.x() * v.y() - u.y() * v.x();
+    const Scalar inv = Scalar(1) / nn;
+    t.k = Scalar(1) / (nn * (nn + dot));
+    t.c = dot * inv;
+    for (int i = 0; i < 3; ++i) t.w[i] = t.e[i] * inv;
+    return t;
+}
+template <class Scalar>
+EIGEN_ALWAYS_INLINE Eigen::Matrix<Scalar, 3, 3> between_matrix(const between_terms<Scalar>& t) noexcept {
+    const Scalar c = t.c, k = t.k, ex = t.e[0], ey = t.e[1], ez = t.e[2], wx = t.w[0], wy = t.w[1], wz = t.w[2];
+    Eigen::Matrix<Scalar, 3, 3> r;
     r << c + k * ex * ex, k * ex * ey - wz, k * ex * ez + wy,  //
         k * ey * ex + wz, c + k * ey * ey, k * ey * ez - wx,   //
         k * ez * ex - wy, k * ez * ey + wx, c + k * ez * ez;
     return r;
+}
+template <class Scalar>
+EIGEN_ALWAYS_INLINE Eigen::Matrix<Scalar, 3, 1> between_apply(const between_terms<Scalar>& t,
+                                                              const Eigen::Matrix<Scalar, 3, 1>& x) noexcept {
+    const Scalar kd = t.k * (t.e[0] * x.x() + t.e[1] * x.y() + t.e[2] * x.z());
+    return Eigen::Matrix<Scalar, 3, 1>((t.c * x.x() + (t.w[1] * x.z() - t.w[2] * x.y())) + kd * t.e[0],
+                                       (t.c * x.y() + (t.w[2] * x.x() - t.w[0] * x.z())) + kd * t.e[1],
+                                       (t.c * x.z() + (t.w[0] * x.y() - t.w[1] * x.x())) + kd * t.e[2]);
+}
+template <class Scalar>
+EIGEN_ALWAYS_INLINE Eigen::Matrix<Scalar, 3, 3> rotation_between(const Eigen::Matrix<Scalar, 3, 1>& u,
+                                                                 const Eigen::Matrix<Scalar, 3, 1>& v, Scalar nn) noexcept {
+    using mat3 = Eigen::Matrix<Scalar, 3, 3>;
+    const between_terms<Scalar> t = rotation_between_terms<Scalar>(u, v, nn);
+    if (t.half_turn) {
+        const Eigen::Matrix<Scalar, 3, 1> a = u.unitOrthogonal();
+        return Scalar(2) * a * a.transpose() - mat3::Identity();
+    }
+    if (!(nn > Scalar(0)) || !std::isfinite(nn)) return mat3::Identity();
+    return between_matrix<Scalar>(t);
 }
 
 // two_bone_ik (skeleton/kinematics.hpp) with the deltas as rotation matrices built without trigonometry and without
@@ -1042,6 +1081,11 @@ template <class Scalar>
 struct two_bone_rotations {
     Eigen::Matrix<Scalar, 3, 3> root_delta = Eigen::Matrix<Scalar, 3, 3>::Identity();  // about the hip
     Eigen::Matrix<Scalar, 3, 3> mid_delta = Eigen::Matrix<Scalar, 3, 3>::Identity();   // about the new knee
+    between_terms<Scalar> mid;  // mid_delta's terms (the identity's when the placement is not valid)
+    // mid_delta x, as the foot lock computes it (between_apply, or through the matrix for the half turn).
+    Eigen::Matrix<Scalar, 3, 1> apply_mid(const Eigen::Matrix<Scalar, 3, 1>& x) const noexcept {
+        return mid.half_turn ? mv3(mid_delta, x) : between_apply<Scalar>(mid, x);
+    }
 };
 // Bone lengths of a two-bone chain (m) and their squares; constant for a leg without position channels.
 template <class Scalar>
@@ -1068,8 +1112,12 @@ EIGEN_ALWAYS_INLINE two_bone_rotations<Scalar> two_bone_ik_rotations(const Eigen
     const Eigen::Matrix<Scalar, 3, 1> u1 = b - a;
     const two_bone_placement<Scalar> p = place_two_bone<Scalar>(u1, target - a, pole, len.l1, len.l2);
     if (!p.valid) return res;
+    const between_terms<Scalar> t1 = rotation_between_terms<Scalar>(u1, p.upper, len.l1s);
     res.root_delta = rotation_between<Scalar>(u1, p.upper, len.l1s);
-    res.mid_delta = rotation_between<Scalar>(mv3(res.root_delta, Eigen::Matrix<Scalar, 3, 1>(c - b)), p.lower, len.l2s);
+    const Eigen::Matrix<Scalar, 3, 1> cb = c - b;
+    const Eigen::Matrix<Scalar, 3, 1> v2 = t1.half_turn ? mv3(res.root_delta, cb) : between_apply<Scalar>(t1, cb);
+    res.mid = rotation_between_terms<Scalar>(v2, p.lower, len.l2s);
+    res.mid_delta = rotation_between<Scalar>(v2, p.lower, len.l2s);
     return res;
 }
 // The same with the bone lengths measured on the chain.
@@ -1124,19 +1172,31 @@ EIGEN_ALWAYS_INLINE void pair_mul(const pair_v<Scalar>* A, const pair_v<Scalar>*
     for (int j = 0; j < 3; ++j)
         for (int i = 0; i < 3; ++i) C[i + 3 * j] = A[i] * B[3 * j] + A[i + 3] * B[3 * j + 1] + A[i + 6] * B[3 * j + 2];
 }
-// rotation_between(u, v, nn) lane-wise (column-major into r), inv = 1 / nn given (the same division, done once);
-// bad: the lanes of its opposite-directions case, which this does not compute (nn > 0 and finite is the caller's
-// precondition).
+// rotation_between_terms(u, v, nn) lane-wise, inv = 1 / nn given (the same division, done once); bad: the lanes of
+// its opposite-directions case, which this does not compute (nn > 0 and finite is the caller's precondition).
 template <class Scalar>
-EIGEN_ALWAYS_INLINE void pair_rotation_between(const pair_v<Scalar>* u, const pair_v<Scalar>* v, const pair_v<Scalar>& nn,
-                                               const pair_v<Scalar>& inv, pair_v<Scalar>* r, pair_mask<Scalar>& bad) noexcept {
+struct pair_terms {
+    pair_v<Scalar> c, k, e[3], w[3];
+};
+template <class Scalar>
+EIGEN_ALWAYS_INLINE void pair_between_terms(const pair_v<Scalar>* u, const pair_v<Scalar>* v, const pair_v<Scalar>& nn,
+                                            const pair_v<Scalar>& inv, pair_terms<Scalar>& t, pair_mask<Scalar>& bad) noexcept {
     using V = pair_v<Scalar>;
     V dot;
     pair_dot<Scalar>(dot, u, v);
     bad = dot < (Scalar(-1) + scalar_traits<Scalar>::dummy_precision()) * nn;
-    const V ex = u[1] * v[2] - u[2] * v[1], ey = u[2] * v[0] - u[0] * v[2], ez = u[0] * v[1] - u[1] * v[0];
-    const V k = Scalar(1) / (nn * (nn + dot));
-    const V c = dot * inv, wx = ex * inv, wy = ey * inv, wz = ez * inv;
+    t.e[0] = u[1] * v[2] - u[2] * v[1];
+    t.e[1] = u[2] * v[0] - u[0] * v[2];
+    t.e[2] = u[0] * v[1] - u[1] * v[0];
+    t.k = Scalar(1) / (nn * (nn + dot));
+    t.c = dot * inv;
+    for (std::size_t i = 0; i < 3; ++i) t.w[i] = t.e[i] * inv;
+}
+// between_matrix lane-wise (column-major into r).
+template <class Scalar>
+EIGEN_ALWAYS_INLINE void pair_between_matrix(const pair_terms<Scalar>& t, pair_v<Scalar>* r) noexcept {
+    const pair_v<Scalar> &c = t.c, &k = t.k, &ex = t.e[0], &ey = t.e[1], &ez = t.e[2], &wx = t.w[0], &wy = t.w[1],
+                         &wz = t.w[2];
     r[0] = c + k * ex * ex;
     r[1] = k * ey * ex + wz;
     r[2] = k * ez * ex - wy;
@@ -1147,19 +1207,29 @@ EIGEN_ALWAYS_INLINE void pair_rotation_between(const pair_v<Scalar>* u, const pa
     r[7] = k * ey * ez - wx;
     r[8] = c + k * ez * ez;
 }
+// between_apply lane-wise: o = R x.
+template <class Scalar>
+EIGEN_ALWAYS_INLINE void pair_between_apply(const pair_terms<Scalar>& t, const pair_v<Scalar>* x, pair_v<Scalar>* o) noexcept {
+    pair_v<Scalar> ed;
+    pair_dot<Scalar>(ed, t.e, x);
+    const pair_v<Scalar> kd = t.k * ed;
+    o[0] = (t.c * x[0] + (t.w[1] * x[2] - t.w[2] * x[1])) + kd * t.e[0];
+    o[1] = (t.c * x[1] + (t.w[2] * x[0] - t.w[0] * x[2])) + kd * t.e[1];
+    o[2] = (t.c * x[2] + (t.w[0] * x[1] - t.w[1] * x[0])) + kd * t.e[2];
+}
 // lock_leg_ik of two legs at once, lane-wise, the same operations in the same order (bit-identical results where
 // the compiler contracts no multiply-add, e.g. without FMA): hip, knee, ankle, toe 3 pairs each; len = (l1, l2,
 // l1^2, l2^2, |l1 - l2|, 1 / l1^2, 1 / l2^2) pairs, with l1, l2 above place_two_bone's tolerance and their squares finite (the caller's
-// precondition). Writes the deltas (column-major) into D1 (about the hip) and D2 (about the new
-// knee): the identity where the placement is not valid, as two_bone_ik_rotations. Sets `bad` in the lanes in which
-// two_bone_ik_rotations would take one of its degenerate branches (no bend plane: the side from the upper bone or any
-// perpendicular; opposite directions in rotation_between), which this does not compute: such a lane's D1 and D2 are
-// not the per-leg result.
+// precondition). Writes the delta about the hip into D1 (column-major) and the terms of the delta about the new knee
+// into T2 (two_bone_rotations::mid; between_apply rotates by it): the identity where the placement is not valid, as
+// two_bone_ik_rotations. Sets `bad` in the lanes in which two_bone_ik_rotations would take one of its degenerate
+// branches (no bend plane: the side from the upper bone or any perpendicular; opposite directions in
+// rotation_between), which this does not compute: such a lane's D1 and T2 are not the per-leg result.
 template <class Scalar>
 EIGEN_ALWAYS_INLINE void lock_leg_ik_pair(pair_mask<Scalar>& bad, const pair_v<Scalar>* hip, const pair_v<Scalar>* knee,
                                           const pair_v<Scalar>* ank, const pair_v<Scalar>* toe, const pair_v<Scalar>& dx,
                                           const pair_v<Scalar>& dy, const pair_v<Scalar>& reach,
-                                          const pair_v<Scalar> (&len)[7], pair_v<Scalar>* D1, pair_v<Scalar>* D2) noexcept {
+                                          const pair_v<Scalar> (&len)[7], pair_v<Scalar>* D1, pair_terms<Scalar>& T2) noexcept {
     using V = pair_v<Scalar>;
     using M = pair_mask<Scalar>;
     const V &l1 = len[0], &l2 = len[1], &l1s = len[2], &l2s = len[3], &dmin = len[4];
@@ -1230,18 +1300,26 @@ EIGEN_ALWAYS_INLINE void lock_leg_ik_pair(pair_mask<Scalar>& bad, const pair_v<S
     }
     V cb[3], v2[3];
     M bad_r;
-    pair_rotation_between<Scalar>(u1, upper, l1s, len[5], D1, bad_r);
+    pair_terms<Scalar> T1;
+    pair_between_terms<Scalar>(u1, upper, l1s, len[5], T1, bad_r);
     bad |= valid & bad_r;
+    pair_between_matrix<Scalar>(T1, D1);
     for (std::size_t i = 0; i < 3; ++i) cb[i] = ank[i] - knee[i];
-    pair_mv<Scalar>(D1, cb, v2);
-    pair_rotation_between<Scalar>(v2, lower, l2s, len[6], D2, bad_r);
+    pair_between_apply<Scalar>(T1, cb, v2);
+    pair_between_terms<Scalar>(v2, lower, l2s, len[6], T2, bad_r);
     bad |= valid & bad_r;
-    if (pair_any<Scalar>(~valid))  // rare: kept off the usual frame
+    if (pair_any<Scalar>(~valid)) {  // rare: kept off the usual frame
         for (int e = 0; e < 9; ++e) {
             const V id = V{} + ((e % 4 == 0) ? Scalar(1) : Scalar(0));
             D1[e] = valid ? D1[e] : id;
-            D2[e] = valid ? D2[e] : id;
         }
+        T2.c = valid ? T2.c : V{} + Scalar(1);
+        T2.k = valid ? T2.k : V{};
+        for (std::size_t i = 0; i < 3; ++i) {
+            T2.e[i] = valid ? T2.e[i] : V{};
+            T2.w[i] = valid ? T2.w[i] : V{};
+        }
+    }
 }
 #endif
 }  // namespace detail
@@ -1958,7 +2036,9 @@ private:
     static void leg_euler_args(const leg& L, const mat3* R, const detail::two_bone_rotations<Scalar>& ik, std::size_t si,
                                Scalar* ey, Scalar* ex) noexcept {
         const mat3 thigh = detail::mul3(ik.root_delta, R[L.hip]);
-        const mat3 shin = detail::mul3(ik.mid_delta, detail::mul3(ik.root_delta, R[L.knee]));
+        const mat3 tk = detail::mul3(ik.root_delta, R[L.knee]);
+        mat3 shin;
+        for (int j = 0; j < 3; ++j) shin.col(j) = ik.apply_mid(vec3(tk.col(j)));
         const mat3* a3[3] = {&R[L.hip - 1], &thigh, &shin};
         const mat3* b3[3] = {&thigh, &shin, &R[L.ankle]};
         const int idx[3] = {L.hip, L.knee, L.ankle};
@@ -2080,15 +2160,16 @@ private:
         for (std::size_t i = 0; i < 7; ++i) detail::pair_load_full<Scalar>(lens[i], m_pair_len[i]);
         pmask live;
         for (std::size_t l = 0; l < sizeof(pv) / sizeof(Scalar); ++l) live[l] = solve[l & 1] ? -1 : 0;
-        pv D1[9], D2[9];
+        pv D1[9];
+        detail::pair_terms<Scalar> T2;
         pmask bad;
-        detail::lock_leg_ik_pair<Scalar>(bad, hip, knee, ank, w.toe, dx, dy, rch, lens, D1, D2);
+        detail::lock_leg_ik_pair<Scalar>(bad, hip, knee, ank, w.toe, dx, dy, rch, lens, D1, T2);
         if (detail::pair_any<Scalar>(bad & live)) return false;
         // leg_euler_args.
         pv thigh[9], shin[9], tk[9];
         detail::pair_mul<Scalar>(D1, w.R[1], thigh);
         detail::pair_mul<Scalar>(D1, w.R[2], tk);
-        detail::pair_mul<Scalar>(D2, tk, shin);
+        for (std::size_t j = 0; j < 3; ++j) detail::pair_between_apply<Scalar>(T2, tk + 3 * j, shin + 3 * j);
         if (m_leg_order >= 0) {  // one switch for the three joints
             detail::euler_args_pair3<Scalar>(m_leg_order, w.R[0], thigh, shin, w.R[3], e);
         } else {
