@@ -1039,7 +1039,7 @@ EIGEN_ALWAYS_INLINE between_terms<Scalar> rotation_between_terms(const Eigen::Ma
     t.e[1] = u.z() * v.x() - u.x() * v.z();
     t.e[2] = u.x() * v.y() - u.y() * v.x();
     const Scalar inv = Scalar(1) / nn;
-    t.k = Scalar(1) / (nn * (nn + dot));
+    t.k = Scalar(1) / (nn * nn + nn * dot);  // nn (nn + u.v), with nn^2 known before u.v
     t.c = dot * inv;
     for (int i = 0; i < 3; ++i) t.w[i] = t.e[i] * inv;
     return t;
@@ -1188,7 +1188,7 @@ EIGEN_ALWAYS_INLINE void pair_between_terms(const pair_v<Scalar>* u, const pair_
     t.e[0] = u[1] * v[2] - u[2] * v[1];
     t.e[1] = u[2] * v[0] - u[0] * v[2];
     t.e[2] = u[0] * v[1] - u[1] * v[0];
-    t.k = Scalar(1) / (nn * (nn + dot));
+    t.k = Scalar(1) / (nn * nn + nn * dot);  // nn (nn + u.v), with nn^2 known before u.v
     t.c = dot * inv;
     for (std::size_t i = 0; i < 3; ++i) t.w[i] = t.e[i] * inv;
 }
@@ -1289,13 +1289,15 @@ EIGEN_ALWAYS_INLINE void lock_leg_ik_pair(pair_mask<Scalar>& bad, const pair_v<S
     V rs;
     pair_sqrt<Scalar>(rs, sn2);
     const V inv_sn = Scalar(1) / rs;
-    const V x = (dc * dc + l1 * l1 - l2 * l2) / (Scalar(2) * dc);
-    const V h2 = l1 * l1 - x * x;
-    V h;
-    pair_sqrt<Scalar>(h, h2 < Scalar(0) ? V{} : h2);
+    const V D = dc * dc, ee = D + (l1 * l1 - l2 * l2);  // place_two_bone's D, e, g, 2 dc h
+    const V g = Scalar(1) / (Scalar(2) * dc);
+    const V hh = Scalar(4) * (l1 * l1) * D - ee * ee;
+    V h2dc;
+    pair_sqrt<Scalar>(h2dc, hh < Scalar(0) ? V{} : hh);
+    const V xs = (ee * g) * inv_d, hs = h2dc * (g * inv_sn);
     V upper[3], lower[3];
     for (std::size_t i = 0; i < 3; ++i) {
-        upper[i] = tt[i] * (x * inv_d) + side[i] * (h * inv_sn);
+        upper[i] = tt[i] * xs + side[i] * hs;
         lower[i] = tt[i] * (dc * inv_d) - upper[i];
     }
     V cb[3], v2[3];

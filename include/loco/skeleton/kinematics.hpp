@@ -192,10 +192,14 @@ EIGEN_ALWAYS_INLINE two_bone_placement<Scalar> place_two_bone(const Eigen::Matri
             sn2 = Scalar(1);
         }
     }
+    // The knee's distance x along the target direction and h off it (x^2 + h^2 = l1^2, (dc - x)^2 + h^2 = l2^2) in
+    // terms of D = dc^2: 2 dc x = D + l1^2 - l2^2 = e and (2 dc h)^2 = 4 l1^2 D - e^2, so that the square root of h
+    // does not wait for a division (x = e / (2 dc) first); g = 1 / (2 dc) scales both.
     const Scalar inv_sn = Scalar(1) / std::sqrt(sn2);
-    const Scalar x = (dc * dc + l1 * l1 - l2 * l2) / (Scalar(2) * dc);
-    const Scalar h = std::sqrt(std::max(l1 * l1 - x * x, Scalar(0)));
-    res.upper = tt * (x * inv_d) + side * (h * inv_sn);
+    const Scalar D = dc * dc, e = D + (l1 * l1 - l2 * l2);
+    const Scalar g = Scalar(1) / (Scalar(2) * dc);
+    const Scalar h2dc = std::sqrt(std::max(Scalar(4) * (l1 * l1) * D - e * e, Scalar(0)));
+    res.upper = tt * ((e * g) * inv_d) + side * (h2dc * (g * inv_sn));
     res.lower = tt * (dc * inv_d) - res.upper;
     res.valid = true;
     res.reached = d >= dmin && d <= dmax;
