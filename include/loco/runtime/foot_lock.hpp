@@ -607,11 +607,11 @@ void fast_sincos(const Scalar* x, Scalar* s, Scalar* c, std::size_t n) noexcept 
 template <class Scalar>
 constexpr Scalar atan_tiny = Scalar(0x1p-20);
 
-// atan2's octant, folded into one multiply-add at the end: with a = atan z (z = mn/mx, or (mn - mx)/(mn + mx) for
-// mn/mx > tan(pi/8), whose atan is a - pi/4), the principal value is base + s a with base in {0, pi/4, pi/2, 3pi/4,
-// pi} (correctly rounded constants) from the octant's tests and s = -1 when an odd number of |y| > |x|, x < 0,
-// y < 0 hold, both negated for y < 0 — instead of four dependent corrections (+ pi/4, pi/2 - v, pi - v, -v) after
-// the polynomial.
+// atan2's octant, folded into one multiply-add at the end: with a = atan z (z = mn/mx, or for mn/mx > tan(pi/8)
+// z = (mn - mx)/(mn + mx), so that atan(mn/mx) = pi/4 + a), the principal value is base + s a: base in {0, pi/4,
+// pi/2, 3pi/4, pi} (correctly rounded constants) from the octant's tests, s = -1 when an odd number of |y| > |x|,
+// x < 0, y < 0 hold, and base negated for y < 0 — instead of four dependent corrections (+ pi/4, pi/2 - v, pi - v,
+// -v) after the polynomial.
 template <class Scalar>
 struct atan2_octant {
     Scalar quarter_pi = Scalar(0.785398163397448309615660845819875721);
