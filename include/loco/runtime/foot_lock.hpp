@@ -481,6 +481,17 @@ EIGEN_ALWAYS_INLINE void pair_sqrt(pair_v<Scalar>& r, const pair_v<Scalar>& v) n
     pair_load<Scalar>(r, std::sqrt(v[0]), std::sqrt(v[1]));
 #endif
 }
+// Whether any lane of a pair mask is set (float: all four).
+template <class Scalar>
+EIGEN_ALWAYS_INLINE bool lanes_any(const pair_mask<Scalar>& m) noexcept {
+#if defined(__SSE4_1__)
+    return _mm_testz_si128((__m128i)m, (__m128i)m) == 0;
+#else
+    bool any = false;
+    for (std::size_t l = 0; l < sizeof(m) / sizeof(m[0]); ++l) any = any || m[l] != 0;
+    return any;
+#endif
+}
 // Whether lane 0 or 1 of a mask is set (float: lanes 2 and 3, the repeats, are not looked at).
 template <class Scalar>
 EIGEN_ALWAYS_INLINE bool pair_any(const pair_mask<Scalar>& m) noexcept {
@@ -859,7 +870,8 @@ EIGEN_ALWAYS_INLINE void pair_entry(pair_v<Scalar>& r, const pair_v<Scalar>* A, 
 }
 // euler_args_fixed for both legs at once: A, B the two legs' matrices side by side (pair_v, column-major, 9 each);
 // writes slot q's arguments into y[q], x[q] (lanes 0 left, 1 right). The same operations in the same order, lane-wise.
-template <class Scalar, int I, int J, int K>
+// AllLanes: the gimbal-lock test looks at every lane (float: four, for two joints side by side), else at a pair's.
+template <class Scalar, int I, int J, int K, bool AllLanes = false>
 EIGEN_ALWAYS_INLINE void euler_args_pair_fixed(const pair_v<Scalar>* A, const pair_v<Scalar>* B, pair_v<Scalar>* y,
                                                pair_v<Scalar>* x) noexcept {
     using T = scalar_traits<Scalar>;
@@ -876,7 +888,7 @@ EIGEN_ALWAYS_INLINE void euler_args_pair_fixed(const pair_v<Scalar>* A, const pa
     const auto regular = abs_sb < Scalar(1) - Scalar(16) * T::epsilon();
     y[0] = -sg * rjk;
     x[0] = rkk;
-    if (pair_any<Scalar>(~regular)) {  // gimbal lock in a lane (rare): the entries of its case
+    if (AllLanes ? lanes_any<Scalar>(~regular) : pair_any<Scalar>(~regular)) {  // gimbal lock in a lane (rare): the entries of its case
         V rkj, rjj;
         pair_entry<Scalar>(rkj, A, B, K, J);
         pair_entry<Scalar>(rjj, A, B, J, J);
@@ -899,7 +911,20 @@ void euler_args_pair(int order_code, const pair_v<Scalar>* A, const pair_v<Scala
 template <class Scalar>
 struct pair_euler_args {
     pair_v<Scalar> y[3][3], x[3][3];
+    bool packed = false;  // euler_args_packed's layout (float)
 };
+// Float with the three joints' shared order (pair_solve): hip and knee side by side in one call, y[0] / x[0] holding
+// hip (lanes 0, 1) and knee (lanes 2, 3) from X = [R0 | thigh], Y = [thigh | shin]; the ankle's in lanes 2, 3 of
+// y[2] / x[2] from S = [* | shin] and R3; y[1] / x[1] unused.
+template <class Scalar>
+void euler_args_packed(int order_code, const pair_v<Scalar>* X, const pair_v<Scalar>* Y, const pair_v<Scalar>* S,
+                       const pair_v<Scalar>* R3, pair_euler_args<Scalar>& e) noexcept {
+    with_axis_order(order_code, [&](auto i, auto j, auto k) {
+        constexpr int I = decltype(i)::value, J = decltype(j)::value, K = decltype(k)::value;
+        euler_args_pair_fixed<Scalar, I, J, K, true>(X, Y, e.y[0], e.x[0]);
+        euler_args_pair_fixed<Scalar, I, J, K, true>(S, R3, e.y[2], e.x[2]);
+    });
+}
 // euler_args_pair of hip (parent R0, thigh T), knee (T, shin S) and ankle (S, foot R3) when the three share one
 // order.
 template <class Scalar>
@@ -915,6 +940,28 @@ void euler_args_pair3(int order_code, const pair_v<Scalar>* R0, const pair_v<Sca
 // The lane blocks of an Euler batch row from the pairs of hip (h), knee (k) and ankle (a): lanes (hip L, hip R,
 // knee L, knee R, ankle L, ankle R, ankle L, ankle R) of euler_slot = 8 lanes (lanes 6, 7 repeat the ankle: computed
 // and not used), built in registers.
+// Float, euler_args_packed's layout: hk = (hip L, hip R, knee L, knee R), the ankle in lanes 2, 3 of a.
+template <class Scalar>
+EIGEN_ALWAYS_INLINE void packed_row(const pair_v<Scalar>& hk, const pair_v<Scalar>& a,
+                                    typename lane_block<Scalar>::type* row) noexcept {
+    static_assert(sizeof(Scalar) == sizeof(float), "float only");
+    using V = typename lane_block<Scalar>::type;
+#if !defined(__clang__) && __GNUC__ < 12
+    constexpr std::size_t W = lane_block<Scalar>::width;
+    for (std::size_t b = 0; b < euler_slot / W; ++b)
+        for (std::size_t l = 0; l < W; ++l) {
+            const std::size_t j = b * W + l;
+            row[b][l] = j < 4 ? hk[j] : a[2 + (j & 1)];
+        }
+#else
+    if constexpr (sizeof(V) == 32) {
+        row[0] = __builtin_shufflevector(hk, a, 0, 1, 2, 3, 6, 7, 6, 7);
+    } else {
+        row[0] = hk;
+        row[1] = __builtin_shufflevector(a, a, 2, 3, 2, 3);
+    }
+#endif
+}
 template <class Scalar>
 EIGEN_ALWAYS_INLINE void pair_row(const pair_v<Scalar>& h, const pair_v<Scalar>& k, const pair_v<Scalar>& a,
                                   typename lane_block<Scalar>::type* row) noexcept {
@@ -1982,6 +2029,13 @@ private:
                 constexpr std::size_t W = detail::lane_block<Scalar>::width, B = L8 / W;
                 LV ry[3][B], rx[3][B];
                 for (std::size_t q = 0; q < 3; ++q) {
+                    if constexpr (sizeof(Scalar) == sizeof(float)) {
+                        if (e.packed) {
+                            detail::packed_row<Scalar>(e.y[0][q], e.y[2][q], ry[q]);
+                            detail::packed_row<Scalar>(e.x[0][q], e.x[2][q], rx[q]);
+                            continue;
+                        }
+                    }
                     detail::pair_row<Scalar>(e.y[0][q], e.y[1][q], e.y[2][q], ry[q]);
                     detail::pair_row<Scalar>(e.x[0][q], e.x[1][q], e.x[2][q], rx[q]);
                 }
@@ -2168,6 +2222,26 @@ private:
         detail::lock_leg_ik_pair<Scalar>(bad, hip, knee, ank, w.toe, dx, dy, rch, lens, D1, T2);
         if (detail::pair_any<Scalar>(bad & live)) return false;
         // leg_euler_args.
+#if defined(__clang__) || __GNUC__ >= 12
+        if constexpr (sizeof(Scalar) == sizeof(float)) {
+            if (m_leg_order >= 0) {
+                // Float: the pair vectors' idle lanes 2, 3 carry a second matrix (the same lane-wise arithmetic):
+                // C = D1 [R1 | R2] = [thigh | knee before the knee delta], S = T2 C = [* | shin], then hip and knee
+                // in one euler_args call (euler_args_packed).
+                pv B[9], C[9], S[9], X[9], Y[9];
+                for (int q = 0; q < 9; ++q) B[q] = __builtin_shufflevector(w.R[1][q], w.R[2][q], 0, 1, 4, 5);
+                detail::pair_mul<Scalar>(D1, B, C);
+                for (std::size_t j = 0; j < 3; ++j) detail::pair_between_apply<Scalar>(T2, C + 3 * j, S + 3 * j);
+                for (int q = 0; q < 9; ++q) {
+                    X[q] = __builtin_shufflevector(w.R[0][q], C[q], 0, 1, 4, 5);
+                    Y[q] = __builtin_shufflevector(C[q], S[q], 0, 1, 6, 7);
+                }
+                detail::euler_args_packed<Scalar>(m_leg_order, X, Y, S, w.R[3], e);
+                e.packed = true;
+                return true;
+            }
+        }
+#endif
         pv thigh[9], shin[9], tk[9];
         detail::pair_mul<Scalar>(D1, w.R[1], thigh);
         detail::pair_mul<Scalar>(D1, w.R[2], tk);
