@@ -605,6 +605,73 @@ TEST_CASE_TEMPLATE("foot lock: both legs side by side (the paired path) give the
 #endif
 }
 
+#if defined(LOCO_LANE_VECTORS) && (defined(__clang__) || __GNUC__ >= 12)
+TEST_CASE("foot lock: float's packed Euler arguments (hip and knee in one vector) equal the per-joint pairs, gimbal lock too") {
+    using Scalar = float;
+    using mat3 = loco::scalar_traits<Scalar>::mat3;
+    using V = loco::detail::pair_v<Scalar>;
+    namespace d = loco::detail;
+    std::mt19937_64 rng(loco_test::logged_seed(23, "packed euler"));
+    std::uniform_real_distribution<double> ang(-3.1, 3.1);
+    const int orders[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
+    auto rotation = [](const int* ax, const double* e) {
+        mat3 r = mat3::Identity();
+        for (int q = 0; q < 3; ++q) d::post_rotate_axis(r, ax[q], static_cast<Scalar>(e[q]));
+        return r;
+    };
+    auto pair = [](const mat3& l, const mat3& r, V* out) {  // lanes (left, right, left, right)
+        for (int q = 0; q < 9; ++q) out[q] = V{l.data()[q], r.data()[q], l.data()[q], r.data()[q]};
+    };
+    int mismatches = 0, gimbal_knee = 0, gimbal_ankle = 0;
+    for (int trial = 0; trial < 600; ++trial) {
+        const int* ax = orders[trial % 6];
+        const int code = 9 * ax[0] + 3 * ax[1] + ax[2];
+        mat3 R0[2], thigh[2], shin[2], R3[2];
+        for (int s = 0; s < 2; ++s) {
+            double e[4][3];
+            for (auto& row : e)
+                for (double& v : row) v = ang(rng);
+            // One joint of one leg at gimbal lock (middle angle +-pi/2) on most trials, the others regular.
+            const int which = trial % 4;  // 0 hip, 1 knee, 2 ankle, 3 none
+            if (s == (trial / 4) % 2 && which < 3) e[which + 1][1] = (trial % 8 < 4 ? 1 : -1) * 1.5707963267948966;
+            R0[s] = rotation(orders[0], e[0]);
+            thigh[s] = R0[s] * rotation(ax, e[1]);
+            shin[s] = thigh[s] * rotation(ax, e[2]);
+            R3[s] = shin[s] * rotation(ax, e[3]);
+        }
+        V r0[9], t[9], sh[9], r3[9], X[9], Y[9], S[9], junk[9];
+        pair(R0[0], R0[1], r0);
+        pair(thigh[0], thigh[1], t);
+        pair(shin[0], shin[1], sh);
+        pair(R3[0], R3[1], r3);
+        pair(R0[1], thigh[0], junk);  // what lanes 0, 1 of S hold does not matter
+        for (int q = 0; q < 9; ++q) {
+            X[q] = __builtin_shufflevector(r0[q], t[q], 0, 1, 4, 5);
+            Y[q] = __builtin_shufflevector(t[q], sh[q], 0, 1, 4, 5);
+            S[q] = __builtin_shufflevector(junk[q], sh[q], 0, 1, 4, 5);
+        }
+        d::pair_euler_args<Scalar> ref, packed;
+        d::euler_args_pair3<Scalar>(code, r0, t, sh, r3, ref);
+        d::euler_args_packed<Scalar>(code, X, Y, S, r3, packed);
+        for (std::size_t q = 0; q < 3; ++q)
+            for (std::size_t l = 0; l < 2; ++l) {
+                const bool same = packed.y[0][q][l] == ref.y[0][q][l] && packed.x[0][q][l] == ref.x[0][q][l] &&      // hip
+                                  packed.y[0][q][l + 2] == ref.y[1][q][l] && packed.x[0][q][l + 2] == ref.x[1][q][l] &&  // knee
+                                  packed.y[2][q][l + 2] == ref.y[2][q][l] && packed.x[2][q][l + 2] == ref.x[2][q][l];    // ankle
+                mismatches += same ? 0 : 1;
+            }
+        for (std::size_t l = 0; l < 2; ++l) {  // gimbal lock shows as x of the middle angle ~ 0
+            gimbal_knee += std::abs(ref.x[1][1][l]) < 1e-3f ? 1 : 0;
+            gimbal_ankle += std::abs(ref.x[2][1][l]) < 1e-3f ? 1 : 0;
+        }
+    }
+    MESSAGE("legs at gimbal lock: knee " << gimbal_knee << ", ankle " << gimbal_ankle << "; mismatching entries " << mismatches);
+    CHECK(gimbal_knee > 100);
+    CHECK(gimbal_ankle > 100);
+    CHECK(mismatches == 0);
+}
+#endif
+
 #if defined(LOCO_LANE_VECTORS)
 TEST_CASE_TEMPLATE("foot lock: the lane-wise leg IK agrees with lock_leg_ik and flags its degenerate cases", Scalar, float, double) {
     using vec3 = typename loco::scalar_traits<Scalar>::vec3;

@@ -481,28 +481,19 @@ EIGEN_ALWAYS_INLINE void pair_sqrt(pair_v<Scalar>& r, const pair_v<Scalar>& v) n
     pair_load<Scalar>(r, std::sqrt(v[0]), std::sqrt(v[1]));
 #endif
 }
-// Whether any lane of a pair mask is set (float: all four).
-template <class Scalar>
-EIGEN_ALWAYS_INLINE bool lanes_any(const pair_mask<Scalar>& m) noexcept {
-#if defined(__SSE4_1__)
-    return _mm_testz_si128((__m128i)m, (__m128i)m) == 0;
-#else
-    bool any = false;
-    for (std::size_t l = 0; l < sizeof(m) / sizeof(m[0]); ++l) any = any || m[l] != 0;
-    return any;
-#endif
-}
-// Whether lane 0 or 1 of a mask is set (float: lanes 2 and 3, the repeats, are not looked at).
-template <class Scalar>
+// Whether lane 0 or 1 of a mask is set (float: lanes 2 and 3, the repeats, are not looked at unless AllLanes: they
+// then hold a second matrix's lanes, euler_args_packed).
+template <class Scalar, bool AllLanes = false>
 EIGEN_ALWAYS_INLINE bool pair_any(const pair_mask<Scalar>& m) noexcept {
 #if defined(__SSE4_1__)
-    if constexpr (sizeof(Scalar) == sizeof(float)) {
+    if constexpr (sizeof(Scalar) == sizeof(float) && !AllLanes) {
         const __m128i low = _mm_set_epi32(0, 0, -1, -1);
         return _mm_testz_si128((__m128i)m, low) == 0;
     } else {
         return _mm_testz_si128((__m128i)m, (__m128i)m) == 0;
     }
 #else
+    if constexpr (AllLanes && sizeof(Scalar) == sizeof(float)) return (m[0] | m[1] | m[2] | m[3]) != 0;
     return (m[0] | m[1]) != 0;
 #endif
 }
@@ -888,7 +879,7 @@ EIGEN_ALWAYS_INLINE void euler_args_pair_fixed(const pair_v<Scalar>* A, const pa
     const auto regular = abs_sb < Scalar(1) - Scalar(16) * T::epsilon();
     y[0] = -sg * rjk;
     x[0] = rkk;
-    if (AllLanes ? lanes_any<Scalar>(~regular) : pair_any<Scalar>(~regular)) {  // gimbal lock in a lane (rare): the entries of its case
+    if (pair_any<Scalar, AllLanes>(~regular)) {  // gimbal lock in a lane (rare): the entries of its case
         V rkj, rjj;
         pair_entry<Scalar>(rkj, A, B, K, J);
         pair_entry<Scalar>(rjj, A, B, J, J);
@@ -937,31 +928,24 @@ void euler_args_pair3(int order_code, const pair_v<Scalar>* R0, const pair_v<Sca
         euler_args_pair_fixed<Scalar, I, J, K>(S, R3, e.y[2], e.x[2]);
     });
 }
-// The lane blocks of an Euler batch row from the pairs of hip (h), knee (k) and ankle (a): lanes (hip L, hip R,
-// knee L, knee R, ankle L, ankle R, ankle L, ankle R) of euler_slot = 8 lanes (lanes 6, 7 repeat the ankle: computed
-// and not used), built in registers.
-// Float, euler_args_packed's layout: hk = (hip L, hip R, knee L, knee R), the ankle in lanes 2, 3 of a.
+#if defined(__clang__) || __GNUC__ >= 12
+// pair_row for float in euler_args_packed's layout (the packed path exists only where __builtin_shufflevector
+// does): hk = (hip L, hip R, knee L, knee R), the ankle in lanes 2, 3 of a.
 template <class Scalar>
 EIGEN_ALWAYS_INLINE void packed_row(const pair_v<Scalar>& hk, const pair_v<Scalar>& a,
                                     typename lane_block<Scalar>::type* row) noexcept {
     static_assert(sizeof(Scalar) == sizeof(float), "float only");
-    using V = typename lane_block<Scalar>::type;
-#if !defined(__clang__) && __GNUC__ < 12
-    constexpr std::size_t W = lane_block<Scalar>::width;
-    for (std::size_t b = 0; b < euler_slot / W; ++b)
-        for (std::size_t l = 0; l < W; ++l) {
-            const std::size_t j = b * W + l;
-            row[b][l] = j < 4 ? hk[j] : a[2 + (j & 1)];
-        }
-#else
-    if constexpr (sizeof(V) == 32) {
+    if constexpr (sizeof(typename lane_block<Scalar>::type) == 32) {
         row[0] = __builtin_shufflevector(hk, a, 0, 1, 2, 3, 6, 7, 6, 7);
     } else {
         row[0] = hk;
         row[1] = __builtin_shufflevector(a, a, 2, 3, 2, 3);
     }
-#endif
 }
+#endif
+// The lane blocks of an Euler batch row from the pairs of hip (h), knee (k) and ankle (a): lanes (hip L, hip R,
+// knee L, knee R, ankle L, ankle R, ankle L, ankle R) of euler_slot = 8 lanes (lanes 6, 7 repeat the ankle: computed
+// and not used), built in registers.
 template <class Scalar>
 EIGEN_ALWAYS_INLINE void pair_row(const pair_v<Scalar>& h, const pair_v<Scalar>& k, const pair_v<Scalar>& a,
                                   typename lane_block<Scalar>::type* row) noexcept {
@@ -1108,17 +1092,21 @@ EIGEN_ALWAYS_INLINE Eigen::Matrix<Scalar, 3, 1> between_apply(const between_term
                                        (t.c * x.y() + (t.w[2] * x.x() - t.w[0] * x.z())) + kd * t.e[1],
                                        (t.c * x.z() + (t.w[0] * x.y() - t.w[1] * x.x())) + kd * t.e[2]);
 }
+// rotation_between's R from its terms t (of u, v): the half turn about an axis perpendicular to u, else
+// between_matrix (the identity's terms give the identity exactly).
+template <class Scalar>
+EIGEN_ALWAYS_INLINE Eigen::Matrix<Scalar, 3, 3> between_rotation(const Eigen::Matrix<Scalar, 3, 1>& u,
+                                                                 const between_terms<Scalar>& t) noexcept {
+    if (t.half_turn) {
+        const Eigen::Matrix<Scalar, 3, 1> a = u.unitOrthogonal();
+        return Scalar(2) * a * a.transpose() - Eigen::Matrix<Scalar, 3, 3>::Identity();
+    }
+    return between_matrix<Scalar>(t);
+}
 template <class Scalar>
 EIGEN_ALWAYS_INLINE Eigen::Matrix<Scalar, 3, 3> rotation_between(const Eigen::Matrix<Scalar, 3, 1>& u,
                                                                  const Eigen::Matrix<Scalar, 3, 1>& v, Scalar nn) noexcept {
-    using mat3 = Eigen::Matrix<Scalar, 3, 3>;
-    const between_terms<Scalar> t = rotation_between_terms<Scalar>(u, v, nn);
-    if (t.half_turn) {
-        const Eigen::Matrix<Scalar, 3, 1> a = u.unitOrthogonal();
-        return Scalar(2) * a * a.transpose() - mat3::Identity();
-    }
-    if (!(nn > Scalar(0)) || !std::isfinite(nn)) return mat3::Identity();
-    return between_matrix<Scalar>(t);
+    return between_rotation<Scalar>(u, rotation_between_terms<Scalar>(u, v, nn));
 }
 
 // two_bone_ik (skeleton/kinematics.hpp) with the deltas as rotation matrices built without trigonometry and without
@@ -1160,11 +1148,11 @@ EIGEN_ALWAYS_INLINE two_bone_rotations<Scalar> two_bone_ik_rotations(const Eigen
     const two_bone_placement<Scalar> p = place_two_bone<Scalar>(u1, target - a, pole, len.l1, len.l2);
     if (!p.valid) return res;
     const between_terms<Scalar> t1 = rotation_between_terms<Scalar>(u1, p.upper, len.l1s);
-    res.root_delta = rotation_between<Scalar>(u1, p.upper, len.l1s);
+    res.root_delta = between_rotation<Scalar>(u1, t1);
     const Eigen::Matrix<Scalar, 3, 1> cb = c - b;
     const Eigen::Matrix<Scalar, 3, 1> v2 = t1.half_turn ? mv3(res.root_delta, cb) : between_apply<Scalar>(t1, cb);
     res.mid = rotation_between_terms<Scalar>(v2, p.lower, len.l2s);
-    res.mid_delta = rotation_between<Scalar>(v2, p.lower, len.l2s);
+    res.mid_delta = between_rotation<Scalar>(v2, res.mid);
     return res;
 }
 // The same with the bone lengths measured on the chain.
@@ -2029,6 +2017,7 @@ private:
                 constexpr std::size_t W = detail::lane_block<Scalar>::width, B = L8 / W;
                 LV ry[3][B], rx[3][B];
                 for (std::size_t q = 0; q < 3; ++q) {
+#if defined(__clang__) || __GNUC__ >= 12
                     if constexpr (sizeof(Scalar) == sizeof(float)) {
                         if (e.packed) {
                             detail::packed_row<Scalar>(e.y[0][q], e.y[2][q], ry[q]);
@@ -2036,6 +2025,7 @@ private:
                             continue;
                         }
                     }
+#endif
                     detail::pair_row<Scalar>(e.y[0][q], e.y[1][q], e.y[2][q], ry[q]);
                     detail::pair_row<Scalar>(e.x[0][q], e.x[1][q], e.x[2][q], rx[q]);
                 }
