@@ -358,6 +358,13 @@ struct lane_block<double> {
 };
 static_assert(trig_lanes % lane_block<double>::width == 0 && trig_lanes % lane_block<float>::width == 0,
               "a lane block is a whole number of vector blocks");
+#if defined(__AVX512F__) && (defined(__clang__) || __GNUC__ >= 12)
+// Float with AVX-512: two 8-lane float blocks side by side in one 64-byte register (wide_block), for the foot
+// lock's batches of three rows (sin/cos: rows 0 and 1 in one, Euler: rows 0 and 2): the same lane-wise arithmetic in
+// two thirds of the instructions (float lane blocks stay 8 lanes, the rows' width).
+#define LOCO_WIDE_FLOAT 1
+typedef float wide_block __attribute__((vector_size(64)));
+#endif
 // Helpers take and give lane blocks by reference only (a vector passed or returned by value would depend on the
 // target's ABI, -Wpsabi).
 template <class V, class Scalar>
@@ -368,26 +375,25 @@ template <class V, class Scalar>
 EIGEN_ALWAYS_INLINE void lane_store(Scalar* p, const V& v) noexcept {
     std::memcpy(p, &v, sizeof(V));
 }
+// The lane helpers below take any GNU vector V of Scalar (a lane block, or float's 16-lane wide_block).
 // r = |v| by clearing the sign bits (as std::abs).
-template <class Scalar>
-EIGEN_ALWAYS_INLINE void lane_abs(typename lane_block<Scalar>::type& r, const typename lane_block<Scalar>::type& v) noexcept {
-    using V = typename lane_block<Scalar>::type;
-    using B = typename lane_block<Scalar>::bits;
+template <class Scalar, class V>
+EIGEN_ALWAYS_INLINE void lane_abs(V& r, const V& v) noexcept {
+    using B = decltype(V{} < V{});
     const V zero{};
     const B sign = (B)(-zero);  // -0: only the sign bits set
     r = (V)((B)v & ~sign);
 }
 // r = round_small(v) lane-wise.
-template <class Scalar>
-EIGEN_ALWAYS_INLINE void lane_round_small(typename lane_block<Scalar>::type& r, const typename lane_block<Scalar>::type& v) noexcept {
+template <class Scalar, class V>
+EIGEN_ALWAYS_INLINE void lane_round_small(V& r, const V& v) noexcept {
     constexpr Scalar m = fast_trig<Scalar>::round_magic;
     r = (v + m) - m;
 }
 
-// Whether any lane of a lane block's mask is set.
-template <class Scalar>
-EIGEN_ALWAYS_INLINE bool lane_any(const typename lane_block<Scalar>::bits& m) noexcept {
-    using B = typename lane_block<Scalar>::bits;
+// Whether any lane of a mask (of a lane block, or a wide_block) is set.
+template <class Scalar, class B>
+EIGEN_ALWAYS_INLINE bool lane_any(const B& m) noexcept {
 #if defined(__AVX__)
     if constexpr (sizeof(B) == 32) return _mm256_testz_si256((__m256i)m, (__m256i)m) == 0;
 #endif
@@ -497,6 +503,50 @@ EIGEN_ALWAYS_INLINE bool pair_any(const pair_mask<Scalar>& m) noexcept {
     return (m[0] | m[1]) != 0;
 #endif
 }
+#if defined(__AVX__) && (defined(__clang__) || __GNUC__ >= 12)
+// One matrix column of both legs in one register, lanes (row 0 left, row 0 right, row 1 left, row 1 right, row 2
+// left, row 2 right, -, -), for foot_lock::col_fk: float with AVX (32 bytes), double with AVX-512 (64 bytes).
+#define LOCO_COL_FK 1
+template <class Scalar>
+struct col_block;
+template <>
+struct col_block<float> {
+    typedef float type __attribute__((vector_size(32)));
+    static constexpr bool available = true;
+};
+template <>
+struct col_block<double> {
+    typedef double type __attribute__((vector_size(64)));
+#if defined(__AVX512F__) && defined(__AVX512DQ__)
+    static constexpr bool available = true;
+#else
+    static constexpr bool available = false;  // two registers (or no 128-bit broadcast): no gain over the pairs
+#endif
+};
+// v = (p[0], p[1]) in every pair of lanes (a cosine or sine of both legs from the sin/cos batch).
+// One broadcast load (vbroadcastsd, vbroadcastf64x2: no shuffle).
+template <class Scalar>
+EIGEN_ALWAYS_INLINE void col_broadcast(typename col_block<Scalar>::type& v, const Scalar* p) noexcept {
+    if constexpr (sizeof(Scalar) == sizeof(float)) {
+        v = (typename col_block<Scalar>::type)_mm256_broadcast_sd(reinterpret_cast<const double*>(p));
+    } else {
+#if defined(__AVX512F__) && defined(__AVX512DQ__)
+        v = (typename col_block<Scalar>::type)_mm512_maskz_broadcast_f64x2(0xff, _mm_loadu_pd(reinterpret_cast<const double*>(p)));
+#else
+        v = typename col_block<Scalar>::type{} + p[0];  // not used (col_block<double>::available is false)
+#endif
+    }
+}
+// v = a pair_width table entry (left, right, ...) in every pair of lanes (an offset component of both legs).
+template <class Scalar>
+EIGEN_ALWAYS_INLINE void col_of_pair(typename col_block<Scalar>::type& v, const Scalar* p) noexcept {
+    if constexpr (sizeof(Scalar) == sizeof(float)) {
+        v = (typename col_block<Scalar>::type)_mm256_broadcast_ps(reinterpret_cast<const __m128*>(p));
+    } else {
+        col_broadcast<Scalar>(v, p);
+    }
+}
+#endif
 #endif
 
 // s[i] = sin x[i], c[i] = cos x[i]; n a multiple of trig_lanes. The portable lane loop has no control flow and no
@@ -540,12 +590,10 @@ void fast_sincos_portable(const Scalar* x, Scalar* s, Scalar* c, std::size_t n) 
 }
 
 #if defined(LOCO_LANE_VECTORS)
-// fast_sincos_portable's arithmetic on one lane block v (in range: lane_in_fast_trig_range).
-template <class Scalar>
-EIGEN_ALWAYS_INLINE void lane_sincos(const typename lane_block<Scalar>::type& v, typename lane_block<Scalar>::type& so,
-                                     typename lane_block<Scalar>::type& co) noexcept {
+// fast_sincos_portable's arithmetic on one lane block v (in range: lane_in_fast_trig_range), or a wide_block.
+template <class Scalar, class V>
+EIGEN_ALWAYS_INLINE void lane_sincos(const V& v, V& so, V& co) noexcept {
     using F = fast_trig<Scalar>;
-    using V = typename lane_block<Scalar>::type;
     constexpr Scalar two_over_pi = Scalar(0.636619772367581343075535053490057448);
     constexpr Scalar tiny_y = fast_trig_tiny<Scalar>;
     V k, k4;
@@ -614,6 +662,10 @@ constexpr Scalar atan_tiny = Scalar(0x1p-20);
 // pi/2, 3pi/4, pi} (correctly rounded constants) from the octant's tests, s = -1 when an odd number of |y| > |x|,
 // x < 0, y < 0 hold, and base negated for y < 0 — instead of four dependent corrections (+ pi/4, pi/2 - v, pi - v,
 // -v) after the polynomial.
+// tan(pi/8): atan2's reduction threshold.
+template <class Scalar>
+constexpr Scalar atan2_tan_pi_8 = Scalar(0.414213562373095048801688724209698079);
+
 template <class Scalar>
 struct atan2_octant {
     Scalar quarter_pi = Scalar(0.785398163397448309615660845819875721);
@@ -628,7 +680,7 @@ void fast_atan2_portable(const Scalar* y, const Scalar* x, Scalar* a, std::size_
     using T = scalar_traits<Scalar>;
     constexpr int terms = fast_trig<Scalar>::atan_terms;
     constexpr const double* coef = terms == 6 ? fast_atan_coef_float : fast_atan_coef_double;
-    constexpr Scalar tan_pi_8 = Scalar(0.414213562373095048801688724209698079);
+    constexpr Scalar tan_pi_8 = atan2_tan_pi_8<Scalar>;
     constexpr atan2_octant<Scalar> c{};
     for (std::size_t b = 0; b < n; b += trig_lanes)
         for (std::size_t l = 0; l < trig_lanes; ++l) {
@@ -651,15 +703,13 @@ void fast_atan2_portable(const Scalar* y, const Scalar* x, Scalar* a, std::size_
 }
 
 #if defined(LOCO_LANE_VECTORS)
-// fast_atan2_portable's arithmetic on one lane block: v = atan2(yy, xx).
-template <class Scalar>
-EIGEN_ALWAYS_INLINE void lane_atan2(const typename lane_block<Scalar>::type& yy, const typename lane_block<Scalar>::type& xx,
-                                    typename lane_block<Scalar>::type& v) noexcept {
+// fast_atan2_portable's arithmetic on one lane block (or a wide_block): v = atan2(yy, xx).
+template <class Scalar, class V>
+EIGEN_ALWAYS_INLINE void lane_atan2(const V& yy, const V& xx, V& v) noexcept {
     using T = scalar_traits<Scalar>;
-    using V = typename lane_block<Scalar>::type;
     constexpr int terms = fast_trig<Scalar>::atan_terms;
     constexpr const double* coef = terms == 6 ? fast_atan_coef_float : fast_atan_coef_double;
-    constexpr Scalar tan_pi_8 = Scalar(0.414213562373095048801688724209698079);
+    constexpr Scalar tan_pi_8 = atan2_tan_pi_8<Scalar>;
     constexpr atan2_octant<Scalar> c{};
     V ax, ay;
     lane_abs<Scalar>(ax, xx);
@@ -692,6 +742,27 @@ EIGEN_ALWAYS_INLINE void lane_atan2(const typename lane_block<Scalar>::type& yy,
                        : (y_major ? V{} + T::half_pi : (x_neg ? V{} + T::pi : V{}));
     const V zs = ((y_major ^ x_neg) ^ y_neg) ? -z : z;
     v = (y_neg ? -base : base) + zs * p;
+}
+
+// lane_atan2 where every lane has xx > 0 and |yy| <= tan(pi/8) xx (the octant around 0, no reduction: the foot
+// lock's Euler deltas, which are small): z = yy / xx, the same polynomial, v = (-0 or +0) + z P with the zero's sign
+// from yy < 0, as lane_atan2's base. The same bits as lane_atan2 there: its z is |yy| / xx with the sign applied
+// after (exact), and its t = z^2 or (below atan_tiny) z 0, a zero either way.
+template <class Scalar, class V>
+EIGEN_ALWAYS_INLINE void lane_atan2_small(const V& yy, const V& xx, V& v) noexcept {
+    constexpr int terms = fast_trig<Scalar>::atan_terms;
+    constexpr const double* coef = terms == 6 ? fast_atan_coef_float : fast_atan_coef_double;
+    const V z = yy / xx;
+    V t = z * z;
+    if constexpr (sizeof(Scalar) == sizeof(float)) {  // atan_tiny
+        V az;
+        lane_abs<Scalar>(az, z);
+        t = az < atan_tiny<Scalar> ? z * Scalar(0) : t;
+    }
+    V p;
+    poly_estrin<terms, Scalar>(t, coef, p);
+    const V zero{};
+    v = (yy < Scalar(0) ? -zero : zero) + z * p;
 }
 #endif
 
@@ -727,10 +798,20 @@ EIGEN_ALWAYS_INLINE void euler_nearest_block(const typename lane_block<Scalar>::
     using T = scalar_traits<Scalar>;
     using V = typename lane_block<Scalar>::type;
     constexpr Scalar inv_two_pi = Scalar(0.159154943091895335768883763372514362);
-    V dq[3];
+    V dq[3], ry[3], rx[3];
+    using B = decltype(V{} < V{});
+    B wide{};
     for (std::size_t q = 0; q < 3; ++q) {
-        const V ry = y[q] * cn[q] - x[q] * sn[q], rx = x[q] * cn[q] + y[q] * sn[q];
-        lane_atan2<Scalar>(ry, rx, dq[q]);
+        ry[q] = y[q] * cn[q] - x[q] * sn[q];
+        rx[q] = x[q] * cn[q] + y[q] * sn[q];
+        V ay;
+        lane_abs<Scalar>(ay, ry[q]);
+        wide |= ~(ay <= atan2_tan_pi_8<Scalar> * rx[q]) | ~(rx[q] > Scalar(0));
+    }
+    if (lane_any<Scalar>(wide)) {
+        for (std::size_t q = 0; q < 3; ++q) lane_atan2<Scalar>(ry[q], rx[q], dq[q]);
+    } else {
+        for (std::size_t q = 0; q < 3; ++q) lane_atan2_small<Scalar>(ry[q], rx[q], dq[q]);
     }
     const V &da = dq[0], &db = dq[1], &dc = dq[2];
     V abs_a, abs_b, abs_c;
@@ -908,7 +989,7 @@ struct pair_euler_args {
 // hip (lanes 0, 1) and knee (lanes 2, 3) from X = [R0 | thigh], Y = [thigh | shin]; the ankle's in lanes 2, 3 of
 // y[2] / x[2] from S = [* | shin] and R3; y[1] / x[1] unused.
 template <class Scalar>
-void euler_args_packed(int order_code, const pair_v<Scalar>* X, const pair_v<Scalar>* Y, const pair_v<Scalar>* S,
+EIGEN_ALWAYS_INLINE void euler_args_packed(int order_code, const pair_v<Scalar>* X, const pair_v<Scalar>* Y, const pair_v<Scalar>* S,
                        const pair_v<Scalar>* R3, pair_euler_args<Scalar>& e) noexcept {
     with_axis_order(order_code, [&](auto i, auto j, auto k) {
         constexpr int I = decltype(i)::value, J = decltype(j)::value, K = decltype(k)::value;
@@ -1881,6 +1962,30 @@ private:
         // (Scalar loads, lane inserts: the step has just written the channels with scalar stores, which a wider
         // load would wait for.)
         LV v[row_lanes / W];
+#if defined(LOCO_WIDE_FLOAT)
+        if constexpr (sizeof(Scalar) == sizeof(float) && W == 8 && row_lanes == 24) {
+            if (m_leg_base[0] >= 0 && m_leg_base[1] >= 0) {
+                const __m512 l = _mm512_maskz_loadu_ps(0x1ff, ch + m_leg_base[0]);
+                const __m512 r = _mm512_maskz_loadu_ps(0x1ff, ch + m_leg_base[1]);
+                const __m512i i01 = _mm512_setr_epi32(0, 16, 3, 19, 6, 22, 15, 15, 1, 17, 4, 20, 7, 23, 15, 15);
+                const __m512i i2 = _mm512_setr_epi32(2, 18, 5, 21, 8, 24, 15, 15, 15, 15, 15, 15, 15, 15, 15, 15);
+                const detail::wide_block w01 = (detail::wide_block)_mm512_permutex2var_ps(l, i01, r);
+                const detail::wide_block w2 = (detail::wide_block)_mm512_permutex2var_ps(l, i2, r);
+                v[0] = __builtin_shufflevector(w01, w01, 0, 1, 2, 3, 4, 5, 6, 7);
+                v[1] = __builtin_shufflevector(w01, w01, 8, 9, 10, 11, 12, 13, 14, 15);
+                v[2] = __builtin_shufflevector(w2, w2, 0, 1, 2, 3, 4, 5, 6, 7);
+            } else {
+                for (std::size_t o = 0; o < row_lanes; o += W) {
+                    LV x{};
+                    for (std::size_t l = 0; l < W; ++l) {
+                        const std::size_t lane = o + l, j = lane % L8, q = lane / L8;
+                        if (j < 6) x[l] = ch[static_cast<std::size_t>(m_main_dof[j & 1][3 * (j >> 1) + q])];
+                    }
+                    v[o / W] = x;
+                }
+            }
+        } else
+#endif
         for (std::size_t o = 0; o < row_lanes; o += W) {
             LV x{};  // lanes 6 and 7 of a row: no joint (slot 3 is empty)
             for (std::size_t l = 0; l < W; ++l) {
@@ -1897,6 +2002,21 @@ private:
         }
         for (std::size_t o = 0; o < row_lanes; o += W) detail::lane_store(ang + o, v[o / W]);
         if (detail::lane_any<Scalar>(out)) return false;
+#if defined(LOCO_WIDE_FLOAT)
+        if constexpr (sizeof(Scalar) == sizeof(float) && W == 8 && row_lanes == 24) {  // rows 0, 1 in one wide_block
+            const detail::wide_block w01 =
+                __builtin_shufflevector(v[0], v[1], 0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+            detail::wide_block s01, c01;
+            detail::lane_sincos<Scalar>(w01, s01, c01);
+            detail::lane_store(sn, s01);
+            detail::lane_store(cs, c01);
+            LV so, co;
+            detail::lane_sincos<Scalar>(v[2], so, co);
+            detail::lane_store(sn + 16, so);
+            detail::lane_store(cs + 16, co);
+            return true;
+        }
+#endif
         for (std::size_t o = 0; o < row_lanes; o += W) {
             LV so, co;
             detail::lane_sincos<Scalar>(v[o / W], so, co);
@@ -1957,14 +2077,7 @@ private:
 
         // Sines and cosines of both chains' rotation channels (both legs, active or not), one batch.
         Scalar ang[max_lanes], sn[max_lanes], cs[max_lanes];
-        if (!batch_in_registers(ch, ang, sn, cs)) {
-            for (std::size_t i = 0; i < m_angle_lanes; ++i) ang[i] = Scalar(0);
-            for (std::size_t si = 0; si < 2; ++si)
-                for (std::size_t j = 0; j < 9; ++j)
-                    ang[(j % 3) * L8 + 2 * (j / 3) + si] = ch[static_cast<std::size_t>(m_main_dof[si][j])];
-            for (std::size_t e = 0; e < m_extra_count; ++e) ang[m_extra_lane[e]] = ch[static_cast<std::size_t>(m_extra_dof[e])];
-            detail::fast_sincos<Scalar>(ang, sn, cs, m_angle_lanes);
-        }
+        if (!batch_in_registers(ch, ang, sn, cs)) sincos_batch(ch, ang, sn, cs);
         const mat3 root_rotation = detail::quaternion_matrix(root.rotation);
 
 #if defined(LOCO_LANE_VECTORS)
@@ -1976,14 +2089,7 @@ private:
 #endif
         // The stages below run over both legs in turn (FK, then the lock state, then the IK, then the new local
         // rotations), so that the two legs' independent dependency chains overlap in the processor.
-        if (!paired)
-            for (std::size_t si = 0; si < 2; ++si) {
-                leg_frame& w = lf[si];
-                if (!w.active) continue;
-                const leg& L = m_legs[si];
-                chain_fk_fast(L, si, root_rotation, root.position, ch, cs, sn, w.R, w.P);
-                w.p = points(L, ch, w.R, w.P);
-            }
+        if (!paired) fk_legs(lf, root_rotation, root.position, ch, cs, sn);
         detail::two_bone_lengths<Scalar> len[2];
         Scalar reach[2] = {0, 0}, d[2][2] = {{0, 0}, {0, 0}};
         bool any_solve = false;
@@ -2056,26 +2162,54 @@ private:
             }
         }
 #endif
-        if (!solved) {
-            Scalar ey[3 * L8], ex[3 * L8];
-            for (std::size_t i = 0; i < 3 * L8; ++i) {
-                ey[i] = Scalar(0);
-                ex[i] = Scalar(1);
-            }
-            detail::two_bone_rotations<Scalar> iks[2];
-            for (std::size_t si = 0; si < 2; ++si)
-                if (lf[si].solve) {
-                    const leg_points& p = lf[si].p;
-                    iks[si] = detail::lock_leg_ik<Scalar>(p.hip, p.knee, p.ankle, p.toe, d[si], reach[si], len[si]);
-                }
-            for (std::size_t si = 0; si < 2; ++si)
-                if (lf[si].solve) leg_euler_args(m_legs[si], lf[si].R, iks[si], si, ey, ex);
-            detail::euler_nearest_batch<Scalar>(ey, ex, ang, sn, cs, out);
-        }
+        if (!solved) solve_legs(lf, d, reach, len, ang, sn, cs, out);
         for (std::size_t si = 0; si < 2; ++si) {
             if (!lf[si].solve) continue;
             for (std::size_t j = 0; j < 9; ++j) ch[static_cast<std::size_t>(m_main_dof[si][j])] = out[(j % 3) * L8 + 2 * (j / 3) + si];
         }
+    }
+
+    // run_legs' parts off the paired path's frame, out of line so that its code stays compact (the processor's
+    // decoded-instruction cache holds the whole frame of a controller step with the lock only when it is small):
+    // the sin/cos batch through memory (joints above the hip with rotation channels, or an angle out of
+    // batch_in_registers' range), the per-leg forward kinematics and the per-leg IK, Euler arguments and batch.
+    EIGEN_DONT_INLINE void sincos_batch(const Scalar* ch, Scalar* ang, Scalar* sn, Scalar* cs) const noexcept {
+        constexpr std::size_t L8 = detail::euler_slot;
+        for (std::size_t i = 0; i < m_angle_lanes; ++i) ang[i] = Scalar(0);
+        for (std::size_t si = 0; si < 2; ++si)
+            for (std::size_t j = 0; j < 9; ++j)
+                ang[(j % 3) * L8 + 2 * (j / 3) + si] = ch[static_cast<std::size_t>(m_main_dof[si][j])];
+        for (std::size_t e = 0; e < m_extra_count; ++e) ang[m_extra_lane[e]] = ch[static_cast<std::size_t>(m_extra_dof[e])];
+        detail::fast_sincos<Scalar>(ang, sn, cs, m_angle_lanes);
+    }
+    EIGEN_DONT_INLINE void fk_legs(leg_frame* lf, const mat3& r0, const vec3& p0, const Scalar* ch, const Scalar* cs,
+                                   const Scalar* sn) const noexcept {
+        for (std::size_t si = 0; si < 2; ++si) {
+            leg_frame& w = lf[si];
+            if (!w.active) continue;
+            const leg& L = m_legs[si];
+            chain_fk_fast(L, si, r0, p0, ch, cs, sn, w.R, w.P);
+            w.p = points(L, ch, w.R, w.P);
+        }
+    }
+    EIGEN_DONT_INLINE void solve_legs(const leg_frame* lf, const Scalar (&d)[2][2], const Scalar (&reach)[2],
+                                      const detail::two_bone_lengths<Scalar> (&len)[2], const Scalar* ang,
+                                      const Scalar* sn, const Scalar* cs, Scalar* out) const noexcept {
+        constexpr std::size_t L8 = detail::euler_slot;
+        Scalar ey[3 * L8], ex[3 * L8];
+        for (std::size_t i = 0; i < 3 * L8; ++i) {
+            ey[i] = Scalar(0);
+            ex[i] = Scalar(1);
+        }
+        detail::two_bone_rotations<Scalar> iks[2];
+        for (std::size_t si = 0; si < 2; ++si)
+            if (lf[si].solve) {
+                const leg_points& p = lf[si].p;
+                iks[si] = detail::lock_leg_ik<Scalar>(p.hip, p.knee, p.ankle, p.toe, d[si], reach[si], len[si]);
+            }
+        for (std::size_t si = 0; si < 2; ++si)
+            if (lf[si].solve) leg_euler_args(m_legs[si], lf[si].R, iks[si], si, ey, ex);
+        detail::euler_nearest_batch<Scalar>(ey, ex, ang, sn, cs, out);
     }
 
     // The atan2 arguments of the new local rotations of hip, knee and ankle of leg si into lanes 2 k + si.
@@ -2099,12 +2233,21 @@ private:
     // leg_euler_args), lane-wise: bit-identical results where the compiler contracts no multiply-add (tested).
     using pv = detail::pair_v<Scalar>;
     using pmask = detail::pair_mask<Scalar>;
-    // What the IK and the new local rotations read: the world rotations (column-major) of the hip's parent, hip, knee
-    // and ankle, the world positions of hip, knee and ankle, and the toe and heel points.
+    // What the IK and the new local rotations read: the world rotations of the hip's parent, hip, knee and ankle (q =
+    // 0 to 3), the world positions of hip, knee, ankle, toe and heel point (j = 0 to 4), both legs, in the layout of
+    // col_fk: column c of rotation q in R[q][c], lanes (row 0 left, row 0 right, row 1 left, row 1 right, row 2 left,
+    // row 2 right, -, -), position j in P[j] likewise (x, y, z for the rows). rot() and pos() load one entry's pair.
     struct pair_frame {
-        pv R[4][9];
-        pv P[3][3];
-        pv toe[3], heel[3];
+        alignas(64) Scalar R[4][3][8];
+        alignas(64) Scalar P[5][8];
+        void rot(pv& v, int q, int e) const noexcept { detail::pair_load<Scalar>(v, &R[q][e / 3][2 * (e % 3)]); }
+        void pos(pv& v, int j, int i) const noexcept { detail::pair_load<Scalar>(v, &P[j][2 * i]); }
+        void set_rot(int q, const pv* m) noexcept {
+            for (int e = 0; e < 9; ++e) std::memcpy(&R[q][e / 3][2 * (e % 3)], &m[e], 2 * sizeof(Scalar));
+        }
+        void set_pos(int j, const pv* p) noexcept {
+            for (int i = 0; i < 3; ++i) std::memcpy(&P[j][2 * i], &p[i], 2 * sizeof(Scalar));
+        }
     };
     // chain_fk_fast and points() of both legs (the same axis orders, offsets side by side: m_pair_offset): the joints
     // above the hip one by one, then hip, knee and ankle unrolled, their shared axis order (m_leg_order) a template
@@ -2122,25 +2265,78 @@ private:
     template <int Order>
     void pair_fk_order(const mat3& r0, const vec3& p0, const Scalar* cs, const Scalar* sn, pair_frame& w) const noexcept {
         const leg& L = m_legs[0];
+#if defined(LOCO_COL_FK)
+        if constexpr (Order >= 0 && detail::col_block<Scalar>::available) {
+            if (L.hip == 1) {
+                col_fk<Order>(r0, p0, cs, sn, w);
+                return;
+            }
+        }
+#endif
         pv m[9], p[3];
         for (int e = 0; e < 9; ++e) detail::pair_splat<Scalar>(m[e], r0.data()[e]);
         for (int i = 0; i < 3; ++i) detail::pair_splat<Scalar>(p[i], p0[i]);
         const auto H = static_cast<std::size_t>(L.hip);
         if (H > 1) pair_above_hip(cs, sn, m, p);
-        for (int e = 0; e < 9; ++e) w.R[0][e] = m[e];
+        w.set_rot(0, m);
         for (std::size_t j = 0; j < 3; ++j) {
             pair_joint<Order>(H + j, cs, sn, m, p);
-            for (int e = 0; e < 9; ++e) w.R[j + 1][e] = m[e];
-            for (std::size_t i = 0; i < 3; ++i) w.P[j][i] = p[i];
+            w.set_rot(static_cast<int>(j) + 1, m);
+            w.set_pos(static_cast<int>(j), p);
         }
-        pv t[3], o[3];
+        pv t[3], o[3], q[3];
         for (std::size_t i = 0; i < 3; ++i) detail::pair_load_full<Scalar>(t[i], m_pair_toe[i]);
-        detail::pair_mv<Scalar>(w.R[3], t, o);
-        for (std::size_t i = 0; i < 3; ++i) w.toe[i] = w.P[2][i] + o[i];
+        detail::pair_mv<Scalar>(m, t, o);
+        for (std::size_t i = 0; i < 3; ++i) q[i] = p[i] + o[i];
+        w.set_pos(3, q);
         for (std::size_t i = 0; i < 3; ++i) detail::pair_load_full<Scalar>(t[i], m_pair_heel[i]);
-        detail::pair_mv<Scalar>(w.R[3], t, o);
-        for (std::size_t i = 0; i < 3; ++i) w.heel[i] = w.P[2][i] + o[i];
+        detail::pair_mv<Scalar>(m, t, o);
+        for (std::size_t i = 0; i < 3; ++i) q[i] = p[i] + o[i];
+        w.set_pos(4, q);
     }
+#if defined(LOCO_COL_FK)
+    // pair_fk_order for a chain whose hip is the root's child, both legs in the lanes of col_block vectors, one matrix
+    // column (three rows of two legs) in each: an elementary rotation is two multiplies and two multiply-adds on
+    // two columns instead of twelve on the six pairs it changes, the same lane-wise arithmetic (pair_joint,
+    // post_rotate_fixed); the columns and positions stored as they are (pair_frame's layout).
+    template <int Order>
+    void col_fk(const mat3& r0, const vec3& p0, const Scalar* cs, const Scalar* sn, pair_frame& w) const noexcept {
+        using C = typename detail::col_block<Scalar>::type;
+        const std::size_t H = static_cast<std::size_t>(m_legs[0].hip);
+        const Scalar* R = r0.data();
+        C col[3], pos, t[3], co[3], si[3];
+        for (int j = 0; j < 3; ++j)
+            col[j] = C{R[3 * j], R[3 * j], R[3 * j + 1], R[3 * j + 1], R[3 * j + 2], R[3 * j + 2], 0, 0};
+        pos = C{p0[0], p0[0], p0[1], p0[1], p0[2], p0[2], 0, 0};
+        for (int j = 0; j < 3; ++j) detail::lane_store(w.R[0][j], col[j]);
+        for (std::size_t j = 0; j < 3; ++j) {
+            const chain_joint& c = m_legs[0].joints[H + j];
+            for (std::size_t a = 0; a < 3; ++a) detail::col_of_pair<Scalar>(t[a], m_pair_offset[H + j][a]);
+            pos += col[0] * t[0] + col[1] * t[1] + col[2] * t[2];
+            for (std::size_t i = 0; i < 3; ++i) {
+                detail::col_broadcast<Scalar>(co[i], cs + c.lane + c.lane_stride * i);
+                detail::col_broadcast<Scalar>(si[i], sn + c.lane + c.lane_stride * i);
+            }
+            col_rotate<Order / 9>(col, co[0], si[0]);
+            col_rotate<Order / 3 % 3>(col, co[1], si[1]);
+            col_rotate<Order % 3>(col, co[2], si[2]);
+            for (std::size_t q = 0; q < 3; ++q) detail::lane_store(w.R[j + 1][q], col[q]);
+            detail::lane_store(w.P[j], pos);
+        }
+        for (std::size_t a = 0; a < 3; ++a) detail::col_of_pair<Scalar>(t[a], m_pair_toe[a]);
+        detail::lane_store(w.P[3], C(pos + (col[0] * t[0] + col[1] * t[1] + col[2] * t[2])));
+        for (std::size_t a = 0; a < 3; ++a) detail::col_of_pair<Scalar>(t[a], m_pair_heel[a]);
+        detail::lane_store(w.P[4], C(pos + (col[0] * t[0] + col[1] * t[1] + col[2] * t[2])));
+    }
+    // post_rotate_fixed on columns: m <- m R_axis(angle), columns (Axis + 1) % 3 and (Axis + 2) % 3 mixed.
+    template <int Axis, class C>
+    EIGEN_ALWAYS_INLINE static void col_rotate(C* m, const C& c, const C& s) noexcept {
+        constexpr int i = (Axis + 1) % 3, k = (Axis + 2) % 3;
+        const C a = m[i], b = m[k];
+        m[i] = c * a + s * b;
+        m[k] = c * b - s * a;
+    }
+#endif
     // The joints between the root and the hip (not inlined: the usual chain has none).
     EIGEN_DONT_INLINE void pair_above_hip(const Scalar* cs, const Scalar* sn, pv* m, pv* p) const noexcept {
         const auto H = static_cast<std::size_t>(m_legs[0].hip);
@@ -2172,33 +2368,37 @@ private:
         }
     }
     static void pair_points(const pair_frame& w, std::size_t si, leg_points& p) noexcept {
-        for (int i = 0; i < 3; ++i) {
-            p.hip[i] = w.P[0][i][si];
-            p.knee[i] = w.P[1][i][si];
-            p.ankle[i] = w.P[2][i][si];
-            p.toe[i] = w.toe[i][si];
-            p.heel[i] = w.heel[i][si];
+        for (std::size_t i = 0; i < 3; ++i) {
+            p.hip[i] = w.P[0][2 * i + si];
+            p.knee[i] = w.P[1][2 * i + si];
+            p.ankle[i] = w.P[2][2 * i + si];
+            p.toe[i] = w.P[3][2 * i + si];
+            p.heel[i] = w.P[4][2 * i + si];
         }
     }
     // Leg si of the pair as the per-leg path's frame (its fallback): the rotations leg_euler_args reads.
     void unpair(const pair_frame& w, std::size_t si, leg_frame& f) const noexcept {
         const int first = m_legs[0].hip - 1;
         for (std::size_t q = 0; q < 4; ++q)
-            for (int e = 0; e < 9; ++e) f.R[static_cast<std::size_t>(first) + q].data()[e] = w.R[q][e][si];
+            for (int e = 0; e < 9; ++e)
+                f.R[static_cast<std::size_t>(first) + q].data()[e] = w.R[q][e / 3][2 * static_cast<std::size_t>(e % 3) + si];
     }
     // detail::lock_leg_ik and leg_euler_args of both legs (d: the corrections, zero for a leg that does not solve;
     // its lanes are computed and not used). Returns false, having written nothing that is used, when a solving leg
     // meets a degenerate case of place_two_bone (no bend plane) or rotation_between (opposite directions): the
     // caller then takes the per-leg path. (create() admitted the pair only with bone lengths above place_two_bone's
     // tolerance.)
-    bool pair_solve(const pair_frame& w, const Scalar (&d)[2][2], const Scalar (&reach)[2], const bool (&solve)[2],
+    EIGEN_ALWAYS_INLINE bool pair_solve(const pair_frame& w, const Scalar (&d)[2][2], const Scalar (&reach)[2], const bool (&solve)[2],
                     detail::pair_euler_args<Scalar>& e) const noexcept {
-        const leg& L = m_legs[0];
-        const auto H = static_cast<std::size_t>(L.hip), K = static_cast<std::size_t>(L.knee),
-                   A = static_cast<std::size_t>(L.ankle);
-        const pv* hip = w.P[0];
-        const pv* knee = w.P[1];
-        const pv* ank = w.P[2];
+        pv hip[3], knee[3], ank[3], toe[3], R[4][9];
+        for (int i = 0; i < 3; ++i) {
+            w.pos(hip[i], 0, i);
+            w.pos(knee[i], 1, i);
+            w.pos(ank[i], 2, i);
+            w.pos(toe[i], 3, i);
+        }
+        for (int q = 0; q < 4; ++q)
+            for (int k = 0; k < 9; ++k) w.rot(R[q][k], q, k);
         pv dx, dy, rch, lens[7];
         detail::pair_load<Scalar>(dx, d[0][0], d[1][0]);
         detail::pair_load<Scalar>(dy, d[0][1], d[1][1]);
@@ -2209,7 +2409,7 @@ private:
         pv D1[9];
         detail::pair_terms<Scalar> T2;
         pmask bad;
-        detail::lock_leg_ik_pair<Scalar>(bad, hip, knee, ank, w.toe, dx, dy, rch, lens, D1, T2);
+        detail::lock_leg_ik_pair<Scalar>(bad, hip, knee, ank, toe, dx, dy, rch, lens, D1, T2);
         if (detail::pair_any<Scalar>(bad & live)) return false;
         // leg_euler_args.
 #if defined(__clang__) || __GNUC__ >= 12
@@ -2219,31 +2419,40 @@ private:
                 // C = D1 [R1 | R2] = [thigh | knee before the knee delta], S = T2 C = [* | shin], then hip and knee
                 // in one euler_args call (euler_args_packed).
                 pv B[9], C[9], S[9], X[9], Y[9];
-                for (int q = 0; q < 9; ++q) B[q] = __builtin_shufflevector(w.R[1][q], w.R[2][q], 0, 1, 4, 5);
+                for (int q = 0; q < 9; ++q) B[q] = __builtin_shufflevector(R[1][q], R[2][q], 0, 1, 4, 5);
                 detail::pair_mul<Scalar>(D1, B, C);
                 for (std::size_t j = 0; j < 3; ++j) detail::pair_between_apply<Scalar>(T2, C + 3 * j, S + 3 * j);
                 for (int q = 0; q < 9; ++q) {
-                    X[q] = __builtin_shufflevector(w.R[0][q], C[q], 0, 1, 4, 5);
+                    X[q] = __builtin_shufflevector(R[0][q], C[q], 0, 1, 4, 5);
                     Y[q] = __builtin_shufflevector(C[q], S[q], 0, 1, 6, 7);
                 }
-                detail::euler_args_packed<Scalar>(m_leg_order, X, Y, S, w.R[3], e);
+                detail::euler_args_packed<Scalar>(m_leg_order, X, Y, S, R[3], e);
                 e.packed = true;
                 return true;
             }
         }
 #endif
+        pair_euler(R, D1, T2, e);
+        return true;
+    }
+    // pair_solve's new local rotations and Euler arguments, one joint per pair (double; float when hip, knee and
+    // ankle have different axis orders), out of line: float's usual frame takes the packed path above.
+    EIGEN_DONT_INLINE void pair_euler(const pv (&R)[4][9], const pv* D1, const detail::pair_terms<Scalar>& T2,
+                                      detail::pair_euler_args<Scalar>& e) const noexcept {
+        const leg& L = m_legs[0];
+        const auto H = static_cast<std::size_t>(L.hip), K = static_cast<std::size_t>(L.knee),
+                   A = static_cast<std::size_t>(L.ankle);
         pv thigh[9], shin[9], tk[9];
-        detail::pair_mul<Scalar>(D1, w.R[1], thigh);
-        detail::pair_mul<Scalar>(D1, w.R[2], tk);
+        detail::pair_mul<Scalar>(D1, R[1], thigh);
+        detail::pair_mul<Scalar>(D1, R[2], tk);
         for (std::size_t j = 0; j < 3; ++j) detail::pair_between_apply<Scalar>(T2, tk + 3 * j, shin + 3 * j);
         if (m_leg_order >= 0) {  // one switch for the three joints
-            detail::euler_args_pair3<Scalar>(m_leg_order, w.R[0], thigh, shin, w.R[3], e);
+            detail::euler_args_pair3<Scalar>(m_leg_order, R[0], thigh, shin, R[3], e);
         } else {
-            detail::euler_args_pair<Scalar>(L.joints[H].order_code, w.R[0], thigh, e.y[0], e.x[0]);
+            detail::euler_args_pair<Scalar>(L.joints[H].order_code, R[0], thigh, e.y[0], e.x[0]);
             detail::euler_args_pair<Scalar>(L.joints[K].order_code, thigh, shin, e.y[1], e.x[1]);
-            detail::euler_args_pair<Scalar>(L.joints[A].order_code, shin, w.R[3], e.y[2], e.x[2]);
+            detail::euler_args_pair<Scalar>(L.joints[A].order_code, shin, R[3], e.y[2], e.x[2]);
         }
-        return true;
     }
 #endif
 
