@@ -12,6 +12,7 @@
 #include <atomic>
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <limits>
 #include <new>
 #include <random>
@@ -394,6 +395,50 @@ TEST_CASE_TEMPLATE("foot lock: the batched polynomial sin, cos and atan2 match t
     CHECK(a[8] == Scalar(0));
     CHECK(ap[8] == Scalar(0));
 }
+
+#if defined(LOCO_LANE_VECTORS)
+TEST_CASE_TEMPLATE("foot lock: the small-argument atan2 of the Euler deltas gives lane_atan2's bits", Scalar, float, double) {
+    // lane_atan2_small (taken when every lane of a block has x > 0 and |y| <= tan(pi/8) x) must return what
+    // lane_atan2 returns there, bit for bit (euler_nearest_block chooses between them per block): random
+    // arguments inside that cone, at its edge, signed zeros, tiny and subnormal y, and y below atan_tiny.
+    namespace d = loco::detail;
+    using V = typename d::lane_block<Scalar>::type;
+    constexpr std::size_t W = d::lane_block<Scalar>::width;
+    std::mt19937_64 rng(loco_test::logged_seed(2312, "small atan2"));
+    std::uniform_real_distribution<double> frac(-1, 1), len(-3, 3);
+    const Scalar t8 = d::atan2_tan_pi_8<Scalar>;
+    const Scalar tiny = std::numeric_limits<Scalar>::denorm_min();
+    std::size_t checked = 0, mismatches = 0;
+    for (int trial = 0; trial < 4000; ++trial) {
+        V y{}, x{}, general, small;
+        for (std::size_t l = 0; l < W; ++l) {
+            const Scalar xv = static_cast<Scalar>(std::pow(10.0, len(rng)));
+            Scalar yv = static_cast<Scalar>(frac(rng)) * t8 * xv;
+            switch ((trial + static_cast<int>(l)) % 8) {
+                case 0: yv = Scalar(0); break;
+                case 1: yv = -Scalar(0); break;
+                case 2: yv = (l % 2 ? -tiny : tiny); break;  // subnormal
+                case 3: yv = static_cast<Scalar>(frac(rng) * 1e-7) * xv; break;  // z below atan_tiny (float)
+                case 4: yv = (l % 2 ? -t8 : t8) * xv; break;  // the cone's edge
+                default: break;
+            }
+            if (!(std::abs(yv) <= t8 * xv)) yv = Scalar(0);
+            y[l] = yv;
+            x[l] = xv;
+        }
+        d::lane_atan2<Scalar>(y, x, general);
+        d::lane_atan2_small<Scalar>(y, x, small);
+        for (std::size_t l = 0; l < W; ++l) {
+            ++checked;
+            const Scalar g = general[l], sm = small[l];
+            mismatches += std::memcmp(&g, &sm, sizeof(Scalar)) != 0 ? 1 : 0;
+        }
+    }
+    MESSAGE(checked << " arguments, " << mismatches << " bit mismatches");
+    CHECK(checked == 4000 * W);
+    CHECK(mismatches == 0);
+}
+#endif
 
 TEST_CASE_TEMPLATE("foot lock: the trig-free two-bone IK rotations agree with skeleton/kinematics' two_bone_ik", Scalar, float, double) {
     using vec3 = typename loco::scalar_traits<Scalar>::vec3;

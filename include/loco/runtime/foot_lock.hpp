@@ -1962,30 +1962,6 @@ private:
         // (Scalar loads, lane inserts: the step has just written the channels with scalar stores, which a wider
         // load would wait for.)
         LV v[row_lanes / W];
-#if defined(LOCO_WIDE_FLOAT)
-        if constexpr (sizeof(Scalar) == sizeof(float) && W == 8 && row_lanes == 24) {
-            if (m_leg_base[0] >= 0 && m_leg_base[1] >= 0) {
-                const __m512 l = _mm512_maskz_loadu_ps(0x1ff, ch + m_leg_base[0]);
-                const __m512 r = _mm512_maskz_loadu_ps(0x1ff, ch + m_leg_base[1]);
-                const __m512i i01 = _mm512_setr_epi32(0, 16, 3, 19, 6, 22, 15, 15, 1, 17, 4, 20, 7, 23, 15, 15);
-                const __m512i i2 = _mm512_setr_epi32(2, 18, 5, 21, 8, 24, 15, 15, 15, 15, 15, 15, 15, 15, 15, 15);
-                const detail::wide_block w01 = (detail::wide_block)_mm512_permutex2var_ps(l, i01, r);
-                const detail::wide_block w2 = (detail::wide_block)_mm512_permutex2var_ps(l, i2, r);
-                v[0] = __builtin_shufflevector(w01, w01, 0, 1, 2, 3, 4, 5, 6, 7);
-                v[1] = __builtin_shufflevector(w01, w01, 8, 9, 10, 11, 12, 13, 14, 15);
-                v[2] = __builtin_shufflevector(w2, w2, 0, 1, 2, 3, 4, 5, 6, 7);
-            } else {
-                for (std::size_t o = 0; o < row_lanes; o += W) {
-                    LV x{};
-                    for (std::size_t l = 0; l < W; ++l) {
-                        const std::size_t lane = o + l, j = lane % L8, q = lane / L8;
-                        if (j < 6) x[l] = ch[static_cast<std::size_t>(m_main_dof[j & 1][3 * (j >> 1) + q])];
-                    }
-                    v[o / W] = x;
-                }
-            }
-        } else
-#endif
         for (std::size_t o = 0; o < row_lanes; o += W) {
             LV x{};  // lanes 6 and 7 of a row: no joint (slot 3 is empty)
             for (std::size_t l = 0; l < W; ++l) {
@@ -2242,6 +2218,12 @@ private:
         alignas(64) Scalar P[5][8];
         void rot(pv& v, int q, int e) const noexcept { detail::pair_load<Scalar>(v, &R[q][e / 3][2 * (e % 3)]); }
         void pos(pv& v, int j, int i) const noexcept { detail::pair_load<Scalar>(v, &P[j][2 * i]); }
+        // Float: (rotation q0's entry e, rotation q1's entry e) in lanes (0, 1), (2, 3), two 8-byte loads.
+        void rot_pair(pv& v, int q0, int q1, int e) const noexcept {
+            static_assert(sizeof(Scalar) == sizeof(float), "float's four-lane pairs");
+            std::memcpy(&v, &R[q0][e / 3][2 * (e % 3)], 2 * sizeof(Scalar));
+            std::memcpy(reinterpret_cast<char*>(&v) + 2 * sizeof(Scalar), &R[q1][e / 3][2 * (e % 3)], 2 * sizeof(Scalar));
+        }
         void set_rot(int q, const pv* m) noexcept {
             for (int e = 0; e < 9; ++e) std::memcpy(&R[q][e / 3][2 * (e % 3)], &m[e], 2 * sizeof(Scalar));
         }
@@ -2390,15 +2372,14 @@ private:
     // tolerance.)
     EIGEN_ALWAYS_INLINE bool pair_solve(const pair_frame& w, const Scalar (&d)[2][2], const Scalar (&reach)[2], const bool (&solve)[2],
                     detail::pair_euler_args<Scalar>& e) const noexcept {
-        pv hip[3], knee[3], ank[3], toe[3], R[4][9];
+        // (The rotations are loaded where they are used, not all at once: 36 pairs would not stay in registers.)
+        pv hip[3], knee[3], ank[3], toe[3];
         for (int i = 0; i < 3; ++i) {
             w.pos(hip[i], 0, i);
             w.pos(knee[i], 1, i);
             w.pos(ank[i], 2, i);
             w.pos(toe[i], 3, i);
         }
-        for (int q = 0; q < 4; ++q)
-            for (int k = 0; k < 9; ++k) w.rot(R[q][k], q, k);
         pv dx, dy, rch, lens[7];
         detail::pair_load<Scalar>(dx, d[0][0], d[1][0]);
         detail::pair_load<Scalar>(dy, d[0][1], d[1][1]);
@@ -2418,28 +2399,34 @@ private:
                 // Float: the pair vectors' idle lanes 2, 3 carry a second matrix (the same lane-wise arithmetic):
                 // C = D1 [R1 | R2] = [thigh | knee before the knee delta], S = T2 C = [* | shin], then hip and knee
                 // in one euler_args call (euler_args_packed).
-                pv B[9], C[9], S[9], X[9], Y[9];
-                for (int q = 0; q < 9; ++q) B[q] = __builtin_shufflevector(R[1][q], R[2][q], 0, 1, 4, 5);
+                pv B[9], C[9], S[9], X[9], Y[9], R3[9];
+                for (int q = 0; q < 9; ++q) w.rot_pair(B[q], 1, 2, q);
                 detail::pair_mul<Scalar>(D1, B, C);
                 for (std::size_t j = 0; j < 3; ++j) detail::pair_between_apply<Scalar>(T2, C + 3 * j, S + 3 * j);
                 for (int q = 0; q < 9; ++q) {
-                    X[q] = __builtin_shufflevector(R[0][q], C[q], 0, 1, 4, 5);
+                    pv r0;
+                    w.rot(r0, 0, q);
+                    X[q] = __builtin_shufflevector(r0, C[q], 0, 1, 4, 5);
                     Y[q] = __builtin_shufflevector(C[q], S[q], 0, 1, 6, 7);
+                    w.rot(R3[q], 3, q);
                 }
-                detail::euler_args_packed<Scalar>(m_leg_order, X, Y, S, R[3], e);
+                detail::euler_args_packed<Scalar>(m_leg_order, X, Y, S, R3, e);
                 e.packed = true;
                 return true;
             }
         }
 #endif
-        pair_euler(R, D1, T2, e);
+        pair_euler(w, D1, T2, e);
         return true;
     }
     // pair_solve's new local rotations and Euler arguments, one joint per pair (double; float when hip, knee and
     // ankle have different axis orders), out of line: float's usual frame takes the packed path above.
-    EIGEN_DONT_INLINE void pair_euler(const pv (&R)[4][9], const pv* D1, const detail::pair_terms<Scalar>& T2,
+    EIGEN_DONT_INLINE void pair_euler(const pair_frame& w, const pv* D1, const detail::pair_terms<Scalar>& T2,
                                       detail::pair_euler_args<Scalar>& e) const noexcept {
         const leg& L = m_legs[0];
+        pv R[4][9];
+        for (int q = 0; q < 4; ++q)
+            for (int k = 0; k < 9; ++k) w.rot(R[q][k], q, k);
         const auto H = static_cast<std::size_t>(L.hip), K = static_cast<std::size_t>(L.knee),
                    A = static_cast<std::size_t>(L.ankle);
         pv thigh[9], shin[9], tk[9];
