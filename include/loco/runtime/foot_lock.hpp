@@ -360,8 +360,9 @@ static_assert(trig_lanes % lane_block<double>::width == 0 && trig_lanes % lane_b
               "a lane block is a whole number of vector blocks");
 #if defined(__AVX512F__) && (defined(__clang__) || __GNUC__ >= 12)
 // Float with AVX-512: two 8-lane float blocks side by side in one 64-byte register (wide_block), for the foot
-// lock's batches of three rows (sin/cos: rows 0 and 1 in one, Euler: rows 0 and 2): the same lane-wise arithmetic in
-// two thirds of the instructions (float lane blocks stay 8 lanes, the rows' width).
+// lock's sin/cos batch of three rows (rows 0 and 1 in one): the same lane-wise arithmetic in two thirds of the
+// instructions (float lane blocks stay 8 lanes, the rows' width). (The Euler batch's rows 0 and 2 joined the same
+// way made the frame slower: the shuffles sit on its last stage.)
 #define LOCO_WIDE_FLOAT 1
 typedef float wide_block __attribute__((vector_size(64)));
 #endif
@@ -2145,9 +2146,8 @@ private:
         }
     }
 
-    // run_legs' parts off the paired path's frame, out of line so that its code stays compact (the processor's
-    // decoded-instruction cache holds the whole frame of a controller step with the lock only when it is small):
-    // the sin/cos batch through memory (joints above the hip with rotation channels, or an angle out of
+    // run_legs' parts off the paired path's frame, out of line so that the frame's code stays compact (measured:
+    // about 3 points of a step's cost with the lock, float, 8 alternating rounds): the sin/cos batch through memory (joints above the hip with rotation channels, or an angle out of
     // batch_in_registers' range), the per-leg forward kinematics and the per-leg IK, Euler arguments and batch.
     EIGEN_DONT_INLINE void sincos_batch(const Scalar* ch, Scalar* ang, Scalar* sn, Scalar* cs) const noexcept {
         constexpr std::size_t L8 = detail::euler_slot;
@@ -2350,12 +2350,13 @@ private:
         }
     }
     static void pair_points(const pair_frame& w, std::size_t si, leg_points& p) noexcept {
-        for (std::size_t i = 0; i < 3; ++i) {
-            p.hip[i] = w.P[0][2 * i + si];
-            p.knee[i] = w.P[1][2 * i + si];
-            p.ankle[i] = w.P[2][2 * i + si];
-            p.toe[i] = w.P[3][2 * i + si];
-            p.heel[i] = w.P[4][2 * i + si];
+        for (int i = 0; i < 3; ++i) {
+            const std::size_t l = 2 * static_cast<std::size_t>(i) + si;
+            p.hip[i] = w.P[0][l];
+            p.knee[i] = w.P[1][l];
+            p.ankle[i] = w.P[2][l];
+            p.toe[i] = w.P[3][l];
+            p.heel[i] = w.P[4][l];
         }
     }
     // Leg si of the pair as the per-leg path's frame (its fallback): the rotations leg_euler_args reads.
