@@ -524,7 +524,8 @@ struct col_block<double> {
     static constexpr bool available = false;  // two registers (or no 128-bit broadcast): no gain over the pairs
 #endif
 };
-// v = (p[0], p[1]) in every pair of lanes (a cosine or sine of both legs from the sin/cos batch).
+// v = (p[0], p[1]) in every pair of lanes: a cosine or sine of both legs from the sin/cos batch, or an offset
+// component of both legs from a pair_width table (whose first two lanes are left, right).
 // One broadcast load (vbroadcastsd, vbroadcastf64x2: no shuffle).
 template <class Scalar>
 EIGEN_ALWAYS_INLINE void col_broadcast(typename col_block<Scalar>::type& v, const Scalar* p) noexcept {
@@ -536,15 +537,6 @@ EIGEN_ALWAYS_INLINE void col_broadcast(typename col_block<Scalar>::type& v, cons
 #else
         v = typename col_block<Scalar>::type{} + p[0];  // not used (col_block<double>::available is false)
 #endif
-    }
-}
-// v = a pair_width table entry (left, right, ...) in every pair of lanes (an offset component of both legs).
-template <class Scalar>
-EIGEN_ALWAYS_INLINE void col_of_pair(typename col_block<Scalar>::type& v, const Scalar* p) noexcept {
-    if constexpr (sizeof(Scalar) == sizeof(float)) {
-        v = (typename col_block<Scalar>::type)_mm256_broadcast_ps(reinterpret_cast<const __m128*>(p));
-    } else {
-        col_broadcast<Scalar>(v, p);
     }
 }
 #endif
@@ -704,12 +696,24 @@ void fast_atan2_portable(const Scalar* y, const Scalar* x, Scalar* a, std::size_
 }
 
 #if defined(LOCO_LANE_VECTORS)
+// p = P(z^2) with atan z = z p (fast_atan2_portable's polynomial; t = z 0 below atan_tiny in float), lane-wise:
+// shared by lane_atan2 and lane_atan2_small, so that both give the same bits for the same z.
+template <class Scalar, class V>
+EIGEN_ALWAYS_INLINE void lane_atan_poly(const V& z, V& p) noexcept {
+    constexpr int terms = fast_trig<Scalar>::atan_terms;
+    constexpr const double* coef = terms == 6 ? fast_atan_coef_float : fast_atan_coef_double;
+    V t = z * z;
+    if constexpr (sizeof(Scalar) == sizeof(float)) {  // atan_tiny
+        V az;
+        lane_abs<Scalar>(az, z);
+        t = az < atan_tiny<Scalar> ? z * Scalar(0) : t;
+    }
+    poly_estrin<terms, Scalar>(t, coef, p);
+}
 // fast_atan2_portable's arithmetic on one lane block (or a wide_block): v = atan2(yy, xx).
 template <class Scalar, class V>
 EIGEN_ALWAYS_INLINE void lane_atan2(const V& yy, const V& xx, V& v) noexcept {
     using T = scalar_traits<Scalar>;
-    constexpr int terms = fast_trig<Scalar>::atan_terms;
-    constexpr const double* coef = terms == 6 ? fast_atan_coef_float : fast_atan_coef_double;
     constexpr Scalar tan_pi_8 = atan2_tan_pi_8<Scalar>;
     constexpr atan2_octant<Scalar> c{};
     V ax, ay;
@@ -730,14 +734,8 @@ EIGEN_ALWAYS_INLINE void lane_atan2(const V& yy, const V& xx, V& v) noexcept {
         const V num = big ? mn - mx : mn, den = big ? mn + mxs : mxs;
         z = positive ? num / den : V{};
     }
-    V t = z * z;
-    if constexpr (sizeof(Scalar) == sizeof(float)) {  // atan_tiny
-        V az;
-        lane_abs<Scalar>(az, z);
-        t = az < atan_tiny<Scalar> ? z * Scalar(0) : t;
-    }
     V p;
-    poly_estrin<terms, Scalar>(t, coef, p);
+    lane_atan_poly<Scalar>(z, p);
     const auto y_major = ay > ax, x_neg = xx < Scalar(0), y_neg = yy < Scalar(0);
     const V base = big ? (x_neg ? V{} + c.three_quarter_pi : V{} + c.quarter_pi)
                        : (y_major ? V{} + T::half_pi : (x_neg ? V{} + T::pi : V{}));
@@ -751,17 +749,9 @@ EIGEN_ALWAYS_INLINE void lane_atan2(const V& yy, const V& xx, V& v) noexcept {
 // after (exact), and its t = z^2 or (below atan_tiny) z 0, a zero either way.
 template <class Scalar, class V>
 EIGEN_ALWAYS_INLINE void lane_atan2_small(const V& yy, const V& xx, V& v) noexcept {
-    constexpr int terms = fast_trig<Scalar>::atan_terms;
-    constexpr const double* coef = terms == 6 ? fast_atan_coef_float : fast_atan_coef_double;
     const V z = yy / xx;
-    V t = z * z;
-    if constexpr (sizeof(Scalar) == sizeof(float)) {  // atan_tiny
-        V az;
-        lane_abs<Scalar>(az, z);
-        t = az < atan_tiny<Scalar> ? z * Scalar(0) : t;
-    }
     V p;
-    poly_estrin<terms, Scalar>(t, coef, p);
+    lane_atan_poly<Scalar>(z, p);
     const V zero{};
     v = (yy < Scalar(0) ? -zero : zero) + z * p;
 }
@@ -801,15 +791,15 @@ EIGEN_ALWAYS_INLINE void euler_nearest_block(const typename lane_block<Scalar>::
     constexpr Scalar inv_two_pi = Scalar(0.159154943091895335768883763372514362);
     V dq[3], ry[3], rx[3];
     using B = decltype(V{} < V{});
-    B wide{};
+    B reduce{};  // a lane outside lane_atan2_small's cone
     for (std::size_t q = 0; q < 3; ++q) {
         ry[q] = y[q] * cn[q] - x[q] * sn[q];
         rx[q] = x[q] * cn[q] + y[q] * sn[q];
         V ay;
         lane_abs<Scalar>(ay, ry[q]);
-        wide |= ~(ay <= atan2_tan_pi_8<Scalar> * rx[q]) | ~(rx[q] > Scalar(0));
+        reduce |= ~(ay <= atan2_tan_pi_8<Scalar> * rx[q]) | ~(rx[q] > Scalar(0));
     }
-    if (lane_any<Scalar>(wide)) {
+    if (lane_any<Scalar>(reduce)) {
         for (std::size_t q = 0; q < 3; ++q) lane_atan2<Scalar>(ry[q], rx[q], dq[q]);
     } else {
         for (std::size_t q = 0; q < 3; ++q) lane_atan2_small<Scalar>(ry[q], rx[q], dq[q]);
@@ -2293,7 +2283,7 @@ private:
         for (int j = 0; j < 3; ++j) detail::lane_store(w.R[0][j], col[j]);
         for (std::size_t j = 0; j < 3; ++j) {
             const chain_joint& c = m_legs[0].joints[H + j];
-            for (std::size_t a = 0; a < 3; ++a) detail::col_of_pair<Scalar>(t[a], m_pair_offset[H + j][a]);
+            for (std::size_t a = 0; a < 3; ++a) detail::col_broadcast<Scalar>(t[a], m_pair_offset[H + j][a]);
             pos += col[0] * t[0] + col[1] * t[1] + col[2] * t[2];
             for (std::size_t i = 0; i < 3; ++i) {
                 detail::col_broadcast<Scalar>(co[i], cs + c.lane + c.lane_stride * i);
@@ -2305,9 +2295,9 @@ private:
             for (std::size_t q = 0; q < 3; ++q) detail::lane_store(w.R[j + 1][q], col[q]);
             detail::lane_store(w.P[j], pos);
         }
-        for (std::size_t a = 0; a < 3; ++a) detail::col_of_pair<Scalar>(t[a], m_pair_toe[a]);
+        for (std::size_t a = 0; a < 3; ++a) detail::col_broadcast<Scalar>(t[a], m_pair_toe[a]);
         detail::lane_store(w.P[3], C(pos + (col[0] * t[0] + col[1] * t[1] + col[2] * t[2])));
-        for (std::size_t a = 0; a < 3; ++a) detail::col_of_pair<Scalar>(t[a], m_pair_heel[a]);
+        for (std::size_t a = 0; a < 3; ++a) detail::col_broadcast<Scalar>(t[a], m_pair_heel[a]);
         detail::lane_store(w.P[4], C(pos + (col[0] * t[0] + col[1] * t[1] + col[2] * t[2])));
     }
     // post_rotate_fixed on columns: m <- m R_axis(angle), columns (Axis + 1) % 3 and (Axis + 2) % 3 mixed.
