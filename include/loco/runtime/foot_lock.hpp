@@ -1353,12 +1353,18 @@ EIGEN_ALWAYS_INLINE void lock_leg_ik_pair(pair_mask<Scalar>& bad, const pair_v<S
     V htn2;
     pair_dot<Scalar>(htn2, ht, ht);
     const M over = htn2 > reach * reach;
+    // place_two_bone's t = target - hip and d^2 = t.t: ht and htn2 unless the target was pulled back.
+    V tt[3] = {ht[0], ht[1], ht[2]}, d2 = htn2;
     if (pair_any<Scalar>(over)) {  // rare: kept off the dependency chain of the usual frame
         V dist;
         pair_sqrt<Scalar>(dist, htn2);
         const M pull = over & (dist > reach) & (dist > Scalar(0));
         const V scale = reach / dist;
-        for (std::size_t i = 0; i < 3; ++i) tg[i] = pull ? hip[i] + ht[i] * scale : tg[i];
+        for (std::size_t i = 0; i < 3; ++i) {
+            tg[i] = pull ? hip[i] + ht[i] * scale : tg[i];
+            tt[i] = tg[i] - hip[i];
+        }
+        pair_dot<Scalar>(d2, tt, tt);
     }
     V axis[3], pole[3];
     for (std::size_t i = 0; i < 3; ++i) {
@@ -1375,14 +1381,9 @@ EIGEN_ALWAYS_INLINE void lock_leg_ik_pair(pair_mask<Scalar>& bad, const pair_v<S
         pole[i] += Scalar(1e-3) * (toe[i] - ank[i]);
     }
     // two_bone_ik_rotations: place_two_bone, then the two deltas.
-    V u1[3], tt[3];
-    for (std::size_t i = 0; i < 3; ++i) {
-        u1[i] = knee[i] - hip[i];
-        tt[i] = tg[i] - hip[i];
-    }
+    V u1[3];
+    for (std::size_t i = 0; i < 3; ++i) u1[i] = knee[i] - hip[i];
     const Scalar tiny = scalar_traits<Scalar>::length_tolerance();
-    V d2;
-    pair_dot<Scalar>(d2, tt, tt);
     V dd;
     pair_sqrt<Scalar>(dd, d2);
     const M valid = (dd > tiny) & (dd <= std::numeric_limits<Scalar>::max());
