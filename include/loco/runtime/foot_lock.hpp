@@ -2088,7 +2088,7 @@ private:
         if (paired) {
             const bool solve[2] = {lf[0].solve, lf[1].solve};
             detail::pair_euler_args<Scalar> e;
-            solved = Path != foot_lock_path::paired_fallback && pair_solve(pf, st, reach, solve, e);
+            solved = Path != foot_lock_path::paired_fallback && pair_solve(pf, st, d, reach, solve, e);
             rep.paired = solved;
             if (solved) {
                 // The Euler batch from the pairs in registers (its rows built by shuffles, not read back from
@@ -2363,13 +2363,14 @@ private:
             for (int e = 0; e < 9; ++e)
                 f.R[static_cast<std::size_t>(first) + q].data()[e] = w.R[q][e / 3][2 * static_cast<std::size_t>(e % 3) + si];
     }
-    // detail::lock_leg_ik and leg_euler_args of both legs (the corrections from pair_corrections, after update_state;
-    // a leg that does not solve has its lanes computed and not used). Returns false, having written nothing that is used, when a solving leg
+    // detail::lock_leg_ik and leg_euler_args of both legs (d: update_state's corrections, read as they are in double
+    // and recomputed by pair_corrections in float; a leg that does not solve has its lanes computed and not used). Returns false, having written nothing that is used, when a solving leg
     // meets a degenerate case of place_two_bone (no bend plane) or rotation_between (opposite directions): the
     // caller then takes the per-leg path. (create() admitted the pair only with bone lengths above place_two_bone's
     // tolerance.)
-    EIGEN_ALWAYS_INLINE bool pair_solve(const pair_frame& w, const foot_lock_state<Scalar>& st, const Scalar (&reach)[2],
-                                        const bool (&solve)[2], detail::pair_euler_args<Scalar>& e) const noexcept {
+    EIGEN_ALWAYS_INLINE bool pair_solve(const pair_frame& w, const foot_lock_state<Scalar>& st, const Scalar (&d)[2][2],
+                                        const Scalar (&reach)[2], const bool (&solve)[2],
+                                        detail::pair_euler_args<Scalar>& e) const noexcept {
         // (The rotations are loaded where they are used, not all at once: 36 pairs would not stay in registers.)
         pv hip[3], knee[3], ank[3], toe[3];
         for (int i = 0; i < 3; ++i) {
@@ -2379,7 +2380,13 @@ private:
             w.pos(toe[i], 3, i);
         }
         pv dx, dy, rch, lens[7];
-        pair_corrections(w, st, dx, dy);
+        if constexpr (sizeof(Scalar) == sizeof(float)) {
+            pair_corrections(w, st, dx, dy);
+        } else {  // d[0][0] and d[1][0] are not adjacent: two scalar loads, nothing to stall (and fewer instructions)
+            (void)st;
+            detail::pair_load<Scalar>(dx, d[0][0], d[1][0]);
+            detail::pair_load<Scalar>(dy, d[0][1], d[1][1]);
+        }
         detail::pair_load<Scalar>(rch, reach[0], reach[1]);
         for (std::size_t i = 0; i < 7; ++i) detail::pair_load_full<Scalar>(lens[i], m_pair_len[i]);
         pmask live;
@@ -2416,14 +2423,15 @@ private:
         pair_euler(w, D1, T2, e);
         return true;
     }
-    // The corrections (d_x, d_y) of both legs that update_state has just written into its d, recomputed from the pair
-    // frame and the feet's new state, the same arithmetic (so the same bits): a locked foot's anchor minus its
+    // Float: the corrections (d_x, d_y) of both legs that update_state has just written into its d, recomputed from
+    // the pair frame and the feet's new state, the same arithmetic (so the same bits): a locked foot's anchor minus its
     // support point (toe or heel), a releasing foot's offset times fade (a free foot's lanes are not used). The IK
     // reads them here instead of from update_state's d, which reaches it through scalar stores and loads after the
     // points of the pair frame have been read back one by one: a chain of memory round trips between the forward
     // kinematics and the IK, the last of them a 16-byte load over four scalar stores, which waits for them to reach
     // the cache. The frame is bound by its dependency chain (measured, bench_foot_lock: foot_lock_only float
-    // 177 -> 169 ns, a step with the lock 516 -> 508 ns).
+    // 177 -> 169 ns, a step with the lock 516 -> 508 ns). (Double reads d itself: its pair of d[0][0], d[1][0] is
+    // two scalar loads, and the recomputation made its step slower, +1 to +2 points of lock share.)
     static void pair_corrections(const pair_frame& w, const foot_lock_state<Scalar>& st, pv& dx, pv& dy) noexcept {
         const foot_lock_foot<Scalar>& l = st.feet[0];
         const foot_lock_foot<Scalar>& r = st.feet[1];
