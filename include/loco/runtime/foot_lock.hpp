@@ -2364,10 +2364,10 @@ private:
                 f.R[static_cast<std::size_t>(first) + q].data()[e] = w.R[q][e / 3][2 * static_cast<std::size_t>(e % 3) + si];
     }
     // detail::lock_leg_ik and leg_euler_args of both legs (d: update_state's corrections, read as they are in double
-    // and recomputed by pair_corrections in float; a leg that does not solve has its lanes computed and not used). Returns false, having written nothing that is used, when a solving leg
-    // meets a degenerate case of place_two_bone (no bend plane) or rotation_between (opposite directions): the
-    // caller then takes the per-leg path. (create() admitted the pair only with bone lengths above place_two_bone's
-    // tolerance.)
+    // and recomputed by pair_corrections in float; a leg that does not solve has its lanes computed and not used).
+    // Returns false, having written nothing that is used, when a solving leg meets a degenerate case of
+    // place_two_bone (no bend plane) or rotation_between (opposite directions): the caller then takes the per-leg
+    // path. (create() admitted the pair only with bone lengths above place_two_bone's tolerance.)
     EIGEN_ALWAYS_INLINE bool pair_solve(const pair_frame& w, const foot_lock_state<Scalar>& st, const Scalar (&d)[2][2],
                                         const Scalar (&reach)[2], const bool (&solve)[2],
                                         detail::pair_euler_args<Scalar>& e) const noexcept {
