@@ -283,6 +283,23 @@ TEST_CASE_TEMPLATE("foot lock: bad input writes nothing; create() names what is 
     CHECK(ch == copy);
     const auto rep2 = fx.lock->apply(fls, b, Scalar(0.5), Scalar(0.01), root, loco::span<Scalar>(ch.data(), ch.size() - 1));
     CHECK_FALSE(rep2.applied);
+    // The in-place form resets every field of the report it is given, also when it does nothing.
+    loco::foot_lock_report<Scalar> stale;
+    stale.mode = {{loco::foot_lock_mode::locked, loco::foot_lock_mode::releasing}};
+    stale.stance = {{true, true}};
+    stale.correction = {{Scalar(0.25), Scalar(0.5)}};
+    stale.released = {{loco::foot_lock_release::reach, loco::foot_lock_release::max_correction}};
+    stale.applied = stale.paired = true;
+    fx.lock->apply(stale, fls, b, std::numeric_limits<Scalar>::quiet_NaN(), Scalar(0.01), root, loco::span<Scalar>(ch));
+    CHECK_FALSE(stale.applied);
+    CHECK_FALSE(stale.paired);
+    for (std::size_t si = 0; si < 2; ++si) {
+        CHECK(stale.mode[si] == loco::foot_lock_mode::free);
+        CHECK_FALSE(stale.stance[si]);
+        CHECK(stale.correction[si] == Scalar(0));
+        CHECK(stale.released[si] == loco::foot_lock_release::none);
+    }
+    CHECK(ch == copy);
     // A library without a hierarchy cannot be locked.
     auto d = fx.lib.data();
     d.skeleton.hierarchy = loco::skeleton();
@@ -590,8 +607,10 @@ TEST_CASE_TEMPLATE("foot lock: both legs side by side (the paired path) give the
     loco::controller_context<Scalar> ctx;
     REQUIRE(fx.ctrl->resize(ctx));
     loco::foot_lock_state<Scalar> ref;  // the per-leg path's state, which every frame starts from
-    std::vector<Scalar> ch(fx.lib.dof_count(), Scalar(0)), a, b, c;
+    std::vector<Scalar> ch(fx.lib.dof_count(), Scalar(0)), a, b, c, e;
     loco::root_transform<Scalar> root;
+    loco::foot_lock_report<Scalar> last;  // the previous frame's report: what the in-place form is handed
+    last.applied = last.paired = true;
     const Scalar dt = Scalar(1) / Scalar(60);
     const double tol = std::is_same<Scalar, float>::value ? 2e-5 : 1e-12;  // rad; where multiply-adds are contracted
     std::size_t both_solved = 0, paired_frames = 0, identical = 0, compared = 0;
@@ -603,9 +622,38 @@ TEST_CASE_TEMPLATE("foot lock: both legs side by side (the paired path) give the
             if (sg.t <= t) cmd = sg;
         const auto rep = fx.ctrl->step(ctx, dt, {{Scalar(cmd.v), Scalar(cmd.omega), Scalar(cmd.v_lateral)}},
                                        loco::span<Scalar>(ch), root);
-        a = b = c = ch;
-        loco::foot_lock_state<Scalar> sa = ref, sc = ref;
+        a = b = c = e = ch;
+        loco::foot_lock_state<Scalar> sa = ref, sc = ref, se = ref;
         const auto ra = fx.lock->apply(sa, rep.blend, rep.phase, dt, root, loco::span<Scalar>(a));
+        // The in-place form (controller::step's) gives the same report, state and pose, from a report left over.
+        loco::foot_lock_report<Scalar> re = last;
+        fx.lock->apply(re, se, rep.blend, rep.phase, dt, root, loco::span<Scalar>(e));
+        CHECK(e == a);
+        CHECK(se.started == sa.started);
+        for (std::size_t si = 0; si < 2; ++si) {
+            const auto &x = se.feet[si], &y = sa.feet[si];
+            CHECK(x.mode == y.mode);
+            CHECK(x.stance == y.stance);
+            CHECK(x.blocked == y.blocked);
+            CHECK(x.toe_support == y.toe_support);
+            CHECK(x.last_release == y.last_release);
+            for (std::size_t k = 0; k < 3; ++k) CHECK(x.anchor[k] == y.anchor[k]);
+            for (std::size_t k = 0; k < 2; ++k) {
+                CHECK(x.offset[k] == y.offset[k]);
+                CHECK(x.applied[k] == y.applied[k]);
+            }
+            CHECK(x.fade == y.fade);
+            CHECK(x.release_elapsed == y.release_elapsed);
+        }
+        CHECK(re.applied);
+        CHECK(re.paired == ra.paired);
+        for (std::size_t si = 0; si < 2; ++si) {
+            CHECK(re.mode[si] == ra.mode[si]);
+            CHECK(re.stance[si] == ra.stance[si]);
+            CHECK(re.correction[si] == ra.correction[si]);
+            CHECK(re.released[si] == ra.released[si]);
+        }
+        last = ra;
         const auto rb = fx.lock->apply_path(loco::foot_lock_path::per_leg, ref, rep.blend, rep.phase, dt, root, loco::span<Scalar>(b));
         const auto rc = fx.lock->apply_path(loco::foot_lock_path::paired_fallback, sc, rep.blend, rep.phase, dt, root,
                                             loco::span<Scalar>(c));

@@ -322,8 +322,8 @@ private:
             const auto map = m_lib->joint_dof_map();
             for (std::size_t j = 0; j < map.size(); ++j)
                 channels[static_cast<std::size_t>(map[j])] = out[root_residual_channels + j];
-            if (m_foot_lock_on)
-                rep.foot_lock = m_foot_lock.apply(ctx.m_foot_lock, b, phi, dt, root, span<Scalar>(channels, m_lib->dof_count()));
+            if (m_foot_lock_on)  // the report written in place (foot_lock::apply(rep, ...): a copy would stall)
+                m_foot_lock.apply(rep.foot_lock, ctx.m_foot_lock, b, phi, dt, root, span<Scalar>(channels, m_lib->dof_count()));
             if (m_options.fill_root_channels) write_root_channels(root, span<Scalar>(channels, m_lib->dof_count()));
         } else if (m_foot_lock_on) {
             m_foot_lock.skip(ctx.m_foot_lock, b, phi, dt);

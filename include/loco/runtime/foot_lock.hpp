@@ -1621,14 +1621,31 @@ public:
                                    const root_transform<Scalar>& root, span<Scalar> channels) const noexcept {
         return apply_path(foot_lock_path::automatic, st, b, phase, dt, root, channels);
     }
+    // apply() with its report written into `rep` (every field) instead of returned: for a caller that keeps the
+    // report inside a larger struct, as controller::step does in step_report::foot_lock. (Assigning the returned
+    // report there copied it with a 16-byte load over its byte-sized fields just written one by one, which cannot
+    // take their values from the stores and waits for them to reach the cache: measured ~12 ns of a float step with
+    // the lock, bench_foot_lock.)
+    void apply(foot_lock_report<Scalar>& rep, foot_lock_state<Scalar>& st, const blend_weights<Scalar>& b, Scalar phase,
+               Scalar dt, const root_transform<Scalar>& root, span<Scalar> channels) const noexcept {
+        apply_path(rep, foot_lock_path::automatic, st, b, phase, dt, root, channels);
+    }
     // apply() with the computation chosen (foot_lock_path): the reference and the fallback of the paired path, for
     // the tests and the benchmark. Same contract as apply(); foot_lock_path::automatic is apply().
     foot_lock_report<Scalar> apply_path(foot_lock_path path, foot_lock_state<Scalar>& st, const blend_weights<Scalar>& b,
                                         Scalar phase, Scalar dt, const root_transform<Scalar>& root,
                                         span<Scalar> channels) const noexcept {
         foot_lock_report<Scalar> rep;
+        apply_path(rep, path, st, b, phase, dt, root, channels);
+        return rep;
+    }
+    // apply_path() writing its report into `rep` (every field), as apply(rep, ...).
+    void apply_path(foot_lock_report<Scalar>& rep, foot_lock_path path, foot_lock_state<Scalar>& st,
+                    const blend_weights<Scalar>& b, Scalar phase, Scalar dt, const root_transform<Scalar>& root,
+                    span<Scalar> channels) const noexcept {
+        rep = foot_lock_report<Scalar>{};
         if (!m_lib || channels.size() < m_dofs || !std::isfinite(phase) || !std::isfinite(dt) || !root.position.allFinite())
-            return rep;
+            return;
         if (dt < Scalar(0)) dt = Scalar(0);
         if (path == foot_lock_path::per_leg)
             run_legs<foot_lock_path::per_leg>(st, b, phase, dt, root, channels.data(), rep);
@@ -1638,7 +1655,6 @@ public:
             run_legs<foot_lock_path::automatic>(st, b, phase, dt, root, channels.data(), rep);
         st.started = true;
         rep.applied = true;
-        return rep;
     }
     // Whether both legs have the same chain structure, so that apply() may compute them side by side in the lanes
     // of a two-lane vector (with g++ and clang, unless LOCO_NO_LANE_VECTORS).
