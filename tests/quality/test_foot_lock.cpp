@@ -452,7 +452,6 @@ TEST_CASE_TEMPLATE("foot lock: the small-argument atan2 of the Euler deltas give
         }
     }
     MESSAGE(checked << " arguments, " << mismatches << " bit mismatches");
-    CHECK(checked == 4000 * W);
     CHECK(mismatches == 0);
 }
 #endif

@@ -2104,7 +2104,7 @@ private:
         if (paired) {
             const bool solve[2] = {lf[0].solve, lf[1].solve};
             detail::pair_euler_args<Scalar> e;
-            solved = Path != foot_lock_path::paired_fallback && pair_solve(pf, st, d, reach, solve, e);
+            solved = Path != foot_lock_path::paired_fallback && pair_solve(pf, d, reach, solve, e);
             rep.paired = solved;
             if (solved) {
                 // The Euler batch from the pairs in registers (its rows built by shuffles, not read back from
@@ -2160,8 +2160,9 @@ private:
     }
 
     // run_legs' parts off the paired path's frame, out of line so that the frame's code stays compact (measured:
-    // about 3 points of a step's cost with the lock, float, 8 alternating rounds): the sin/cos batch through memory (joints above the hip with rotation channels, or an angle out of
-    // batch_in_registers' range), the per-leg forward kinematics and the per-leg IK, Euler arguments and batch.
+    // about 3 points of a step's cost with the lock, float, 8 alternating rounds): the sin/cos batch through memory
+    // (joints above the hip with rotation channels, or an angle out of batch_in_registers' range), the per-leg
+    // forward kinematics and the per-leg IK, Euler arguments and batch.
     EIGEN_DONT_INLINE void sincos_batch(const Scalar* ch, Scalar* ang, Scalar* sn, Scalar* cs) const noexcept {
         constexpr std::size_t L8 = detail::euler_slot;
         for (std::size_t i = 0; i < m_angle_lanes; ++i) ang[i] = Scalar(0);
@@ -2379,14 +2380,13 @@ private:
             for (int e = 0; e < 9; ++e)
                 f.R[static_cast<std::size_t>(first) + q].data()[e] = w.R[q][e / 3][2 * static_cast<std::size_t>(e % 3) + si];
     }
-    // detail::lock_leg_ik and leg_euler_args of both legs (d: update_state's corrections, read as they are in double
-    // and recomputed by pair_corrections in float; a leg that does not solve has its lanes computed and not used).
+    // detail::lock_leg_ik and leg_euler_args of both legs (d: update_state's corrections, zero for a leg that does not
+    // solve; its lanes are computed and not used).
     // Returns false, having written nothing that is used, when a solving leg meets a degenerate case of
     // place_two_bone (no bend plane) or rotation_between (opposite directions): the caller then takes the per-leg
     // path. (create() admitted the pair only with bone lengths above place_two_bone's tolerance.)
-    EIGEN_ALWAYS_INLINE bool pair_solve(const pair_frame& w, const foot_lock_state<Scalar>& st, const Scalar (&d)[2][2],
-                                        const Scalar (&reach)[2], const bool (&solve)[2],
-                                        detail::pair_euler_args<Scalar>& e) const noexcept {
+    EIGEN_ALWAYS_INLINE bool pair_solve(const pair_frame& w, const Scalar (&d)[2][2], const Scalar (&reach)[2],
+                                        const bool (&solve)[2], detail::pair_euler_args<Scalar>& e) const noexcept {
         // (The rotations are loaded where they are used, not all at once: 36 pairs would not stay in registers.)
         pv hip[3], knee[3], ank[3], toe[3];
         for (int i = 0; i < 3; ++i) {
@@ -2396,13 +2396,11 @@ private:
             w.pos(toe[i], 3, i);
         }
         pv dx, dy, rch, lens[7];
-        if constexpr (sizeof(Scalar) == sizeof(float)) {
-            pair_corrections(w, st, dx, dy);
-        } else {  // d[0][0] and d[1][0] are not adjacent: two scalar loads, nothing to stall (and fewer instructions)
-            (void)st;
-            detail::pair_load<Scalar>(dx, d[0][0], d[1][0]);
-            detail::pair_load<Scalar>(dy, d[0][1], d[1][1]);
-        }
+        // d with a load per entry: update_state has just written them one by one, and g++ read float's four as one
+        // 16-byte vector, which cannot take their values from the stores and waits for them to reach the cache
+        // (a store-forwarding stall on the frame's dependency chain: foot_lock_only float 177 -> 169 ns).
+        detail::pair_load<Scalar>(dx, detail::separate_load(d[0][0]), detail::separate_load(d[1][0]));
+        detail::pair_load<Scalar>(dy, detail::separate_load(d[0][1]), detail::separate_load(d[1][1]));
         detail::pair_load<Scalar>(rch, reach[0], reach[1]);
         for (std::size_t i = 0; i < 7; ++i) detail::pair_load_full<Scalar>(lens[i], m_pair_len[i]);
         pmask live;
@@ -2438,41 +2436,6 @@ private:
 #endif
         pair_euler(w, D1, T2, e);
         return true;
-    }
-    // Float: the corrections (d_x, d_y) of both legs that update_state has just written into its d, recomputed from
-    // the pair frame and the feet's new state, the same arithmetic (so the same bits): a locked foot's anchor minus its
-    // support point (toe or heel), a releasing foot's offset times fade (a free foot's lanes are not used). The IK
-    // reads them here instead of from update_state's d, which reaches it through scalar stores and loads after the
-    // points of the pair frame have been read back one by one: a chain of memory round trips between the forward
-    // kinematics and the IK, the last of them a 16-byte load over four scalar stores, which waits for them to reach
-    // the cache. The frame is bound by its dependency chain (measured, bench_foot_lock: foot_lock_only float
-    // 177 -> 169 ns, a step with the lock 516 -> 508 ns). (Double reads d itself: its pair of d[0][0], d[1][0] is
-    // two scalar loads, and the recomputation made its step slower, +1 to +2 points of lock share.)
-    static void pair_corrections(const pair_frame& w, const foot_lock_state<Scalar>& st, pv& dx, pv& dy) noexcept {
-        const foot_lock_foot<Scalar>& l = st.feet[0];
-        const foot_lock_foot<Scalar>& r = st.feet[1];
-        pv tx, ty, hx, hy, ax, ay, ox, oy, fd;
-        w.pos(tx, 3, 0);
-        w.pos(ty, 3, 1);
-        w.pos(hx, 4, 0);
-        w.pos(hy, 4, 1);
-        using detail::separate_load;
-        detail::pair_load<Scalar>(ax, separate_load(l.anchor[0]), separate_load(r.anchor[0]));
-        detail::pair_load<Scalar>(ay, separate_load(l.anchor[1]), separate_load(r.anchor[1]));
-        detail::pair_load<Scalar>(ox, separate_load(l.offset[0]), separate_load(r.offset[0]));
-        detail::pair_load<Scalar>(oy, separate_load(l.offset[1]), separate_load(r.offset[1]));
-        detail::pair_load<Scalar>(fd, separate_load(l.fade), separate_load(r.fade));
-        const bool toe_side[2] = {separate_load(l.toe_support), separate_load(r.toe_support)};
-        const bool locked_side[2] = {separate_load(l.mode) == foot_lock_mode::locked,
-                                     separate_load(r.mode) == foot_lock_mode::locked};
-        pmask toe, locked;
-        for (std::size_t k = 0; k < sizeof(pv) / sizeof(Scalar); ++k) {
-            toe[k] = toe_side[k & 1] ? -1 : 0;
-            locked[k] = locked_side[k & 1] ? -1 : 0;
-        }
-        const pv sx = toe ? tx : hx, sy = toe ? ty : hy;
-        dx = locked ? ax - sx : ox * fd;
-        dy = locked ? ay - sy : oy * fd;
     }
     // pair_solve's new local rotations and Euler arguments, one joint per pair (double; float when hip, knee and
     // ankle have different axis orders), out of line: float's usual frame takes the packed path above.
