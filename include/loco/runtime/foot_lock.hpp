@@ -2396,11 +2396,17 @@ private:
             w.pos(toe[i], 3, i);
         }
         pv dx, dy, rch, lens[7];
-        // d with a load per entry: update_state has just written them one by one, and g++ read float's four as one
-        // 16-byte vector, which cannot take their values from the stores and waits for them to reach the cache
-        // (a store-forwarding stall on the frame's dependency chain: foot_lock_only float 177 -> 169 ns).
-        detail::pair_load<Scalar>(dx, detail::separate_load(d[0][0]), detail::separate_load(d[1][0]));
-        detail::pair_load<Scalar>(dy, detail::separate_load(d[0][1]), detail::separate_load(d[1][1]));
+        // Float: d with a load per entry. update_state has just written them one by one, and g++ read the four as one
+        // 16-byte vector, which cannot take their values from the stores and waits for them to reach the cache (a
+        // store-forwarding stall on the frame's dependency chain: foot_lock_only float 177 -> 169 ns). Double's pairs
+        // are 16 bytes apart and were never merged: plain loads, as before.
+        if constexpr (sizeof(Scalar) == sizeof(float)) {
+            detail::pair_load<Scalar>(dx, detail::separate_load(d[0][0]), detail::separate_load(d[1][0]));
+            detail::pair_load<Scalar>(dy, detail::separate_load(d[0][1]), detail::separate_load(d[1][1]));
+        } else {
+            detail::pair_load<Scalar>(dx, d[0][0], d[1][0]);
+            detail::pair_load<Scalar>(dy, d[0][1], d[1][1]);
+        }
         detail::pair_load<Scalar>(rch, reach[0], reach[1]);
         for (std::size_t i = 0; i < 7; ++i) detail::pair_load_full<Scalar>(lens[i], m_pair_len[i]);
         pmask live;
