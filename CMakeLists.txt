@@ -17,8 +17,11 @@ project(loco
 include(GNUInstallDirs)
 
 option(LOCO_BUILD_TESTS "Build loco's tests" ${PROJECT_IS_TOP_LEVEL})
-option(LOCO_BUILD_EXAMPLES "Build loco's examples and the loco tool" ${PROJECT_IS_TOP_LEVEL})
-option(LOCO_BUILD_BENCHMARKS "Build loco's Google Benchmark suite" ${PROJECT_IS_TOP_LEVEL})
+option(LOCO_BUILD_TOOLS "Build the loco command-line tool (tools/loco)" ${PROJECT_IS_TOP_LEVEL})
+option(LOCO_BUILD_EXAMPLES "Build loco's examples" ${PROJECT_IS_TOP_LEVEL})
+option(LOCO_BUILD_BENCHMARKS "Build loco's Google Benchmark suite (skipped with a message when it is not installed)"
+  ${PROJECT_IS_TOP_LEVEL})
+option(LOCO_WERROR "Treat warnings as errors on loco's own targets (the presets and CI turn it on)" OFF)
 option(LOCO_INSTALL "Generate loco's install rules" ${PROJECT_IS_TOP_LEVEL})
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -31,12 +34,13 @@ target_include_directories(loco INTERFACE
 target_compile_features(loco INTERFACE cxx_std_17)
 target_link_libraries(loco INTERFACE Eigen3::Eigen)
 
-# Warnings as errors on loco's own targets only (never exported, never global).
+# Warnings on loco's own targets only (never exported, never global); errors only with LOCO_WERROR.
 add_library(loco_warnings INTERFACE)
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
-  target_compile_options(loco_warnings INTERFACE -Wall -Wextra -Wpedantic -Wconversion -Wshadow -Werror)
+  target_compile_options(loco_warnings INTERFACE -Wall -Wextra -Wpedantic -Wconversion -Wshadow
+    $<$<BOOL:${LOCO_WERROR}>:-Werror>)
 elseif(MSVC)
-  target_compile_options(loco_warnings INTERFACE /W4 /WX)
+  target_compile_options(loco_warnings INTERFACE /W4 $<$<BOOL:${LOCO_WERROR}>:/WX>)
 endif()
 
 # Where the real (non-redistributable) mocap clips are looked for by tests; overridable with the LOCO_MOCAP_DIR
@@ -46,6 +50,9 @@ set(LOCO_MOCAP_DIR "${PROJECT_SOURCE_DIR}/../shared/mocap" CACHE PATH "Folder of
 if(LOCO_BUILD_TESTS)
   enable_testing()
 endif()
+if(LOCO_BUILD_TOOLS)
+  add_subdirectory(tools)
+endif()
 if(LOCO_BUILD_EXAMPLES)
   add_subdirectory(examples)
 endif()
@@ -53,7 +60,12 @@ if(LOCO_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
 if(LOCO_BUILD_BENCHMARKS)
-  add_subdirectory(bench)
+  find_package(benchmark QUIET)
+  if(benchmark_FOUND)
+    add_subdirectory(bench)
+  else()
+    message(STATUS "loco: Google Benchmark not found, the benchmarks are not built (Debian: libbenchmark-dev)")
+  endif()
 endif()
 
 if(LOCO_INSTALL)

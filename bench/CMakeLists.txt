@@ -1,4 +1,3 @@
-find_package(benchmark REQUIRED)
 # One executable per kernel: bench/bench_<kernel>.cpp -> loco_bench_<kernel>.
 file(GLOB _loco_bench_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/bench_*.cpp")
 list(SORT _loco_bench_sources)

@@ -35,7 +35,7 @@ struct setup {
         space = std::make_unique<loco::control_space<Scalar>>(std::move(s).value());
         ctrl = std::make_unique<loco::controller<Scalar>>(lib, *space);
         loco::controller_options<Scalar> co;
-        co.foot_lock = true;
+        co.foot_lock.enabled = true;
         auto c = loco::controller<Scalar>::create(lib, *space, co);
         if (!c) fail(c.err().to_string());
         ctrl_locked = std::make_unique<loco::controller<Scalar>>(std::move(c).value());

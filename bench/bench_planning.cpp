@@ -1,8 +1,8 @@
-// Planning time of intentional locomotion (planning/intentional.hpp): one full plan_goal call (validation, initial
+// Planning time of goal-directed locomotion (planning/goal.hpp): one full plan_goal call (validation, initial
 // guess(es), AL-SQP solve to the default tolerances) for typical goals, at 40, 60 and 100 collocation nodes.
 // Target (issue 8): under 20 ms on one core at 60 nodes. Counters: iterations = SQP iterations per plan,
 // items_per_second = plans per second.
-#include <loco/planning/intentional.hpp>
+#include <loco/planning/goal.hpp>
 
 #include <benchmark/benchmark.h>
 

@@ -1,19 +1,4 @@
-# The `loco` command-line tool: one registry of subcommands (examples/loco/cli.hpp), one file per group of
-# subcommands; each file registers its commands, so adding a command never edits main.cpp.
-file(GLOB _loco_tool_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/loco/*.cpp")
-list(SORT _loco_tool_sources)
-add_executable(loco_tool ${_loco_tool_sources})
-set_target_properties(loco_tool PROPERTIES OUTPUT_NAME loco)
-target_link_libraries(loco_tool PRIVATE loco::loco loco_warnings)
-target_include_directories(loco_tool PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/loco")
-# One translation unit for the whole tool: the command files instantiate the same templates (library, controller,
-# builder, foot lock, float and double), so a unity build compiles in about half the CPU time of separate files.
-option(LOCO_TOOL_UNITY_BUILD "Compile the loco tool as one translation unit" ON)
-if(LOCO_TOOL_UNITY_BUILD)
-  set_target_properties(loco_tool PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0)
-endif()
-
-# Every other examples/<name>/ with a CMakeLists.txt is a small stand-alone example.
+# Every examples/<name>/ with a CMakeLists.txt is a small stand-alone example.
 file(GLOB _loco_example_dirs LIST_DIRECTORIES true "${CMAKE_CURRENT_SOURCE_DIR}/*")
 foreach(_d IN LISTS _loco_example_dirs)
   if(IS_DIRECTORY "${_d}" AND EXISTS "${_d}/CMakeLists.txt")
@@ -22,8 +7,8 @@ foreach(_d IN LISTS _loco_example_dirs)
 endforeach()
 
 # The examples are run by the tests (labels "examples"): the embed and crowd programs on a library written by
-# `loco build --synthetic`. Only in builds that also build the tests.
-if(LOCO_BUILD_TESTS)
+# `loco build --synthetic`. Only in builds that also build the tests and the tool.
+if(LOCO_BUILD_TESTS AND TARGET loco_tool)
   # Each example passes only when it exits with 0 and its output matches (tests/support/run_and_match.cmake).
   set(_run_and_match "${PROJECT_SOURCE_DIR}/tests/support/run_and_match.cmake")
   set(_example_lib "${CMAKE_CURRENT_BINARY_DIR}/example_synthetic.loco")

@@ -14,6 +14,11 @@ target_link_libraries(loco_test_main PRIVATE doctest::doctest loco::loco)
 option(LOCO_TEST_UNITY_BUILD "Compile the tests of each part as one translation unit" ON)
 file(GLOB _loco_test_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*/test_*.cpp")
 list(SORT _loco_test_sources)
+# tests/tool/ runs the `loco` tool end to end: only when it is built (LOCO_BUILD_TOOLS).
+if(NOT TARGET loco_tool)
+  list(FILTER _loco_test_sources EXCLUDE REGEX "/tool/test_[^/]*\\.cpp$")
+  message(STATUS "loco: the tool is not built (LOCO_BUILD_TOOLS=OFF): the tests in tests/tool are left out")
+endif()
 set(LOCO_TEST_TARGETS "" CACHE INTERNAL "")
 
 function(loco_add_test_executable _target)

@@ -9,7 +9,7 @@ B="$ROOT/build/ci-fuzz"
 SECONDS_TO_RUN=${FUZZ_SECONDS:-30}
 FUZZ_JOBS=${FUZZ_JOBS:-2}
 cmake -S . -B "$B" -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_COMPILER=clang++ -DLOCO_BUILD_FUZZERS=ON \
-    -DLOCO_BUILD_BENCHMARKS=OFF -DLOCO_BUILD_EXAMPLES=OFF -DLOCO_BUILD_TESTS=ON >/dev/null
+    -DLOCO_WERROR=ON -DLOCO_BUILD_BENCHMARKS=OFF -DLOCO_BUILD_EXAMPLES=OFF -DLOCO_BUILD_TESTS=ON >/dev/null
 cmake --build "$B" -j "${JOBS:-2}" --target loco_fuzz_bvh
 WORK=$(mktemp -d)
 ARTIFACTS="$B/artifacts"  # crashing inputs are kept here (the temporary corpus is removed)

@@ -54,7 +54,7 @@ int main(int argc, char** argv) {
     }
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     std::size_t clamped = 0;
-    for (std::size_t i = 0; i < agents; ++i) clamped += crowd.status(i) == loco::query_status::clamped;
+    for (std::size_t i = 0; i < agents; ++i) clamped += crowd.status(i) == loco::locate_status::clamped;
     std::printf("%zu agents x %zu frames (%.1f s of walking) in %.3f s wall on %zu threads: %.2f M agent-steps/s\n", agents, frames,
                 seconds, wall, threads, static_cast<double>(agents * frames) / wall * 1e-6);
     std::printf("agent 0 pelvis at (%.2f, %.2f, %.2f) m; %zu agents clamped to the hull in the last frame; %zu DOFs per pose\n",

@@ -15,7 +15,7 @@ int main(int argc, char** argv) {
     auto space = loco::control_space<double>::build(*lib, opt);  // offline: triangulate the velocity points
     if (!space) return std::fprintf(stderr, "%s\n", space.err().to_string().c_str()), 1;
     loco::controller_options<double> co;
-    co.foot_lock = true;                                          // hold stance feet in place (two-bone IK)
+    co.foot_lock.enabled = true;                                          // hold stance feet in place (two-bone IK)
     auto made = loco::controller<double>::create(*lib, *space, co);  // offline: fails if the legs cannot be found
     if (!made) return std::fprintf(stderr, "%s\n", made.err().to_string().c_str()), 1;
     const loco::controller<double>& walker = *made;               // immutable, shareable by many agents

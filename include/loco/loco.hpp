@@ -18,7 +18,8 @@
 #include <loco/runtime/runtime.hpp>
 #include <loco/planning/path.hpp>
 #include <loco/planning/scenarios.hpp>
-#include <loco/planning/intentional.hpp>
+#include <loco/planning/goal.hpp>
+#include <loco/io/recording.hpp>
 #include <loco/io/motion_output.hpp>
 #include <loco/runtime/foot_lock.hpp>
 #include <loco/offline/quality.hpp>

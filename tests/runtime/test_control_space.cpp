@@ -34,7 +34,7 @@ TEST_CASE_TEMPLATE("control_space: a sample's own point gives that sample with w
     CHECK(cs.dimension() == 3);
     for (std::size_t i = 0; i < lib.sample_count(); ++i) {
         const auto q = cs.query(cs.coordinates(i));
-        REQUIRE(q.status == loco::query_status::inside);
+        REQUIRE(q.status == loco::locate_status::inside);
         double w = 0;
         for (int k = 0; k < q.blend.count; ++k)
             if (q.blend.samples[static_cast<std::size_t>(k)] == static_cast<int>(i)) w = static_cast<double>(q.blend.weights[static_cast<std::size_t>(k)]);
@@ -60,7 +60,7 @@ TEST_CASE_TEMPLATE("control_space: weights reproduce the point inside, sum to 1 
                                         static_cast<Scalar>(0.2 * std::sin(6 * t))}};
         const auto q = cs.query(in, hint);
         hint = q.cell;
-        REQUIRE(q.status == loco::query_status::inside);
+        REQUIRE(q.status == loco::locate_status::inside);
         double sum = 0;
         std::vector<double> w(lib.sample_count(), 0.0);
         for (int k = 0; k < q.blend.count; ++k) {
@@ -87,14 +87,14 @@ TEST_CASE_TEMPLATE("control_space: outside the hull is clamped continuously; non
     const auto lib = loco_test::analytic_library<Scalar>(opt);
     const auto cs = make_space(lib);
     const auto far = cs.query({{Scalar(5), Scalar(0), Scalar(0)}});
-    CHECK(far.status == loco::query_status::clamped);
+    CHECK(far.status == loco::locate_status::clamped);
     CHECK(static_cast<double>(far.point[0]) < 1.7);
     // Crossing the hull boundary along v: the clamped point and the weights change continuously.
     std::array<double, 3> prev{};
     for (int s = 0; s <= 400; ++s) {
         const Scalar v = static_cast<Scalar>(1.2 + 0.8 * s / 400.0);
         const auto q = cs.query({{v, Scalar(0.1), Scalar(0.05)}});
-        REQUIRE(q.status != loco::query_status::rejected);
+        REQUIRE(q.status != loco::locate_status::rejected);
         const auto p = reconstruct(cs, q);
         for (std::size_t a = 0; a < 3; ++a) CHECK(std::abs(p[a] - static_cast<double>(q.point[a])) < 1e-4);
         if (s > 0)
@@ -102,16 +102,16 @@ TEST_CASE_TEMPLATE("control_space: outside the hull is clamped continuously; non
         prev = p;
     }
     const Scalar nan = std::numeric_limits<Scalar>::quiet_NaN(), inf = std::numeric_limits<Scalar>::infinity();
-    CHECK(cs.query({{nan, 0, 0}}).status == loco::query_status::rejected);
-    CHECK(cs.query({{1, inf, 0}}).status == loco::query_status::rejected);
+    CHECK(cs.query({{nan, 0, 0}}).status == loco::locate_status::rejected);
+    CHECK(cs.query({{1, inf, 0}}).status == loco::locate_status::rejected);
     CHECK(cs.query({{1, 0, -inf}}).blend.count == 0);
     // Policies.
     loco::control_space_options<Scalar> o;
     o.outside = loco::outside_policy::reject;
-    CHECK(make_space(lib, o).query({{Scalar(5), 0, 0}}).status == loco::query_status::rejected);
+    CHECK(make_space(lib, o).query({{Scalar(5), 0, 0}}).status == loco::locate_status::rejected);
     o.outside = loco::outside_policy::nearest_sample;
     const auto ns = make_space(lib, o).query({{Scalar(5), 0, 0}});
-    CHECK(ns.status == loco::query_status::clamped);
+    CHECK(ns.status == loco::locate_status::clamped);
     CHECK(ns.blend.count == 1);
 }
 

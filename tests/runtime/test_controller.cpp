@@ -26,7 +26,7 @@ TEST_CASE("controller: at a sample's own velocities the pose is that sample's cy
         double phi = 0;
         for (int f = 0; f < 150; ++f) {
             const auto rep = w.step(dt, in);
-            REQUIRE(rep.status == loco::query_status::inside);
+            REQUIRE(rep.status == loco::locate_status::inside);
             phi += dt / w.lib.sample(s).period;
             phi -= std::floor(phi);
             REQUIRE(std::abs(static_cast<double>(rep.phase) - phi) < 1e-9);
@@ -53,7 +53,7 @@ TEST_CASE_TEMPLATE("controller: constant input follows the closed-form line/circ
         for (std::size_t s = 0; s < w.lib.sample_count(); ++s) bound = std::max(bound, static_cast<double>(w.lib.channel_bound(s, 1)));
         for (int f = 1; f <= 600; ++f) {
             const auto rep = w.step(static_cast<Scalar>(dt), ins);
-            REQUIRE(rep.status == loco::query_status::inside);
+            REQUIRE(rep.status == loco::locate_status::inside);
             const double t = f * dt;
             double x, y;
             if (om == 0) {
@@ -136,7 +136,7 @@ TEST_CASE("controller: non-finite input is rejected, the last valid input is kep
     const double nan = std::numeric_limits<double>::quiet_NaN();
     const auto filter_before = a.ctx.filter().value();
     const auto rep = a.step(dt, {{nan, 0.0, 0.0}});
-    CHECK(rep.status == loco::query_status::rejected);
+    CHECK(rep.status == loco::locate_status::rejected);
     CHECK(a.ctx.last_input() == in);
     const auto rep2 = b.step(dt, in);  // what a valid repeat would have done
     CHECK(rep.phase == rep2.phase);
@@ -145,7 +145,7 @@ TEST_CASE("controller: non-finite input is rejected, the last valid input is kep
     CHECK(a.ctx.filter().value() == b.ctx.filter().value());
     (void)filter_before;
     const auto rep3 = a.step(dt, {{1.0, std::numeric_limits<double>::infinity(), 0.0}});
-    CHECK(rep3.status == loco::query_status::rejected);
+    CHECK(rep3.status == loco::locate_status::rejected);
     // Non-finite dt is treated as 0: nothing moves.
     const auto g = a.ctx.ground();
     const auto rep4 = a.step(nan, in);
@@ -162,9 +162,9 @@ TEST_CASE("controller: out-of-hull input is clamped and the motion stays continu
     for (int f = 0; f < 600; ++f) {
         const double v = 0.8 + 1.6 * f / 600.0;  // crosses the hull (v <= ~1.65)
         const auto rep = w.step(dt, {{v, 0.1, 0.0}});
-        saw_clamped = saw_clamped || rep.status == loco::query_status::clamped;
-        saw_inside = saw_inside || rep.status == loco::query_status::inside;
-        if (rep.status == loco::query_status::clamped) CHECK(rep.applied[0] < v);
+        saw_clamped = saw_clamped || rep.status == loco::locate_status::clamped;
+        saw_inside = saw_inside || rep.status == loco::locate_status::inside;
+        if (rep.status == loco::locate_status::clamped) CHECK(rep.applied[0] < v);
         if (f > 0)
             for (std::size_t j = 0; j < w.channels.size(); ++j) worst = std::max(worst, std::abs(w.channels[j] - prev[j]));
         prev = w.channels;

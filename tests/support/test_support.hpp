@@ -38,7 +38,7 @@ inline std::string data_dir() {
 #endif
 }
 
-// Path of the built `loco` tool (empty when examples are not built).
+// Path of the built `loco` tool (empty when the tool is not built).
 inline std::string tool_path() {
 #ifdef LOCO_TOOL_PATH
     return LOCO_TOOL_PATH;

@@ -71,6 +71,10 @@ namespace loco::geometry {
 
 enum class locate_status : std::uint8_t { inside, clamped, rejected };  // rejected = non-finite query, nothing changed
 
+inline const char* to_string(locate_status s) noexcept {
+    return s == locate_status::inside ? "inside" : (s == locate_status::clamped ? "clamped" : "rejected");
+}
+
 enum class duplicate_policy : std::uint8_t {
     merge,   // keep the smallest input index of each group of equal points; the others are listed by merged()
     reject,  // build fails (invalid_argument) naming the first duplicate pair

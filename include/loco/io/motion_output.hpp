@@ -1,4 +1,4 @@
-// Writers for synthesized motion (runtime/recording.hpp): BVH (the library's skeleton and joint names, the
+// Writers for synthesized motion (io/recording.hpp): BVH (the library's skeleton and joint names, the
 // recording's frame rate, root motion mapped back to the file's axes), a per-frame CSV trace, and an SVG with a top
 // view (ground trajectories, footprints, stick figures at regular intervals, walls) above a side view (stick figures in
 // the x-z plane). Offline: allocates, returns loco::result.
@@ -16,7 +16,7 @@
 #include <loco/io/bvh.hpp>
 #include <loco/io/svg.hpp>
 #include <loco/runtime/motion_library.hpp>
-#include <loco/runtime/recording.hpp>
+#include <loco/io/recording.hpp>
 #include <loco/skeleton/kinematics.hpp>
 #include <loco/skeleton/semantic.hpp>
 
@@ -76,7 +76,7 @@ std::string trace_csv(const motion_recording<Scalar>& rec) {
         auto n = [](auto x) { return trace_number(static_cast<double>(x)); };
         s += n(f.t) + "," + n(r.phase) + "," + n(f.ground.x) + "," + n(f.ground.y) + "," + n(f.ground.theta) + "," +
              n(r.filtered[0]) + "," + n(r.filtered[1]) + "," + n(r.filtered[2]) + "," +
-             (r.status == query_status::clamped ? "1" : "0") + "," + n(r.v_forward) + "," + n(r.period) + "," +
+             (r.status == locate_status::clamped ? "1" : "0") + "," + n(r.v_forward) + "," + n(r.period) + "," +
              to_string(r.status) + "," + std::to_string(r.cell);
         for (int i = 0; i < 4; ++i) {
             const bool used = i < r.blend.count;

@@ -40,7 +40,7 @@
 #include <loco/runtime/controller.hpp>
 #include <loco/runtime/foot_lock.hpp>
 #include <loco/runtime/motion_library.hpp>
-#include <loco/runtime/recording.hpp>
+#include <loco/io/recording.hpp>
 #include <loco/skeleton/kinematics.hpp>
 #include <loco/skeleton/semantic.hpp>
 #include <loco/skeleton/skeleton.hpp>
@@ -428,7 +428,7 @@ result<loo_summary> leave_one_out(const motion_library<Scalar>& lib, const contr
             r.error = cs.err().message;
         } else {
             const control_query<Scalar> q = cs->query(x);
-            r.inside = q.status == query_status::inside;
+            r.inside = q.status == locate_status::inside;
             if (r.inside) {
                 r.rms_deg = cycle_rms_deg(*li, q.blend, lib, self, cols, phases);
                 sum += r.rms_deg;
@@ -534,7 +534,7 @@ std::vector<std::array<double, 3>> tracking_commands(const motion_library<Scalar
         if (best == i || best < i) continue;
         std::array<Scalar, 3> m{};
         for (std::size_t a = 0; a < 3; ++a) m[a] = (cs.coordinates(i)[a] + cs.coordinates(best)[a]) / Scalar(2);
-        if (cs.query(m).status != query_status::inside) continue;
+        if (cs.query(m).status != locate_status::inside) continue;
         out.push_back({{static_cast<double>(m[0]), static_cast<double>(m[1]), static_cast<double>(m[2])}});
         ++added;
     }

@@ -1,5 +1,5 @@
 // Scenarios: walkers with segment paths, run through the controller with path feedback (planning/path.hpp) and
-// recorded (runtime/recording.hpp). The corridor scenario is the paper's Fig. 12: person A walks along the main
+// recorded (io/recording.hpp). The corridor scenario is the paper's Fig. 12: person A walks along the main
 // corridor, side-steps (a diagonal step to the left) to avoid person B, and goes on; B comes straight from the side
 // corridor, turns right into the main corridor, stops to let A pass, then continues. Both are synthesised by the
 // controller from their commands, not keyframed. Offline (allocates).
@@ -13,7 +13,7 @@
 #include <loco/core/result.hpp>
 #include <loco/planning/path.hpp>
 #include <loco/runtime/controller.hpp>
-#include <loco/runtime/recording.hpp>
+#include <loco/io/recording.hpp>
 
 #include <algorithm>
 #include <array>

@@ -44,11 +44,9 @@ enum class outside_policy : std::uint8_t {
     reject,          // status rejected: the controller keeps its last valid input
 };
 
-enum class query_status : std::uint8_t { inside, clamped, rejected };
-
-inline const char* to_string(query_status s) noexcept {
-    return s == query_status::inside ? "inside" : (s == query_status::clamped ? "clamped" : "rejected");
-}
+// What a query returned: inside the hull, clamped onto it (or to the nearest sample), or rejected (non-finite).
+using geometry::locate_status;
+using geometry::to_string;
 
 template <class Scalar>
 struct control_space_options {
@@ -63,7 +61,7 @@ template <class Scalar>
 struct control_query {
     blend_weights<Scalar> blend;                  // samples (library indices) and weights, count = dimension + 1
     int cell = -1;                                // triangulation cell, the hint for the next query
-    query_status status = query_status::rejected;
+    locate_status status = locate_status::rejected;
     std::array<Scalar, 3> point{{0, 0, 0}};        // the point actually blended, unscaled (= input when inside)
     int steps = 0;                                // walk steps taken by the point location
 };
@@ -149,7 +147,7 @@ public:
             q.blend.samples = {{static_cast<int>(best), 0, 0, 0}};
             q.blend.weights = {{Scalar(1), 0, 0, 0}};
             q.point = m_coords[best];
-            q.status = query_status::clamped;
+            q.status = locate_status::clamped;
             return q;
         }
         const int used = m_tri->dimension() + 1;
@@ -168,10 +166,10 @@ public:
             for (int k = 0; k < used; ++k) q.blend.weights[static_cast<std::size_t>(k)] /= sum;
         if (loc.status == geometry::locate_status::inside) {
             q.point = input;
-            q.status = query_status::inside;
+            q.status = locate_status::inside;
         } else {
             for (std::size_t a = 0; a < 3; ++a) q.point[a] = loc.point[a] / m_scale[a];
-            q.status = query_status::clamped;
+            q.status = locate_status::clamped;
         }
         return q;
     }

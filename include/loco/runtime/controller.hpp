@@ -45,14 +45,13 @@ template <class Scalar>
 struct controller_options {
     input_filter_options<Scalar> filter;  // on by default
     bool fill_root_channels = false;      // also write the root's 6 DOFs into the channel row (costs an Euler decomposition)
-    bool foot_lock = false;               // hold stance feet with two-bone IK after each step (runtime/foot_lock.hpp)
-    foot_lock_options<Scalar> foot_lock_settings;  // used when foot_lock is on
+    foot_lock_options<Scalar> foot_lock;  // foot_lock.enabled: hold stance feet with two-bone IK after each step
 };
 
 // What one step did.
 template <class Scalar>
 struct step_report {
-    query_status status = query_status::rejected;  // of this step's input: inside, clamped, or rejected (non-finite
+    locate_status status = locate_status::rejected;  // of this step's input: inside, clamped, or rejected (non-finite
                                                    // input or outside with the reject policy: last valid input kept)
     int cell = -1;                                 // control-space cell used
     blend_weights<Scalar> blend;                   // samples and weights used
@@ -160,15 +159,15 @@ public:
     using scalar = Scalar;
     using context = controller_context<Scalar, Skeleton>;
 
-    // Keeps references: `lib` and `space` (built from `lib`) must outlive the controller. With opt.foot_lock on and
+    // Keeps references: `lib` and `space` (built from `lib`) must outlive the controller. With opt.foot_lock.enabled and
     // a library the foot lock cannot work with, the lock stays off (foot_lock_enabled() is false, foot_lock_error()
     // says why); create() returns that error instead. Offline (may allocate when the foot lock is set up).
     controller(const motion_library<Scalar>& lib, const control_space<Scalar>& space, const controller_options<Scalar>& opt = {},
                Skeleton skel = Skeleton{})
         : m_lib(&lib), m_space(&space), m_options(opt), m_skeleton(skel), m_base(to_quat(lib.data().base_rotation)),
           m_file_to_world(to_quat(lib.data().file_to_world)) {
-        if (opt.foot_lock) {
-            auto fl = loco::foot_lock<Scalar>::create(lib, opt.foot_lock_settings);
+        if (opt.foot_lock.enabled) {
+            auto fl = loco::foot_lock<Scalar>::create(lib, opt.foot_lock);
             if (fl) {
                 m_foot_lock = std::move(fl).value();
                 m_foot_lock_on = true;
@@ -182,19 +181,19 @@ public:
     // returned instead of a controller whose lock is off.
     static result<controller> create(const motion_library<Scalar>& lib, const control_space<Scalar>& space,
                                      const controller_options<Scalar>& opt = {}, Skeleton skel = Skeleton{}) {
-        if (!opt.foot_lock) return controller(lib, space, opt, skel);
-        auto fl = loco::foot_lock<Scalar>::create(lib, opt.foot_lock_settings);
+        if (!opt.foot_lock.enabled) return controller(lib, space, opt, skel);
+        auto fl = loco::foot_lock<Scalar>::create(lib, opt.foot_lock);
         if (!fl) return fl.err();
         controller_options<Scalar> without = opt;
-        without.foot_lock = false;
+        without.foot_lock.enabled = false;
         controller c(lib, space, without, skel);
-        c.m_options.foot_lock = true;
+        c.m_options.foot_lock.enabled = true;
         c.m_foot_lock = std::move(fl).value();
         c.m_foot_lock_on = true;
         return c;
     }
 
-    // Whether step() applies the foot lock (options().foot_lock set and the lock could be set up).
+    // Whether step() applies the foot lock (options().foot_lock.enabled and the lock could be set up).
     bool foot_lock_enabled() const noexcept { return m_foot_lock_on; }
     // Why the requested foot lock is off (empty when it is on or was not requested).
     const std::string& foot_lock_error() const noexcept { return m_foot_lock_error; }
@@ -264,7 +263,7 @@ private:
         const std::array<Scalar, 3> filtered = ctx.m_filter.update(target, dt);
         rep.filtered = filtered;
         const control_query<Scalar> q = m_space->query(filtered, ctx.m_cell);
-        if (q.status != query_status::rejected) {
+        if (q.status != locate_status::rejected) {
             ctx.m_blend = q.blend;
             ctx.m_applied = q.point;
             ctx.m_cell = q.cell;
@@ -280,7 +279,7 @@ private:
                 ctx.m_has_blend = true;
             }
         }
-        if (rejected) rep.status = query_status::rejected;
+        if (rejected) rep.status = locate_status::rejected;
         const blend_weights<Scalar>& b = ctx.m_blend;
         rep.blend = b;
         rep.cell = ctx.m_cell;

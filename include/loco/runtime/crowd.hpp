@@ -31,7 +31,7 @@ public:
         m_dofs = m_ctrl->library().dof_count();
         m_poses.assign(n * m_dofs, Scalar(0));
         m_roots.assign(n, root_transform<Scalar>{});
-        m_status.assign(n, query_status::inside);
+        m_status.assign(n, locate_status::inside);
         m_counter.assign(n, 0u);
         const std::size_t per = m_ctrl->scratch_size();
         if constexpr (!context_type::is_fixed) m_arena.assign(n * per, Scalar(0));
@@ -53,7 +53,7 @@ public:
     const context_type& context(std::size_t i) const noexcept { return m_contexts[i]; }
     span<const Scalar> pose(std::size_t i) const noexcept { return span<const Scalar>(m_poses.data() + i * m_dofs, m_dofs); }
     const root_transform<Scalar>& root(std::size_t i) const noexcept { return m_roots[i]; }
-    query_status status(std::size_t i) const noexcept { return m_status[i]; }
+    locate_status status(std::size_t i) const noexcept { return m_status[i]; }
 
     // Steps agents [first, last) by dt with inputs[i] for agent i (inputs.size() >= last). noexcept, no allocation.
     void step(std::size_t first, std::size_t last, Scalar dt, span<const std::array<Scalar, 3>> inputs) noexcept {
@@ -75,7 +75,7 @@ private:
     std::vector<Scalar> m_arena;
     std::vector<Scalar> m_poses;
     std::vector<root_transform<Scalar>> m_roots;
-    std::vector<query_status> m_status;
+    std::vector<locate_status> m_status;
     std::vector<unsigned> m_counter;
     std::size_t m_dofs = 0;
     unsigned m_pose_interval = 1;

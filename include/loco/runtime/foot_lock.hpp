@@ -101,6 +101,7 @@ namespace loco {
 
 template <class Scalar>
 struct foot_lock_options {
+    bool enabled = false;                      // controller_options::foot_lock: on or off (foot_lock::create ignores it)
     Scalar contact_threshold = Scalar(0.5);    // blended stance indicator at or above this: stance, in (0, 1]
     Scalar release_time = Scalar(0.15);        // s, fade-out of the correction after lift-off or a release
     Scalar max_correction = Scalar(0.15);      // m, horizontal correction beyond which the lock is released

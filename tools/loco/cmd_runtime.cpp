@@ -8,7 +8,7 @@
 #include <loco/runtime/control_space.hpp>
 #include <loco/runtime/controller.hpp>
 #include <loco/runtime/crowd.hpp>
-#include <loco/runtime/recording.hpp>
+#include <loco/io/recording.hpp>
 
 #include "builtin_library.hpp"
 
@@ -215,7 +215,7 @@ template <class Scalar>
 loco::result<loco::controller<Scalar>> make_controller(const char* cmd, const loco::motion_library<Scalar>& lib,
                                                       const loco::control_space<Scalar>& space,
                                                       loco::controller_options<Scalar> co, bool foot_lock) {
-    co.foot_lock = foot_lock;
+    co.foot_lock.enabled = foot_lock;
     auto c = loco::controller<Scalar>::create(lib, space, co);
     if (!c) std::fprintf(stderr, "loco %s: foot lock: %s (--foot-lock off runs without it)\n", cmd, c.err().to_string().c_str());
     return c;
@@ -328,7 +328,7 @@ int run_follow(int argc, char** argv) {
     if (!write_outputs("follow", lib, {&rec}, {a.get("-o")}, {a.get("--trace")}, a.get("--svg"), so)) return loco_cli::exit_failure;
     const auto ref = lp::reference_trajectory(lp::segments_to_commands(segs.value()).value(), start);
     int clamped = 0;
-    for (const auto& f : rec.frames) clamped += f.report.status == loco::query_status::clamped;
+    for (const auto& f : rec.frames) clamped += f.report.status == loco::locate_status::clamped;
     loco_cli::json_object j;
     j.add("output", a.get("-o")).add("frames", static_cast<unsigned long>(rec.frame_count()));
     j.add("x", rec.frames.back().ground.x).add("y", rec.frames.back().ground.y).add("theta", rec.frames.back().ground.theta);

@@ -3,7 +3,7 @@
 // velocities are measured as such), then the targets on a small synthetic library.
 #include <loco/offline/quality.hpp>
 
-#include "quality/quality_fixture.hpp"
+#include "support/quality_fixture.hpp"
 #include "support/test_support.hpp"
 
 #include <doctest/doctest.h>

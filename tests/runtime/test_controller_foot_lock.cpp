@@ -5,7 +5,7 @@
 #include <loco/runtime/controller.hpp>
 #include <loco/runtime/foot_lock.hpp>
 
-#include "quality/quality_fixture.hpp"
+#include "support/quality_fixture.hpp"
 #include "support/test_support.hpp"
 
 #include <doctest/doctest.h>
@@ -48,7 +48,7 @@ TEST_CASE_TEMPLATE("controller foot lock: step() with the option gives the bits 
                    float, double) {
     quality_fixture<Scalar> fx;  // its controller: lock off; its foot lock: default options
     loco::controller_options<Scalar> co;
-    co.foot_lock = true;
+    co.foot_lock.enabled = true;
     auto on = loco::controller<Scalar>::create(fx.lib, *fx.space, co);
     REQUIRE_MESSAGE(on.ok(), on.err().to_string());
     CHECK(on->foot_lock_enabled());
@@ -97,7 +97,7 @@ TEST_CASE_TEMPLATE("controller foot lock: the per-frame path computes no subnorm
     // underflow (UE) and denormal-operand (DE) flags over 720 steps with the lock on must stay clear.
     quality_fixture<Scalar> fx;
     loco::controller_options<Scalar> co;
-    co.foot_lock = true;
+    co.foot_lock.enabled = true;
     auto on = loco::controller<Scalar>::create(fx.lib, *fx.space, co);
     REQUIRE_MESSAGE(on.ok(), on.err().to_string());
     loco::controller_context<Scalar> ctx;
@@ -125,7 +125,7 @@ TEST_CASE_TEMPLATE("controller foot lock: a copied context carries the lock; wit
                    Scalar, float, double) {
     quality_fixture<Scalar> fx;
     loco::controller_options<Scalar> co;
-    co.foot_lock = true;
+    co.foot_lock.enabled = true;
     const loco::controller<Scalar> on(fx.lib, *fx.space, co);
     REQUIRE(on.foot_lock_enabled());
     loco::controller_context<Scalar> c;
@@ -200,16 +200,17 @@ TEST_CASE_TEMPLATE("controller foot lock: a library without a skeleton hierarchy
     auto space = loco::control_space<Scalar>::build(*bare);
     REQUIRE(space.ok());
     loco::controller_options<Scalar> co;
-    co.foot_lock = true;
+    co.foot_lock.enabled = true;
     auto c = loco::controller<Scalar>::create(*bare, *space, co);
     REQUIRE_FALSE(c.ok());
     CHECK(c.err().message.find("hierarchy") != std::string::npos);
     // Bad options are reported too.
-    co.foot_lock_settings.max_reach = Scalar(2);
+    co.foot_lock.max_reach = Scalar(2);
     auto c2 = loco::controller<Scalar>::create(fx.lib, *fx.space, co);
     REQUIRE_FALSE(c2.ok());
     CHECK(c2.err().message.find("max_reach") != std::string::npos);
-    co.foot_lock_settings = {};
+    co.foot_lock = {};
+    co.foot_lock.enabled = true;
     // The constructor keeps going without the lock, says why, and steps exactly like a lock-off controller.
     const loco::controller<Scalar> ctor(*bare, *space, co);
     CHECK_FALSE(ctor.foot_lock_enabled());

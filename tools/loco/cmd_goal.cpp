@@ -1,4 +1,4 @@
-// `loco goal`: intentional locomotion (planning/intentional.hpp) from one ground configuration to another, planned
+// `loco goal`: goal-directed locomotion (planning/goal.hpp) from one ground configuration to another, planned
 // with the Mombaur-Truong-Laumond optimal-control model inside the library's velocity hull, then walked by the
 // reactive controller that follows the plan (planning/path.hpp) and, at the end, a final feedback phase that brings
 // the walker's moving frame onto the goal. Writes the animation (BVH), the per-frame trace (the format of
@@ -9,12 +9,12 @@
 #include <loco/io/library_io.hpp>
 #include <loco/io/motion_output.hpp>
 #include <loco/io/svg.hpp>
-#include <loco/planning/intentional.hpp>
-#include <loco/planning/ocp_goal_bounds.hpp>
+#include <loco/planning/goal.hpp>
+#include <loco/planning/goal_bounds.hpp>
 #include <loco/planning/path.hpp>
 #include <loco/runtime/control_space.hpp>
 #include <loco/runtime/controller.hpp>
-#include <loco/runtime/recording.hpp>
+#include <loco/io/recording.hpp>
 
 #include <algorithm>
 #include <array>
@@ -139,8 +139,8 @@ int run_goal(const goal_args& a) {
         const double v0 = signed_fwd ? vf : std::hypot(vf, vl);
         const auto q = space.query({{static_cast<Scalar>(v0), static_cast<Scalar>(om), static_cast<Scalar>(vl)}}, hint);
         if (q.cell >= 0) hint = q.cell;
-        if (q.status == loco::query_status::inside) return true;
-        if (q.status != loco::query_status::clamped) return false;
+        if (q.status == loco::locate_status::inside) return true;
+        if (q.status != loco::locate_status::clamped) return false;
         // On the hull's boundary up to measurement noise: a measured library's standing and on-the-spot samples are
         // a hair off zero (e.g. v = 2e-7 m/s), which leaves the rest point just outside. 2 mm/s (mrad/s) of clamping
         // is invisible and the follower absorbs it.
@@ -214,7 +214,7 @@ int run_goal(const goal_args& a) {
     double max_clamp = 0;  // largest |applied - filtered| input of a clamped frame (velocity units)
     auto note_clamp = [&]() {
         const auto& r = rec.frames.back().report;
-        if (r.status != loco::query_status::clamped) return;
+        if (r.status != loco::locate_status::clamped) return;
         ++clamped_frames;
         double d = 0;
         for (std::size_t k = 0; k < 3; ++k) d += std::abs(static_cast<double>(r.applied[k]) - static_cast<double>(r.filtered[k]));

@@ -1,5 +1,5 @@
 // The `loco` tool's plumbing: a registry of subcommands, argument parsing, round-trip number formatting and a
-// one-line JSON writer. Each examples/loco/cmd_*.cpp registers its subcommands with LOCO_CLI_COMMAND.
+// one-line JSON writer. Each tools/loco/cmd_*.cpp registers its subcommands with LOCO_CLI_COMMAND.
 // Exit status: 0 success, 1 failure while running, 2 bad usage or bad input file (DESIGN.md 7).
 #ifndef LOCO_EXAMPLES_CLI_HPP
 #define LOCO_EXAMPLES_CLI_HPP

@@ -1,4 +1,4 @@
-// Velocity bounds of the goal planner (planning/ocp_goal_problem.hpp) from a motion library's control-space hull.
+// Velocity bounds of the goal planner (planning/goal_problem.hpp) from a motion library's control-space hull.
 //
 // The hull is only known through a predicate inside(v_f, omega, v_l) -> bool (true when the controller can play that
 // velocity without clamping, e.g. control_space::query(...).status == inside after mapping (v_f, v_l) to the space's
@@ -12,11 +12,11 @@
 //      probes stay inside;
 //   3. everything times `margin` (default 0.95), so that the plan keeps a little distance to the hull.
 // Offline: O(probes x bisection steps) predicate calls.
-#ifndef LOCO_PLANNING_OCP_GOAL_BOUNDS_HPP
-#define LOCO_PLANNING_OCP_GOAL_BOUNDS_HPP
+#ifndef LOCO_PLANNING_GOAL_BOUNDS_HPP
+#define LOCO_PLANNING_GOAL_BOUNDS_HPP
 
 #include <loco/core/strict_fp.hpp>
-#include <loco/planning/ocp_goal_problem.hpp>
+#include <loco/planning/goal_problem.hpp>
 
 #include <algorithm>
 #include <array>

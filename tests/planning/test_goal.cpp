@@ -1,8 +1,8 @@
-// Intentional locomotion (planning/intentional.hpp): the plan reaches the goal, is mirror symmetric, shows the
+// Goal-directed locomotion (planning/goal.hpp): the plan reaches the goal, is mirror symmetric, shows the
 // holonomic / nonholonomic behaviours of the model, satisfies first-order optimality checked by finite differences
 // (independent of the solver's analytic derivatives), beats hand-made baselines, and never returns an unconverged path.
 #include <loco/core/rng.hpp>
-#include <loco/planning/intentional.hpp>
+#include <loco/planning/goal.hpp>
 
 #include "support/test_support.hpp"
 

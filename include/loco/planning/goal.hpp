@@ -1,9 +1,9 @@
-// Intentional locomotion: a human-like trajectory between two ground configurations (x0, y0, theta0) and
+// Goal-directed locomotion: a human-like trajectory between two ground configurations (x0, y0, theta0) and
 // (x1, y1, theta1), from the optimal-control model of Mombaur, Truong and Laumond (Autonomous Robots 28(3), 2010),
 // as used in section V.B of Truong et al. Near goals give holonomic side and diagonal steps, far goals forward
 // walking that turns towards the goal early.
 //
-// Model, transcription and solver: planning/ocp_goal_problem.hpp and planning/ocp_goal_solver.hpp. This header is
+// Model, transcription and solver: planning/goal_problem.hpp and planning/goal_solver.hpp. This header is
 // the offline API: plan_goal() validates its input, builds an initial guess, solves (in double whatever Scalar is),
 // and returns either a converged plan with its convergence report or an error naming the failure and its residuals.
 // It never returns an unconverged path as a plan.
@@ -11,17 +11,17 @@
 // Angles: theta1 is taken on the branch nearest theta0 (theta0 + wrap(theta1 - theta0)), i.e. the plan never turns
 // by more than the equivalent of half a turn plus what the path itself needs; the final heading of the plan is that
 // unwrapped value.
-#ifndef LOCO_PLANNING_INTENTIONAL_HPP
-#define LOCO_PLANNING_INTENTIONAL_HPP
+#ifndef LOCO_PLANNING_GOAL_HPP
+#define LOCO_PLANNING_GOAL_HPP
 
 #include <loco/core/angle.hpp>
 #include <loco/core/assert.hpp>
 #include <loco/core/result.hpp>
 #include <loco/core/scalar_traits.hpp>
 #include <loco/core/strict_fp.hpp>
-#include <loco/planning/ocp_goal_bounds.hpp>
-#include <loco/planning/ocp_goal_problem.hpp>
-#include <loco/planning/ocp_goal_solver.hpp>
+#include <loco/planning/goal_bounds.hpp>
+#include <loco/planning/goal_problem.hpp>
+#include <loco/planning/goal_solver.hpp>
 #include <loco/runtime/root_motion.hpp>
 
 #include <Eigen/Core>

@@ -1,4 +1,4 @@
-// The transcribed optimal-control problem of intentional (goal-directed) locomotion, after Mombaur, Truong and
+// The transcribed optimal-control problem of goal-directed locomotion, after Mombaur, Truong and
 // Laumond, "From human to humanoid locomotion - an inverse optimal control approach", Autonomous Robots 28(3), 2010.
 //
 // Continuous model (loco's frame, metres, seconds, radians; DESIGN.md 3):
@@ -22,9 +22,9 @@
 // then the optional ellipsoid, then T_min - T <= 0 and T - T_max <= 0. The velocity rows of the first and last
 // node are constants (see inequality_values).
 //
-// Everything here is offline and in double (the solver's accuracy needs it); planning/intentional.hpp wraps it.
-#ifndef LOCO_PLANNING_OCP_GOAL_PROBLEM_HPP
-#define LOCO_PLANNING_OCP_GOAL_PROBLEM_HPP
+// Everything here is offline and in double (the solver's accuracy needs it); planning/goal.hpp wraps it.
+#ifndef LOCO_PLANNING_GOAL_PROBLEM_HPP
+#define LOCO_PLANNING_GOAL_PROBLEM_HPP
 
 #include <loco/core/strict_fp.hpp>
 
@@ -37,7 +37,7 @@
 
 namespace loco::planning {
 
-// Cost weights of the model (dimensionless once multiplied by the squared rates; see README "Intentional locomotion"
+// Cost weights of the model (dimensionless once multiplied by the squared rates; see README "Goal-directed locomotion"
 // for how the defaults were chosen).
 struct goal_cost_weights {
     double forward_acceleration = 1.2;  // a1, on (dv_f/dt)^2   [s^4/m^2 per s]

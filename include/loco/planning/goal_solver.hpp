@@ -1,4 +1,4 @@
-// Solver for the transcribed goal problem (planning/ocp_goal_problem.hpp): an equality-constrained SQP (Newton on
+// Solver for the transcribed goal problem (planning/goal_problem.hpp): an equality-constrained SQP (Newton on
 // the KKT system, exact Hessian of the Lagrangian with inertia correction) inside an augmented-Lagrangian loop for the
 // inequalities (velocity, acceleration and duration bounds).
 //
@@ -17,12 +17,12 @@
 // max(g, 0) <= bound_tolerance, mu >= 0, max |mu_i g_i| <= bound_tolerance. Anything else is reported as a failure
 // status with the residuals; the caller never receives an unconverged path as a plan.
 // Define LOCO_GOAL_SOLVER_TRACE to print one line per SQP iteration to stderr.
-#ifndef LOCO_PLANNING_OCP_GOAL_SOLVER_HPP
-#define LOCO_PLANNING_OCP_GOAL_SOLVER_HPP
+#ifndef LOCO_PLANNING_GOAL_SOLVER_HPP
+#define LOCO_PLANNING_GOAL_SOLVER_HPP
 
 #include <loco/core/assert.hpp>
 #include <loco/core/strict_fp.hpp>
-#include <loco/planning/ocp_goal_problem.hpp>
+#include <loco/planning/goal_problem.hpp>
 
 #include <Eigen/Core>
 #include <Eigen/SparseCholesky>

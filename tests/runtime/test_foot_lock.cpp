@@ -2,7 +2,7 @@
 // the lock instead of stretching the leg, only leg channels change, and apply() allocates nothing.
 #include <loco/runtime/foot_lock.hpp>
 
-#include "quality/quality_fixture.hpp"
+#include "support/quality_fixture.hpp"
 #include "support/test_support.hpp"
 
 #include <doctest/doctest.h>
@@ -927,7 +927,7 @@ TEST_CASE("foot lock: apply() allocates nothing") {
 TEST_CASE("foot lock: a controller with options.foot_lock steps without allocating") {
     quality_fixture<float> fx;
     loco::controller_options<float> co;
-    co.foot_lock = true;
+    co.foot_lock.enabled = true;
     auto on = loco::controller<float>::create(fx.lib, *fx.space, co);
     REQUIRE_MESSAGE(on.ok(), on.err().to_string());
     loco::controller_context<float> ctx;

@@ -2,8 +2,8 @@
 // (io/motion_output.hpp). Recording is an offline convenience (it appends to vectors); the controller step it wraps is
 // the real-time one. record() calls controller::step with fill_root_channels semantics applied here so that every
 // frame row is a complete skeleton frame (root DOFs in file axes).
-#ifndef LOCO_RUNTIME_RECORDING_HPP
-#define LOCO_RUNTIME_RECORDING_HPP
+#ifndef LOCO_IO_RECORDING_HPP
+#define LOCO_IO_RECORDING_HPP
 
 #include <loco/core/span.hpp>
 #include <loco/runtime/controller.hpp>
