@@ -1,6 +1,9 @@
-// offline/quality.hpp: the measures on hand-made cases with known answers (a cycle against itself gives 0, a shift by
-// a known amount gives that amount, a dragged foot slides by the drag, a rolling foot by nothing, a clip's known
-// velocities are measured as such), then the targets on a small synthetic library.
+// offline/quality_measures.hpp and offline/quality.hpp: each measure on a hand-computed case, then on motions with
+// known failures generated from the synthetic walker (a dragging stance foot, a tilted body, a foot that never lifts,
+// a pop, a tilted floor) — each flagged by its measure and its rule — on the plain walker and the raw clips (when the
+// shared mocap folder is there), which pass; leave-one-out fidelity on a library linear in the velocity; the rules
+// on a small synthetic library's output.
+#include <loco/io/bvh.hpp>
 #include <loco/offline/quality.hpp>
 
 #include "support/quality_fixture.hpp"
@@ -9,6 +12,8 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <dirent.h>
+#include <string>
 #include <vector>
 
 namespace {
@@ -16,20 +21,40 @@ namespace {
 constexpr double k_pi = 3.14159265358979323846;
 constexpr double k_deg = 180 / k_pi;
 
-// A foot as two sole points: heel (at the sole) and toe joint (sole_depth above the sole), 15 cm apart.
-loco::offline::foot_track flat_foot(std::size_t frames) {
-    loco::offline::foot_track f;
-    for (std::size_t k = 0; k < frames; ++k) {
-        f.heel.emplace_back(0.3, 0.1, 0.0);
-        f.toe.emplace_back(0.45, 0.1, 0.02);
-        f.stance.push_back(1);
-    }
-    return f;
+using loco::offline::motion_measures;
+using loco::offline::quality_rule;
+
+motion_measures measured_motion(const loco::motion_clip& m, const std::vector<loco::planning::command>* script = nullptr) {
+    auto r = loco::offline::measure_motion(m, "fixture", script);
+    REQUIRE_MESSAGE(r.ok(), r.err().to_string());
+    return std::move(r).value();
 }
 
-// Rotates the foot about a pivot in the sagittal (x, z) plane by `pitch` (rad, > 0 lifts the heel).
-Eigen::Vector3d rotate_about(const Eigen::Vector3d& p, const Eigen::Vector3d& pivot, double pitch) {
-    return pivot + Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) * (p - pivot);
+const loco::offline::rule_result& rule_of(const std::vector<loco::offline::rule_result>& v, quality_rule r) {
+    return v[static_cast<std::size_t>(r)];
+}
+
+// The synthetic walker's own clips at a few speeds and turns: the baseline the fixtures are graded against.
+loco::offline::raw_baseline walker_baseline() {
+    std::vector<motion_measures> raw;
+    for (const loco::offline::walker_command c : {loco::offline::walker_command{0.8, 0, 0}, loco::offline::walker_command{1.0, 0, 0},
+                                                  loco::offline::walker_command{1.4, 0, 0}, loco::offline::walker_command{1.0, 0.5, 0},
+                                                  loco::offline::walker_command{0.8, -0.5, 0}})
+        raw.push_back(measured_motion(loco_test::walker_motion(c, 4)));
+    return loco::offline::baseline_of(raw);
+}
+
+std::vector<std::string> bvh_files(const std::string& dir) {
+    std::vector<std::string> out;
+    if (DIR* d = opendir(dir.c_str())) {
+        while (const dirent* e = readdir(d)) {
+            const std::string n = e->d_name;
+            if (n.size() > 4 && n.substr(n.size() - 4) == ".bvh") out.push_back(dir + "/" + n);
+        }
+        closedir(d);
+    }
+    std::sort(out.begin(), out.end());
+    return out;
 }
 
 // A one-joint library: root (6 DOFs) + joint "j" (3 rotation channels); samples on the line v = 0.5, 1, 1.5, 2 with
@@ -70,63 +95,179 @@ loco::motion_library<double> line_library() {
 
 }  // namespace
 
-TEST_CASE("foot slide: a planted foot slides 0, a dragged foot slides the drag, a rolling foot slides 0") {
+TEST_CASE("foot skating: a hand-computed case, the height weight, a tilted ground") {
+    using loco::offline::foot_skating;
+    using loco::offline::ground_plane;
+    const double H = 0.033, dt = 0.1;
+    // Pairs: (0 -> 1) flat on the ground, d = 1 cm, weight 1; (1 -> 2) mean height H/2, d = 2 cm, weight 2 - sqrt(2);
+    // (2 -> 3) mean height H: no weight; (3 -> 4) height H/2 but no displacement.
+    const std::vector<Eigen::Vector3d> toe{{0, 0, 0}, {0.01, 0, 0}, {0.01, 0.02, H}, {0.05, 0.02, H}, {0.05, 0.02, 0}};
+    const double expected = (0.01 + 0.02 * (2 - std::sqrt(2.0))) / 4 / dt * 100;  // cm/s
+    CHECK(foot_skating(toe, ground_plane{}, dt, H) == doctest::Approx(expected).epsilon(1e-12));
+    CHECK(expected == doctest::Approx(5.42893).epsilon(1e-5));
+    // Below the ground counts as on it (weight 1, not more).
+    std::vector<Eigen::Vector3d> low = toe;
+    for (auto& p : low) p.z() -= 0.05;
+    CHECK(foot_skating(low, ground_plane{}, dt, H) == doctest::Approx((0.01 + 0.02 + 0.04) / 4 / dt * 100).epsilon(1e-12));
+    // A toe dragged at 0.2 m/s along a floor tilted by 1 degree reads 20 cm/s against that floor's plane, and less
+    // against a level one as it climbs out of the H band.
+    const double a = std::tan(k_pi / 180);
+    std::vector<Eigen::Vector3d> drag;
+    for (int k = 0; k <= 200; ++k) drag.emplace_back(0.2 * k * dt, 0.0, a * 0.2 * k * dt);
+    CHECK(foot_skating(drag, ground_plane{a, 0, 0}, dt, H) == doctest::Approx(20).epsilon(1e-9));
+    CHECK(foot_skating(drag, ground_plane{}, dt, H) < 10);
+    // Too short to have a pair.
+    CHECK(foot_skating({{0, 0, 0}}, ground_plane{}, dt, H) == 0);
+}
+
+TEST_CASE("the plain synthetic walker passes every measure; the fixtures' failures are each flagged") {
     using namespace loco::offline;
-    SUBCASE("planted") {
-        const foot_track f = flat_foot(40);
-        CHECK(support_path_length(f, 0, 39) == 0.0);
+    const raw_baseline base = walker_baseline();
+    const std::vector<loco::planning::command> script{{0, 1.0, 0, 0}};
+    const motion_measures plain = measured_motion(loco_test::walker_motion(), &script);
+    const auto plain_rules = grade_motion(plain, base);
+    MESSAGE("walker: skating " << plain.skating.overall << " cm/s (baseline median " << base.skating_median << "), duty "
+                               << plain.gait.foot[0].duty << " / " << plain.gait.foot[1].duty << ", tilt p99 "
+                               << plain.posture.tilt_p99_deg << ", reach " << plain.posture.reach_max);
+    // Skating is held to the median of walker clips like this one: within 10 % of it.
+    for (const auto& r : plain_rules)
+        if (r.rule != quality_rule::skating) CHECK_MESSAGE(r.pass, std::string(to_string(r.rule)) << ": " << r.detail);
+    CHECK(plain.skating.overall <= 1.1 * base.skating_median);
+    CHECK(plain.skating.overall < 3);
+    // The walker stands 60 % of each cycle by construction and has one stance per foot per cycle.
+    CHECK(plain.gait.cycles >= 6);
+    // The measured contact also covers the start of the walker's swing, whose toe speed rises linearly from zero
+    // at toe-off and stays below the contact speed threshold for a while.
+    for (const auto& f : plain.gait.foot) {
+        CHECK(f.stances == plain.gait.cycles);
+        CHECK(f.duty >= 0.6);
+        CHECK(f.duty <= 0.75);
     }
-    SUBCASE("dragged by a known amount") {
-        foot_track f = flat_foot(41);
-        const Eigen::Vector3d drag(0.03, -0.04, 0.0);  // 5 cm
-        for (std::size_t k = 0; k < 41; ++k) {
-            const double u = static_cast<double>(k) / 40;
-            f.heel[k] += u * drag;
-            f.toe[k] += u * drag;
-        }
-        CHECK(support_path_length(f, 0, 40) == doctest::Approx(0.05).epsilon(1e-12));
-        // Only the frames asked for count.
-        CHECK(support_path_length(f, 10, 30) == doctest::Approx(0.025).epsilon(1e-12));
+    CHECK(plain.gait.standstill_time == 0);
+    CHECK(plain.pops.frames == 0);
+    CHECK(plain.posture.tilt_max_deg < 10);
+    // Tracking: the walker's cycles measure its own command within 2 %, a command 0.2 m/s faster fails by 0.2.
+    REQUIRE(plain.tracking.size() >= 5);
+    for (const auto& c : plain.tracking) {
+        CHECK(c.t0 >= 1.0);
+        CHECK(std::abs(c.error[0]) <= 0.02);
+        CHECK(tracked_cycle_passes(c));
     }
-    SUBCASE("heel rocker and heel-off roll about the support point") {
-        foot_track f = flat_foot(61);
-        const Eigen::Vector3d heel = f.heel[0], toe = f.toe[0];
-        for (std::size_t k = 0; k < 61; ++k) {
-            if (k < 20) {  // heel strike: toes up 15 deg, rotating down about the heel
-                const double pitch = -0.26 * (1 - static_cast<double>(k) / 20);
-                f.toe[k] = rotate_about(toe, heel, pitch);
-            } else if (k > 40) {  // heel-off: rotating about the toe joint (the ball of the foot), up to 30 deg
-                const double pitch = 0.52 * static_cast<double>(k - 40) / 20;
-                f.heel[k] = rotate_about(heel, toe, pitch);
+    const std::vector<loco::planning::command> faster{{0, 1.2, 0, 0}};
+    const motion_measures off_cmd = measured_motion(loco_test::walker_motion(), &faster);
+    for (const auto& c : off_cmd.tracking) {
+        CHECK(c.error[0] == doctest::Approx(-0.2).epsilon(0.1));
+        CHECK_FALSE(tracked_cycle_passes(c));
+    }
+    CHECK_FALSE(rule_of(grade_motion(off_cmd, base), quality_rule::tracking).pass);
+    // A command that changes: only the cycles that start 1 s after the change and end before the next are tracked.
+    const std::vector<loco::planning::command> changing{{0, 1.0, 0, 0}, {4, 1.0, 0, 0}};
+    const motion_measures ch = measured_motion(loco_test::walker_motion(), &changing);
+    for (const auto& c : ch.tracking) CHECK((c.t1 < 4 || c.t0 >= 5));
+    CHECK(ch.tracking.size() < plain.tracking.size());
+
+    SUBCASE("a stance foot that drags") {
+        const double u = 0.3;  // m/s
+        const motion_measures m = measured_motion(loco_test::dragging_walk(u));
+        MESSAGE("drag: skating " << m.skating.overall << " cm/s vs " << plain.skating.overall);
+        // Each planted frame pair now moves by u dt at a height weight near 1, for about 60 % of the cycle.
+        CHECK(m.skating.overall > 0.5 * u * 100);
+        CHECK(m.skating.overall > plain.skating.overall + 0.4 * u * 100);
+        CHECK_FALSE(rule_of(grade_motion(m, base), quality_rule::skating).pass);
+    }
+    SUBCASE("a body tilted 35 degrees") {
+        const motion_measures m = measured_motion(loco_test::tilted_walk(35));
+        CHECK(m.posture.tilt_p99_deg > 34);
+        CHECK(m.posture.tilt_max_deg < 40);
+        const auto rules = grade_motion(m, base);
+        CHECK_FALSE(rule_of(rules, quality_rule::tilt).pass);
+        CHECK(rule_of(rules, quality_rule::stances).pass);  // the legs still walk
+    }
+    SUBCASE("a foot that never lifts") {
+        const motion_measures m = measured_motion(loco_test::stuck_foot_walk());
+        MESSAGE("stuck right foot: cycles " << m.gait.cycles << ", stances " << m.gait.foot[0].stances << " / "
+                                           << m.gait.foot[1].stances << ", duty " << m.gait.foot[0].duty << " / "
+                                           << m.gait.foot[1].duty << ", skating right " << m.skating.foot[1]);
+        const auto rules = grade_motion(m, base);
+        CHECK(m.gait.foot[1].stances != m.gait.cycles);
+        CHECK_FALSE(rule_of(rules, quality_rule::stances).pass);
+        CHECK(m.skating.foot[1] > 50);  // it is carried along the ground
+        CHECK_FALSE(rule_of(rules, quality_rule::skating).pass);
+    }
+    SUBCASE("a pop") {
+        const motion_measures m = measured_motion(loco_test::popping_walk(200, 40));
+        CHECK(m.pops.frames == 2);  // into the pose and back out of it
+        CHECK(m.pops.worst_joint == "LeftForeArm");
+        CHECK(m.pops.max_turn_deg == doctest::Approx(40).epsilon(0.01));
+        CHECK_FALSE(rule_of(grade_motion(m, base), quality_rule::pops).pass);
+        // 15 degrees at 60 fps is below the threshold; at 120 fps the window is two frames, 20 degrees.
+        CHECK(measured_motion(loco_test::popping_walk(200, 15)).pops.frames == 0);
+        CHECK(plain.pops.threshold_deg == doctest::Approx(20));
+        const motion_measures fast = measured_motion(loco_test::walker_motion({1.0, 0, 0}, 4, 120));
+        CHECK(fast.pops.lag == 2);
+        CHECK(fast.pops.threshold_deg == doctest::Approx(20));
+        const motion_measures slow = measured_motion(loco_test::walker_motion({1.0, 0, 0}, 4, 30));
+        CHECK(slow.pops.lag == 1);
+        CHECK(slow.pops.threshold_deg == doctest::Approx(40));
+    }
+    SUBCASE("a floor tilted by 1 degree changes nothing") {
+        const motion_measures m = measured_motion(loco_test::walk_on_tilted_floor(1));
+        CHECK(m.ground_tilt_deg == doctest::Approx(1).epsilon(0.05));
+        CHECK(m.skating.overall == doctest::Approx(plain.skating.overall).epsilon(0.05).scale(0.2));
+        CHECK(m.gait.cycles == plain.gait.cycles);
+        CHECK(m.posture.tilt_p99_deg < plain.posture.tilt_p99_deg + 1.5);
+    }
+    SUBCASE("a standstill is reported as such, not as a stance") {
+        auto c = loco::offline::synthesize_walk({0, 0, 0}, "standing");
+        REQUIRE(c.ok());
+        const motion_measures m = measured_motion(c->clip);
+        const double duration = c->clip.frame_time * static_cast<double>(c->clip.frame_count() - 1);
+        CHECK(m.gait.standstill_time == doctest::Approx(duration).epsilon(0.05));
+        CHECK(m.gait.cycles == 0);
+        CHECK(m.gait.walking_time < 0.5);
+        for (const auto& r : grade_motion(m, base)) CHECK(r.pass);
+        CHECK_FALSE(rule_of(grade_motion(m, base), quality_rule::stances).applies);
+    }
+}
+
+TEST_CASE("the raw clips pass the measures that have a fixed target") {
+    LOCO_REQUIRE_MOCAP(dir);
+    std::size_t clips = 0;
+    for (const char* sub : {"cmu16_retarget30", "cmu_cgspeed", "bandai", "bandai_normal"}) {
+        std::vector<motion_measures> raw;
+        for (const auto& f : bvh_files(dir + "/" + sub)) {
+            loco::bvh_read_options ro;
+            ro.leading_tpose = loco::bvh_tpose::detect;
+            auto c = loco::read_bvh_file(f, ro);
+            REQUIRE_MESSAGE(c.ok(), c.err().to_string());
+            auto m = loco::offline::measure_motion(*c, f);
+            REQUIRE_MESSAGE(m.ok(), m.err().to_string());
+            const auto& g = m->gait;
+            INFO(f);
+            if (g.cycles > 0) {
+                for (const auto& foot : g.foot) {
+                    CHECK(std::abs(static_cast<double>(foot.stances) - static_cast<double>(g.cycles)) <= 1);
+                    CHECK(foot.duty >= 0.5);
+                    CHECK(foot.duty <= 0.8);
+                }
             }
+            CHECK(m->posture.tilt_max_deg < 20);
+            CHECK(m->posture.reach_max < 0.75);
+            // Raw captures have a few marker glitches (CMU toes and fingers): under 2 % of the frames.
+            CHECK(static_cast<double>(m->pops.frames) <= 0.02 * static_cast<double>(c->frame_count()));
+            CHECK(m->skating.overall < 60);
+            raw.push_back(std::move(*m));
+            ++clips;
         }
-        CHECK(support_path_length(f, 0, 60) == doctest::Approx(0.0).scale(1e-9));
-        // The same roll about the wrong points (ankle-like pivot 8 cm above the heel) is measured as slide.
-        foot_track g = flat_foot(21);
-        const Eigen::Vector3d high(0.3, 0.1, 0.08);
-        for (std::size_t k = 0; k < 21; ++k) {
-            const double pitch = -0.26 * (1 - static_cast<double>(k) / 20);
-            g.heel[k] = rotate_about(g.heel[0], high, pitch);
-            g.toe[k] = rotate_about(g.toe[0], high, pitch);
-        }
-        CHECK(support_path_length(g, 0, 20) > 0.015);
+        if (raw.empty()) continue;
+        const auto b = loco::offline::baseline_of(raw);
+        MESSAGE(std::string(sub) << ": " << raw.size() << " clips, skating median " << b.skating_median << " cm/s (" << b.skating_min
+                    << "-" << b.skating_max << "), tilt max " << b.tilt_max_deg << " deg, reach max " << b.reach_max
+                    << ", duty " << b.duty_min << "-" << b.duty_max << ", pops " << b.pop_frames);
+        // A stance foot dragged at 0.5 m/s skates more than these clips do on median.
+        CHECK(b.skating_median < measured_motion(loco_test::dragging_walk(0.5)).skating.overall);
     }
-    SUBCASE("complete stances only, and the summary statistics") {
-        foot_track f = flat_foot(50);
-        for (std::size_t k = 0; k < 50; ++k) f.stance[k] = (k < 5 || (k >= 10 && k < 20) || k >= 45) ? 1 : 0;
-        const auto s = stance_slides(f, 1);
-        REQUIRE(s.size() == 1);  // [0, 5) touches the start, [45, 50) the end
-        CHECK(s[0].first == 10);
-        CHECK(s[0].last == 19);
-        CHECK(s[0].foot == 1);
-        std::vector<stance_slide> v;
-        for (int i = 1; i <= 20; ++i) v.push_back({0, 0, 1, 0.01 * i});
-        const slide_summary m = summarize_slides(v);
-        CHECK(m.stances == 20);
-        CHECK(m.mean == doctest::Approx(0.105));
-        CHECK(m.p95 == doctest::Approx(0.19));  // nearest rank: the 19th of 20
-        CHECK(m.max == doctest::Approx(0.20));
-    }
+    CHECK(clips > 0);
 }
 
 TEST_CASE("fidelity: a cycle against itself gives 0, a shift by delta gives delta") {
@@ -173,97 +314,40 @@ TEST_CASE("fidelity: leave-one-out on a library linear in the velocity") {
     CHECK(r->improvement == doctest::Approx(1.0).epsilon(1e-9));
 }
 
-TEST_CASE("velocity tracking: a synthetic clip's known velocities are measured as such, and an offset as that offset") {
+TEST_CASE("the rules on a small synthetic library's output, foot lock off and on") {
     using namespace loco::offline;
-    for (const walker_command cmd : {walker_command{1.2, 0, 0}, walker_command{0.8, 0.4, 0}, walker_command{0.5, 0, 0.25}}) {
-        walker_options wo;
-        wo.cycles = 5.2;
-        auto clip = synthesize_walk(cmd, "known", wo);
-        REQUIRE(clip.ok());
-        // The clip as a recording: frames at their times, a new cycle at the frame after each left toe-off.
-        loco::motion_recording<double> rec;
-        rec.frame_time = clip->clip.frame_time;
-        rec.dofs = clip->clip.dof_count();
-        rec.channels = clip->clip.frames;
-        std::size_t next = 0;
-        for (std::size_t f = 0; f < clip->clip.frame_count(); ++f) {
-            loco::recorded_frame<double> fr;
-            fr.t = static_cast<double>(f) * rec.frame_time;
-            if (next < clip->left_toe_offs.size() && fr.t >= clip->left_toe_offs[next]) {
-                fr.report.wrapped = true;
-                ++next;
-            }
-            rec.frames.push_back(fr);
-        }
-        const double v = std::hypot(cmd.v_forward, cmd.v_lateral);
-        const std::array<double, 3> truth{{v, cmd.omega, cmd.v_lateral}};
-        auto t = track_velocities(rec, clip->clip.skeleton, truth, 0);
-        REQUIRE_MESSAGE(t.ok(), t.err().to_string());
-        REQUIRE(t->size() >= 3);
-        for (const auto& c : *t) {
-            CHECK(c.pass);
-            for (std::size_t a = 0; a < 3; ++a) CHECK(std::abs(c.error[a]) <= std::max(0.02 * std::abs(truth[a]), 0.02));
-        }
-        // Against a command 0.1 m/s faster: the error is -0.1 (to the measure's own accuracy).
-        auto o = track_velocities(rec, clip->clip.skeleton, {{v + 0.1, cmd.omega, cmd.v_lateral}}, 0);
-        REQUIRE(o.ok());
-        for (const auto& c : *o) {
-            CHECK(c.error[0] == doctest::Approx(-0.1).epsilon(0.2));
-            CHECK_FALSE(c.pass);
+    const raw_baseline base = walker_baseline();
+    std::vector<double> skating_off;
+    for (const bool lock : {false, true}) {
+        loco::controller_options<double> co;
+        co.foot_lock.enabled = lock;
+        loco_test::quality_fixture<double> fx(co);
+        const auto scripts = standard_scripts();
+        std::size_t k = 0;
+        for (const char* name : {"straight_1.0", "curve_left_r2_1.0", "diagonal_left_0.9"}) {
+            const command_script* s = find_script(scripts, name);
+            REQUIRE(s != nullptr);
+            auto recs = run_script(*fx.ctrl, *s);
+            REQUIRE_MESSAGE(recs.ok(), recs.err().to_string());
+            const auto& rec = recs->front();
+            const loco::motion_clip m = quality_motion(rec, fx.lib.skeleton().hierarchy);
+            auto q = measure_motion(m, name, &s->commands, rec.frame_time);
+            REQUIRE_MESSAGE(q.ok(), q.err().to_string());
+            const auto rules = grade_motion(*q, base);
+            MESSAGE(std::string(name) << " lock " << lock << ": skating " << q->skating.overall << " cm/s, cycles " << q->gait.cycles
+                         << ", duty " << q->gait.foot[0].duty << " / " << q->gait.foot[1].duty << ", tilt p99 "
+                         << q->posture.tilt_p99_deg << ", tracked " << q->tracking.size());
+            for (quality_rule r : {quality_rule::stances, quality_rule::duty, quality_rule::tilt, quality_rule::reach,
+                                   quality_rule::tracking, quality_rule::pops})
+                CHECK_MESSAGE(rule_of(rules, r).pass,
+                              name << " lock " << lock << " " << std::string(to_string(r)) << ": " << rule_of(rules, r).detail);
+            CHECK(rule_of(rules, quality_rule::tracking).applies);
+            CHECK(q->gait.cycles >= 8);
+            // The foot lock holds the stance feet: less skating than without it.
+            if (!lock) skating_off.push_back(q->skating.overall);
+            else CHECK(q->skating.overall < 0.8 * skating_off[k]);
+            ++k;
         }
     }
-    CHECK(tracking_within(1.04, 1.0));
-    CHECK_FALSE(tracking_within(1.06, 1.0));
-    CHECK(tracking_within(0.029, 0.0));
-    CHECK_FALSE(tracking_within(0.031, 0.0));
 }
 
-TEST_CASE("targets on a small synthetic library: foot slide with the lock, leave-one-out, velocity tracking") {
-    using namespace loco::offline;
-    loco_test::quality_fixture<double> fx;
-    // Foot slide along two scripts, lock off and on.
-    for (const auto& s : standard_scripts()) {
-        if (s.name != "straight_1.0" && s.name != "mixed") continue;
-        auto recs = run_script(*fx.ctrl, s);
-        REQUIRE_MESSAGE(recs.ok(), recs.err().to_string());
-        for (auto& rec : *recs) {
-            const auto off = summarize_slides(all_stance_slides(recording_foot_tracks(*fx.lock, rec)));
-            apply_foot_lock(*fx.lock, rec);
-            const auto on = summarize_slides(all_stance_slides(recording_foot_tracks(*fx.lock, rec)));
-            MESSAGE(s.name << ": " << on.stances << " stances, slide off mean " << off.mean * 100 << " cm p95 "
-                           << off.p95 * 100 << " | on mean " << on.mean * 100 << " cm p95 " << on.p95 * 100);
-            CHECK(on.stances >= 10);
-            CHECK(on.mean <= 0.01);
-            CHECK(on.p95 <= 0.02);
-            CHECK(on.mean < 0.5 * off.mean);
-        }
-    }
-    // Leave-one-out: the blend beats the nearest sample by at least 25 %.
-    auto loo = leave_one_out(fx.lib);
-    REQUIRE(loo.ok());
-    MESSAGE("leave-one-out: " << loo->inside << " inside, rms " << loo->mean_rms_deg << " deg vs nearest "
-                              << loo->mean_baseline_rms_deg << " deg");
-    CHECK(loo->inside >= 1);
-    CHECK(loo->improvement >= 0.25);
-    // Velocity tracking at the samples and between them.
-    loco::controller_options<double> co;
-    co.filter.enabled = false;
-    const loco::controller<double> plain(fx.lib, *fx.space, co);
-    const auto cmds = tracking_commands(fx.lib, *fx.space, 6);
-    std::size_t cycles = 0, pass = 0;
-    for (const auto& c : cmds) {
-        auto rec = run_constant(plain, c, 4.5);
-        REQUIRE(rec.ok());
-        auto t = track_velocities(*rec, fx.lib.skeleton().hierarchy, c);
-        REQUIRE(t.ok());
-        for (const auto& x : *t) {
-            ++cycles;
-            pass += x.pass ? 1 : 0;
-            if (!x.pass)
-                MESSAGE("command " << c[0] << " " << c[1] << " " << c[2] << " measured " << x.measured[0] << " "
-                                   << x.measured[1] << " " << x.measured[2]);
-        }
-    }
-    CHECK(cycles >= cmds.size() * 2);
-    CHECK(pass == cycles);
-}

@@ -1,6 +1,6 @@
-// loco quality: the motion-quality measures of offline/quality.hpp (leave-one-out fidelity vs a nearest-sample
-// baseline, stance foot slide with the foot lock off and on, per-cycle velocity tracking), one JSON object per line,
-// and a Markdown table.
+// loco quality: the motion-quality measures of offline/quality_measures.hpp on raw clips and on the library's output
+// for the standard command scripts, side by side, graded by the targets of offline/quality.hpp; leave-one-out
+// fidelity on request. The tool only prints: the rules and targets are the library's.
 #include "builtin_library.hpp"
 #include "cli.hpp"
 
@@ -10,11 +10,12 @@
 #include <loco/offline/synthetic_walker.hpp>
 #include <loco/runtime/control_space.hpp>
 #include <loco/runtime/controller.hpp>
-#include <loco/runtime/foot_lock.hpp>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -23,50 +24,39 @@ namespace {
 namespace off = loco::offline;
 
 const char* const k_quality_help =
-    "measure the motion quality of a library; one JSON object per line, and a Markdown table\n"
-    "  LIB              a library file (loco build -o LIB ...); or --synthetic for the built-in SYNTHETIC library\n"
-    "  CLIPS...         BVH clips whose own foot slide is the baseline row (with --synthetic and no CLIPS: the\n"
-    "                   synthetic walker's 68 clips)\n"
+    "measure motion quality: the raw clips (the baseline) and the library's output for command scripts, side by\n"
+    "side, graded by the library's targets (offline/quality.hpp; definitions in docs/quality.md)\n"
+    "  LIB              a library file (loco build -o LIB ...); without LIB (only CLIPS) the clips are measured alone\n"
+    "  CLIPS...         BVH files (*.bvh): the raw clips whose figures are the baseline (with --synthetic and no\n"
+    "                   CLIPS: the synthetic walker's 67 walking clips)\n"
     "  --synthetic      use the built-in synthetic walker library (procedural motion, not motion capture)\n"
-    "  --table OUT.md   write the Markdown table there (default quality.md)\n"
-    "  --fps F          controller steps per second of the synthesised motion (default 60)\n"
-    "  --only M         run only measure M: slide, loo or tracking (default: all three)\n"
-    "  --per-sample     also print one leave_one_out_sample object per library sample\n"
-    "  --check          exit 1 when a target is missed\n"
-    "measures (see offline/quality.hpp for the exact definitions):\n"
-    "  foot_slide       per command script (straight 0.6/1.0/1.4 m/s, curves left/right, side steps left/right, a\n"
-    "                   mixed script, the corridor scenario's agents A and B), foot_lock off and on: the horizontal\n"
-    "                   distance the foot's support point (lower of heel and ball) travels per stance, cm: stances,\n"
-    "                   mean_cm, p95_cm, max_cm; script \"all\" pools the scripts (target with the lock on: mean <= 1,\n"
-    "                   p95 <= 2); script \"clips\" is the CLIPS themselves. With the lock on also: releases,\n"
-    "                   early_releases (by the correction cap or reach), mean/max_release_cm (correction when the\n"
-    "                   lock let go, faded out over 0.15 s), max_correction_cm\n"
-    "  leave_one_out    every sample rebuilt from the others at its own velocities vs its own cycle, RMS over the\n"
-    "                   joint rotation channels in degrees, against playing the nearest other sample: samples, inside,\n"
-    "                   rms_deg, baseline_rms_deg, improvement (target >= 0.25), outside (names)\n"
-    "  velocity_tracking constant commands at every sample and between neighbours (filter off), every complete cycle\n"
-    "                   after the first measured at the mid-shoulder point: commands, cycles, passed (within 5 % or\n"
-    "                   0.03 absolute), worst_v, worst_omega, worst_v_lateral (largest |error|)\n"
-    "the foot lock (runtime/foot_lock.hpp) is applied after each controller step with its default options\n";
-
-struct row {
-    std::string measure, item, lock, count, mean, p95, max, target, pass;
-};
+    "  --scripts LIST   comma-separated script names, or all (default): straight_0.8, straight_1.0, straight_1.4,\n"
+    "                   curve_left_r2_1.0, curve_right_r1.5_0.8, diagonal_left_0.9, diagonal_right_0.9,\n"
+    "                   backward_1.0 (libraries with backward samples), mixed, stop_and_go, corridor (agents A, B)\n"
+    "  --fps F          controller steps per second (default 60)\n"
+    "  --foot-lock on|off  hold the stance feet with the foot lock (default on)\n"
+    "  --per-clip       a row per raw clip (default: the clips' summary only)\n"
+    "  --loo            also leave-one-out fidelity (each sample rebuilt from the others vs the nearest sample)\n"
+    "  --table OUT.md   write the Markdown tables to OUT.md and print JSON lines on stdout (default: the tables\n"
+    "                   on stdout, nothing written)\n"
+    "  --json           JSON lines on stdout instead of the tables\n"
+    "  --check          exit 1 when a rule fails on a script\n"
+    "measures, per motion: skating (cm/s, left / right / both: toe displacement weighted by 2 - 2^(h/3.3 cm)),\n"
+    "  stances per gait cycle and duty factor per foot over the walking spans, standstill time, torso tilt p99 / max\n"
+    "  (deg), ankle reach max (leg lengths), pop frames, velocity tracking (cycles within target of the command)\n"
+    "rules (offline/quality.hpp): stances 1 per cycle +-1 per foot; duty 0.5-0.8; tilt p99 <= raw max + 3 deg;\n"
+    "  reach <= raw max + 0.05; skating <= raw median; tracking within 5 % or 0.05; 0 pops\n"
+    "JSON keys: measure (baseline, targets, motion, leave_one_out), kind (raw or output), name, script, agent,\n"
+    "  foot_lock, skating_cm_s, skating_left_cm_s, skating_right_cm_s, cycles, stances_left, stances_right,\n"
+    "  stances_per_cycle_left/right, duty_left/right, walking_s, standstill_s, tilt_p99_deg, tilt_max_deg,\n"
+    "  reach_max, reach_p99, pop_frames, max_turn_deg (largest joint turn between frames), max_turn_joint,\n"
+    "  max_turn_frame, tracked_cycles, tracked_passed, worst_v, worst_omega,\n"
+    "  worst_v_lateral, pass, failed (rule names)\n";
 
 std::string num(double v, int digits = 2) {
-    char b[40];
+    char b[48];
     std::snprintf(b, sizeof b, "%.*f", digits, v);
     return b;
-}
-
-loco_cli::json_object slide_json(const std::string& script, const std::string& agent, const char* lock,
-                                 const off::slide_summary& s) {
-    loco_cli::json_object o;
-    o.add("measure", "foot_slide").add("script", script);
-    if (!agent.empty()) o.add("agent", agent);
-    o.add("foot_lock", lock).add("stances", static_cast<unsigned long>(s.stances)).add("mean_cm", s.mean * 100).add(
-        "p95_cm", s.p95 * 100).add("max_cm", s.max * 100);
-    return o;
 }
 
 template <class Scalar>
@@ -77,210 +67,306 @@ loco::result<loco::control_space<Scalar>> space_for(const loco::motion_library<S
     return loco::control_space<Scalar>::build(lib, o);
 }
 
+struct measured {
+    off::motion_measures m;
+    std::string script, agent;
+    std::vector<off::rule_result> rules;
+};
+
+std::array<double, 3> worst_error(const off::motion_measures& m) {
+    std::array<double, 3> w{{0, 0, 0}};
+    for (const auto& c : m.tracking)
+        for (std::size_t a = 0; a < 3; ++a) w[a] = std::max(w[a], std::abs(c.error[a]));
+    return w;
+}
+
+loco_cli::json_object motion_json(const measured& x, const char* kind, const char* lock) {
+    const auto& m = x.m;
+    loco_cli::json_object o;
+    o.add("measure", "motion").add("kind", kind).add("name", m.name);
+    if (!x.script.empty()) o.add("script", x.script);
+    if (!x.agent.empty()) o.add("agent", x.agent);
+    if (lock) o.add("foot_lock", lock);
+    o.add("skating_cm_s", m.skating.overall).add("skating_left_cm_s", m.skating.foot[0]).add("skating_right_cm_s", m.skating.foot[1]);
+    o.add("cycles", static_cast<unsigned long>(m.gait.cycles))
+        .add("stances_left", static_cast<unsigned long>(m.gait.foot[0].stances))
+        .add("stances_right", static_cast<unsigned long>(m.gait.foot[1].stances))
+        .add("stances_per_cycle_left", m.gait.foot[0].stances_per_cycle)
+        .add("stances_per_cycle_right", m.gait.foot[1].stances_per_cycle)
+        .add("duty_left", m.gait.foot[0].duty)
+        .add("duty_right", m.gait.foot[1].duty)
+        .add("walking_s", m.gait.walking_time)
+        .add("standstill_s", m.gait.standstill_time);
+    o.add("tilt_p99_deg", m.posture.tilt_p99_deg).add("tilt_max_deg", m.posture.tilt_max_deg).add("reach_max", m.posture.reach_max).add(
+        "reach_p99", m.posture.reach_p99);
+    o.add("pop_frames", static_cast<unsigned long>(m.pops.frames)).add("max_turn_deg", m.pops.max_turn_deg).add(
+        "max_turn_joint", m.pops.worst_joint).add("max_turn_frame", static_cast<unsigned long>(m.pops.worst_frame));
+    if (m.tracked) {
+        std::size_t passed = 0;
+        for (const auto& c : m.tracking) passed += off::tracked_cycle_passes(c) ? 1 : 0;
+        const auto w = worst_error(m);
+        o.add("tracked_cycles", static_cast<unsigned long>(m.tracking.size())).add("tracked_passed", static_cast<unsigned long>(passed));
+        o.add("worst_v", w[0]).add("worst_omega", w[1]).add("worst_v_lateral", w[2]);
+    }
+    if (!x.rules.empty()) {
+        std::vector<std::string> failed;
+        for (const auto& r : x.rules)
+            if (!r.pass) failed.push_back(off::to_string(r.rule));
+        o.add("pass", failed.empty()).add("failed", failed);
+    }
+    return o;
+}
+
+// One Markdown row: motion | skating | stances/cycle | duty | standstill | tilt | reach | pops | tracking | met.
+std::string md_row(const std::string& label, const off::motion_measures& m, const std::vector<off::rule_result>& rules) {
+    std::string met = "-";
+    if (!rules.empty()) {
+        std::string f;
+        for (const auto& r : rules)
+            if (!r.pass) f += (f.empty() ? "" : ", ") + std::string(off::to_string(r.rule));
+        met = f.empty() ? "yes" : "NO: " + f;
+    }
+    std::string tracking = "-";
+    if (m.tracked && !m.tracking.empty()) {
+        std::size_t passed = 0;
+        for (const auto& c : m.tracking) passed += off::tracked_cycle_passes(c) ? 1 : 0;
+        const auto w = worst_error(m);
+        tracking = std::to_string(passed) + "/" + std::to_string(m.tracking.size()) + " (worst " + num(w[0], 3) + " / " +
+                   num(w[1], 3) + " / " + num(w[2], 3) + ")";
+    } else if (m.tracked) {
+        tracking = "no settled cycle";
+    }
+    const auto& g = m.gait;
+    return "| " + label + " | " + num(m.skating.foot[0]) + " / " + num(m.skating.foot[1]) + " / **" + num(m.skating.overall) +
+           "** | " + num(g.foot[0].stances_per_cycle) + " / " + num(g.foot[1].stances_per_cycle) + " (" +
+           std::to_string(g.cycles) + ") | " + num(g.foot[0].duty) + " / " + num(g.foot[1].duty) + " | " +
+           num(g.standstill_time, 1) + " | " + num(m.posture.tilt_p99_deg, 1) + " / " + num(m.posture.tilt_max_deg, 1) +
+           " | " + num(m.posture.reach_max) + " | " + std::to_string(m.pops.frames) + " | " + tracking + " | " + met + " |\n";
+}
+
+const char* const k_md_header =
+    "| motion | skating cm/s (L / R / **both**) | stances per cycle L / R (cycles) | duty L / R | standstill s | "
+    "tilt p99 / max deg | reach max | pops | tracking (v / omega / v_l) | met |\n"
+    "|---|---|---|---|---|---|---|---|---|---|\n";
+
+std::string baseline_rows(const off::raw_baseline& b, const off::quality_targets& q) {
+    if (b.clips == 0) return "| **raw clips** | none given | | | | | | | | |\n";
+    std::string s = "| **raw clips (" + std::to_string(b.clips) + ")** | median **" + num(b.skating_median) + "** (" +
+                    num(b.skating_min) + "-" + num(b.skating_max) + ") | " + num(b.stances_per_cycle_min) + "-" +
+                    num(b.stances_per_cycle_max) + " (" + std::to_string(b.cycles) + ") | " + num(b.duty_min) + "-" +
+                    num(b.duty_max) + " | | p99 up to " + num(b.tilt_p99_max_deg, 1) + " / max **" + num(b.tilt_max_deg, 1) +
+                    "** | **" + num(b.reach_max) + "** | " + std::to_string(b.pop_frames) + " | | |\n";
+    s += "| **target** | " + off::target_text(off::quality_rule::skating, b, q) + " | " +
+         off::target_text(off::quality_rule::stances, b, q) + " | " + off::target_text(off::quality_rule::duty, b, q) +
+         " | | " + off::target_text(off::quality_rule::tilt, b, q) + " | " + off::target_text(off::quality_rule::reach, b, q) +
+         " | " + off::target_text(off::quality_rule::pops, b, q) + " | " + off::target_text(off::quality_rule::tracking, b, q) +
+         " | |\n";
+    return s;
+}
+
+std::vector<std::string> split(const std::string& s) {
+    std::vector<std::string> out;
+    std::stringstream ss(s);
+    std::string item;
+    while (std::getline(ss, item, ','))
+        if (!item.empty()) out.push_back(item);
+    return out;
+}
+
+bool is_bvh(const std::string& f) {
+    if (f.size() < 4) return false;
+    std::string e = f.substr(f.size() - 4);
+    std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    return e == ".bvh";
+}
+
+struct run_setup {
+    std::vector<loco::motion_clip> clips;
+    std::vector<std::string> names;
+    bool json = false;
+    std::string table;
+    bool per_clip = false, loo = false, check = false, foot_lock = true;
+    double fps = 60;
+    std::vector<std::string> scripts;  // empty: all
+};
+
+// Measures the raw clips; prints their rows. Returns false on an error (printed).
+bool measure_raw(const run_setup& s, std::vector<measured>& out) {
+    for (std::size_t i = 0; i < s.clips.size(); ++i) {
+        auto m = off::measure_motion(s.clips[i], s.names[i]);
+        if (!m) {
+            std::fprintf(stderr, "loco quality: %s\n", m.err().to_string().c_str());
+            return false;
+        }
+        measured x;
+        x.m = std::move(*m);
+        out.push_back(std::move(x));
+    }
+    return true;
+}
+
+void emit(const run_setup& s, const std::string& md, const std::vector<std::string>& json_lines, int& status) {
+    if (s.json || !s.table.empty())
+        for (const auto& l : json_lines) std::printf("%s\n", l.c_str());
+    if (!s.table.empty()) {
+        if (std::FILE* f = std::fopen(s.table.c_str(), "wb")) {
+            std::fwrite(md.data(), 1, md.size(), f);
+            std::fclose(f);
+        } else {
+            std::fprintf(stderr, "loco quality: cannot write %s\n", s.table.c_str());
+            status = loco_cli::exit_failure;
+        }
+    } else if (!s.json) {
+        std::fwrite(md.data(), 1, md.size(), stdout);
+    }
+}
+
 template <class Scalar>
-int run_measures(const loco::motion_library<Scalar>& lib, const std::vector<loco::motion_clip>& clips,
-                 const std::vector<std::string>& clip_names, loco_cli::args& a) {
-    const double fps = a.get_number("--fps", 60);
-    if (!a.error.empty()) return loco_cli::usage_error("quality", a.error);
-    if (!(fps >= 10 && fps <= 1000)) return loco_cli::usage_error("quality", "--fps must be in [10, 1000]");
-    const std::string only = a.get("--only");
-    if (!only.empty() && only != "slide" && only != "loo" && only != "tracking")
-        return loco_cli::usage_error("quality", "--only takes slide, loo or tracking");
-    const std::string table = a.get("--table", "quality.md");
-    auto space = space_for(lib);
-    if (!space) {
-        std::fprintf(stderr, "loco quality: %s\n", space.err().to_string().c_str());
-        return loco_cli::exit_failure;
+int run_measures(const loco::motion_library<Scalar>* lib, const run_setup& s) {
+    const off::quality_targets targets;
+    std::vector<measured> raw;
+    if (!measure_raw(s, raw)) return loco_cli::exit_usage;
+    std::vector<off::motion_measures> raw_m;
+    for (const auto& r : raw) raw_m.push_back(r.m);
+    const off::raw_baseline base = off::baseline_of(raw_m);
+    std::vector<std::string> json;
+    {
+        loco_cli::json_object o;
+        o.add("measure", "baseline").add("clips", static_cast<unsigned long>(base.clips)).add("skating_median_cm_s", base.skating_median)
+            .add("skating_min_cm_s", base.skating_min).add("skating_max_cm_s", base.skating_max).add("tilt_max_deg", base.tilt_max_deg)
+            .add("tilt_p99_max_deg", base.tilt_p99_max_deg).add("reach_max", base.reach_max).add("duty_min", base.duty_min)
+            .add("duty_max", base.duty_max).add("stances_per_cycle_min", base.stances_per_cycle_min)
+            .add("stances_per_cycle_max", base.stances_per_cycle_max).add("cycles", static_cast<unsigned long>(base.cycles))
+            .add("pop_frames", static_cast<unsigned long>(base.pop_frames));
+        json.push_back(o.str());
+        loco_cli::json_object t;
+        t.add("measure", "targets");
+        for (std::size_t r = 0; r < off::quality_rule_count; ++r)
+            t.add(off::to_string(static_cast<off::quality_rule>(r)), off::target_text(static_cast<off::quality_rule>(r), base, targets));
+        json.push_back(t.str());
     }
-    std::vector<row> rows;
+    for (const auto& r : raw) json.push_back(motion_json(r, "raw", nullptr).str());
+
+    std::string md = "## Raw clips and loco's output\n\n";
+    md += k_md_header;
+    md += baseline_rows(base, targets);
+    if (s.per_clip)
+        for (const auto& r : raw) md += md_row("raw: " + r.m.name, r.m, {});
     bool all_pass = true;
-
-    if (only.empty() || only == "slide") {
-        auto fl = loco::foot_lock<Scalar>::create(lib);
-        if (!fl) {
-            std::fprintf(stderr, "loco quality: %s\n", fl.err().to_string().c_str());
+    int status = loco_cli::exit_ok;
+    if (lib) {
+        auto space = space_for(*lib);
+        if (!space) {
+            std::fprintf(stderr, "loco quality: %s\n", space.err().to_string().c_str());
             return loco_cli::exit_failure;
         }
-        const loco::controller<Scalar> ctrl(lib, *space);
-        std::vector<off::stance_slide> pooled_off, pooled_on;
-        std::size_t releases = 0, early = 0;
-        double release_sum = 0, max_release = 0;
-        for (const auto& s : off::standard_scripts()) {
-            auto recs = off::run_script(ctrl, s, fps);
-            if (!recs) {
-                std::fprintf(stderr, "loco quality: script %s: %s\n", s.name.c_str(), recs.err().to_string().c_str());
-                return loco_cli::exit_failure;
-            }
-            for (auto& rec : *recs) {
-                const std::string agent = s.scenario ? rec.name : std::string();
-                const auto so = off::all_stance_slides(off::recording_foot_tracks(*fl, rec));
-                off::foot_lock_stats st;
-                off::apply_foot_lock(*fl, rec, &st);
-                const auto sn = off::all_stance_slides(off::recording_foot_tracks(*fl, rec));
-                pooled_off.insert(pooled_off.end(), so.begin(), so.end());
-                pooled_on.insert(pooled_on.end(), sn.begin(), sn.end());
-                const auto mo = off::summarize_slides(so), mn = off::summarize_slides(sn);
-                slide_json(s.name, agent, "off", mo).print();
-                slide_json(s.name, agent, "on", mn)
-                    .add("releases", static_cast<unsigned long>(st.releases))
-                    .add("early_releases", static_cast<unsigned long>(st.early_releases))
-                    .add("mean_release_cm", st.mean_release * 100)
-                    .add("max_release_cm", st.max_release * 100)
-                    .add("max_correction_cm", st.max_correction * 100)
-                    .print();
-                releases += st.releases;
-                early += st.early_releases;
-                release_sum += st.mean_release * static_cast<double>(st.releases);
-                max_release = std::max(max_release, st.max_release);
-                const std::string item = s.name + (agent.empty() ? "" : " " + agent);
-                rows.push_back({"foot slide (cm/stance)", item, "off", std::to_string(mo.stances), num(mo.mean * 100),
-                                num(mo.p95 * 100), num(mo.max * 100), "", ""});
-                rows.push_back({"foot slide (cm/stance)", item, "on", std::to_string(mn.stances), num(mn.mean * 100),
-                                num(mn.p95 * 100), num(mn.max * 100), "", ""});
-            }
-        }
-        const auto po = off::summarize_slides(pooled_off), pn = off::summarize_slides(pooled_on);
-        const bool pass = pn.stances > 0 && pn.mean <= 0.01 && pn.p95 <= 0.02;
-        all_pass = all_pass && pass;
-        slide_json("all", "", "off", po).print();
-        slide_json("all", "", "on", pn)
-            .add("releases", static_cast<unsigned long>(releases))
-            .add("early_releases", static_cast<unsigned long>(early))
-            .add("mean_release_cm", releases ? release_sum / static_cast<double>(releases) * 100 : 0.0)
-            .add("max_release_cm", max_release * 100)
-            .add("target_mean_cm", 1.0)
-            .add("target_p95_cm", 2.0)
-            .add("pass", pass)
-            .print();
-        rows.push_back({"foot slide (cm/stance)", "**all scripts**", "off", std::to_string(po.stances), num(po.mean * 100),
-                        num(po.p95 * 100), num(po.max * 100), "", ""});
-        rows.push_back({"foot slide (cm/stance)", "**all scripts**", "on", std::to_string(pn.stances), num(pn.mean * 100),
-                        num(pn.p95 * 100), num(pn.max * 100), "mean <= 1, p95 <= 2", pass ? "yes" : "NO"});
-        if (!clips.empty()) {
-            std::vector<off::stance_slide> cs;
-            std::size_t used = 0;
-            for (std::size_t i = 0; i < clips.size(); ++i) {
-                auto t = off::clip_foot_tracks(clips[i], clip_names[i]);
-                if (!t) {
-                    loco_cli::json_object e;
-                    e.add("measure", "foot_slide").add("script", "clips").add("file", clip_names[i]).add("error",
-                                                                                                         t.err().to_string());
-                    e.print();
-                    continue;
-                }
-                const auto s = off::all_stance_slides(*t);
-                cs.insert(cs.end(), s.begin(), s.end());
-                ++used;
-            }
-            const auto m = off::summarize_slides(cs);
-            slide_json("clips", "", "none", m).add("clips", static_cast<unsigned long>(used)).print();
-            rows.push_back({"foot slide (cm/stance)", "the clips themselves (" + std::to_string(used) + ")", "-",
-                            std::to_string(m.stances), num(m.mean * 100), num(m.p95 * 100), num(m.max * 100), "", ""});
-        }
-    }
-
-    if (only.empty() || only == "loo") {
-        auto loo = off::leave_one_out(lib, space->options());
-        if (!loo) {
-            std::fprintf(stderr, "loco quality: %s\n", loo.err().to_string().c_str());
-            return loco_cli::exit_failure;
-        }
-        std::vector<std::string> outside;
-        for (const auto& s : loo->samples) {
-            if (!s.inside) outside.push_back(s.name);
-            if (a.has("--per-sample")) {
-                loco_cli::json_object o;
-                o.add("measure", "leave_one_out_sample").add("sample", s.name).add("inside", s.inside);
-                if (s.inside) o.add("rms_deg", s.rms_deg);
-                o.add("baseline_rms_deg", s.baseline_rms_deg).add("nearest", s.nearest);
-                if (!s.error.empty()) o.add("error", s.error);
-                o.print();
-            }
-        }
-        const bool pass = loo->inside > 0 && loo->improvement >= 0.25;
-        all_pass = all_pass && pass;
-        loco_cli::json_object o;
-        o.add("measure", "leave_one_out").add("samples", static_cast<unsigned long>(loo->samples.size()))
-            .add("inside", static_cast<unsigned long>(loo->inside)).add("rms_deg", loo->mean_rms_deg)
-            .add("baseline_rms_deg", loo->mean_baseline_rms_deg).add("improvement", loo->improvement).add("target", 0.25)
-            .add("pass", pass).add("outside", outside);
-        o.print();
-        rows.push_back({"leave-one-out RMS (deg)", std::to_string(loo->inside) + " of " + std::to_string(loo->samples.size()) +
-                                                       " samples inside the others' hull",
-                        "-", std::to_string(loo->inside), num(loo->mean_rms_deg, 3), "", "", "", ""});
-        rows.push_back({"leave-one-out RMS (deg)", "nearest-sample baseline", "-", std::to_string(loo->inside),
-                        num(loo->mean_baseline_rms_deg, 3), "", "", "", ""});
-        rows.push_back({"leave-one-out RMS (deg)", "improvement over the baseline", "-", "", num(loo->improvement * 100, 1) + " %",
-                        "", "", ">= 25 %", pass ? "yes" : "NO"});
-    }
-
-    if (only.empty() || only == "tracking") {
         loco::controller_options<Scalar> co;
-        co.filter.enabled = false;
-        const loco::controller<Scalar> plain(lib, *space, co);
-        const auto cmds = off::tracking_commands(lib, *space);
-        std::size_t cycles = 0, passed = 0;
-        std::array<double, 3> worst{{0, 0, 0}};
-        for (const auto& c : cmds) {
-            const double period = 1.2;  // s, longer than any walking cycle of the libraries at hand: 4 + cycles
-            auto rec = off::run_constant(plain, c, 5 * period, fps);
-            if (!rec) {
-                std::fprintf(stderr, "loco quality: %s\n", rec.err().to_string().c_str());
-                return loco_cli::exit_failure;
-            }
-            std::array<double, 3> cmd = c;
-            if (space->parametrization() == loco::control_parametrization::signed_forward)
-                cmd[0] = std::hypot(c[0], c[2]);  // the measure reports the tangential speed
-            auto t = off::track_velocities(*rec, lib.skeleton().hierarchy, cmd);
-            if (!t) {
-                std::fprintf(stderr, "loco quality: %s\n", t.err().to_string().c_str());
-                return loco_cli::exit_failure;
-            }
-            for (const auto& x : *t) {
-                ++cycles;
-                passed += x.pass ? 1 : 0;
-                for (std::size_t k = 0; k < 3; ++k) worst[k] = std::max(worst[k], std::abs(x.error[k]));
+        co.foot_lock.enabled = s.foot_lock;
+        auto ctrl = loco::controller<Scalar>::create(*lib, *space, co);
+        if (!ctrl) {
+            std::fprintf(stderr, "loco quality: foot lock: %s (--foot-lock off runs without it)\n", ctrl.err().to_string().c_str());
+            return loco_cli::exit_failure;
+        }
+        bool backward = false;
+        for (std::size_t i = 0; i < lib->sample_count(); ++i) backward = backward || lib->sample(i).backward;
+        const auto all = off::standard_scripts();
+        std::vector<const off::command_script*> chosen;
+        if (s.scripts.empty()) {
+            for (const auto& sc : all)
+                if (!sc.backward || backward) chosen.push_back(&sc);
+        } else {
+            for (const auto& n : s.scripts) {
+                const auto* sc = off::find_script(all, n);
+                if (!sc) return loco_cli::usage_error("quality", "unknown script '" + n + "'");
+                if (sc->backward && !backward)
+                    return loco_cli::usage_error("quality", "script '" + n + "' needs a library with backward samples");
+                chosen.push_back(sc);
             }
         }
-        const bool pass = cycles > 0 && passed == cycles;
-        all_pass = all_pass && pass;
-        loco_cli::json_object o;
-        o.add("measure", "velocity_tracking").add("commands", static_cast<unsigned long>(cmds.size()))
-            .add("cycles", static_cast<unsigned long>(cycles)).add("passed", static_cast<unsigned long>(passed))
-            .add("worst_v", worst[0]).add("worst_omega", worst[1]).add("worst_v_lateral", worst[2]).add("pass", pass);
-        o.print();
-        rows.push_back({"velocity tracking", std::to_string(cmds.size()) + " commands, cycles within target", "-",
-                        std::to_string(cycles), std::to_string(passed) + " / " + std::to_string(cycles), "", "",
-                        "5 % or 0.03", pass ? "yes" : "NO"});
-        rows.push_back({"velocity tracking", "worst error v / omega / v_l", "-", "",
-                        num(worst[0], 3) + " / " + num(worst[1], 3) + " / " + num(worst[2], 3), "", "", "", ""});
+        const char* lock = s.foot_lock ? "on" : "off";
+        for (const auto* sc : chosen) {
+            auto recs = off::run_script(*ctrl, *sc, s.fps);
+            if (!recs) {
+                std::fprintf(stderr, "loco quality: script %s: %s\n", sc->name.c_str(), recs.err().to_string().c_str());
+                return loco_cli::exit_failure;
+            }
+            for (const auto& rec : *recs) {
+                const std::string agent = sc->scenario ? rec.name : std::string();
+                const std::string name = sc->name + (agent.empty() ? "" : " " + agent);
+                const loco::motion_clip motion = off::quality_motion(rec, lib->skeleton().hierarchy);
+                // Frame k of a recording is the pose after the step from k dt to (k + 1) dt, on the script's clock.
+                auto m = off::measure_motion(motion, name, sc->scenario ? nullptr : &sc->commands, rec.frame_time);
+                if (!m) {
+                    std::fprintf(stderr, "loco quality: script %s: %s\n", name.c_str(), m.err().to_string().c_str());
+                    return loco_cli::exit_failure;
+                }
+                measured x;
+                x.m = std::move(*m);
+                x.script = sc->name;
+                x.agent = agent;
+                x.rules = off::grade_motion(x.m, base, targets);
+                all_pass = all_pass && off::passes(x.rules);
+                json.push_back(motion_json(x, "output", lock).str());
+                md += md_row(name + " (lock " + lock + ")", x.m, x.rules);
+            }
+        }
+        if (s.loo) {
+            auto loo = off::leave_one_out(*lib, space->options());
+            if (!loo) {
+                std::fprintf(stderr, "loco quality: %s\n", loo.err().to_string().c_str());
+                return loco_cli::exit_failure;
+            }
+            std::vector<std::string> outside;
+            for (const auto& x : loo->samples)
+                if (!x.inside) outside.push_back(x.name);
+            loco_cli::json_object o;
+            o.add("measure", "leave_one_out").add("samples", static_cast<unsigned long>(loo->samples.size()))
+                .add("inside", static_cast<unsigned long>(loo->inside)).add("rms_deg", loo->mean_rms_deg)
+                .add("baseline_rms_deg", loo->mean_baseline_rms_deg).add("improvement", loo->improvement).add("outside", outside);
+            json.push_back(o.str());
+            md += "\n## Leave-one-out fidelity\n\n| samples | inside the others' hull | RMS deg (blend) | RMS deg (nearest sample) | "
+                  "improvement |\n|---|---|---|---|---|\n| " +
+                  std::to_string(loo->samples.size()) + " | " + std::to_string(loo->inside) + " | " + num(loo->mean_rms_deg, 3) +
+                  " | " + num(loo->mean_baseline_rms_deg, 3) + " | " + num(loo->improvement * 100, 1) + " % |\n";
+        }
+        if (lib->data().description.find("SYNTHETIC") != std::string::npos)
+            md += "\nThe library is the SYNTHETIC walker's (procedural motion, not motion capture).\n";
     }
-
-    std::string md = "| measure | case | foot lock | n | mean | p95 | max | target | met |\n|---|---|---|---|---|---|---|---|---|\n";
-    for (const auto& r : rows)
-        md += "| " + r.measure + " | " + r.item + " | " + r.lock + " | " + r.count + " | " + r.mean + " | " + r.p95 + " | " +
-              r.max + " | " + r.target + " | " + r.pass + " |\n";
-    if (std::FILE* f = std::fopen(table.c_str(), "wb")) {
-        std::fwrite(md.data(), 1, md.size(), f);
-        std::fclose(f);
-    } else {
-        std::fprintf(stderr, "loco quality: cannot write %s\n", table.c_str());
-        return loco_cli::exit_failure;
-    }
-    std::fprintf(stderr, "loco quality: table written to %s%s\n", table.c_str(),
-                 lib.data().description.find("SYNTHETIC") != std::string::npos ? " (SYNTHETIC library)" : "");
-    return a.has("--check") && !all_pass ? loco_cli::exit_failure : loco_cli::exit_ok;
+    emit(s, md, json, status);
+    if (status != loco_cli::exit_ok) return status;
+    return s.check && !all_pass ? loco_cli::exit_failure : loco_cli::exit_ok;
 }
 
 int run_quality(int argc, char** argv) {
-    auto a = loco_cli::parse_args(argc, argv, {"--table", "--fps", "--only"}, {"--synthetic", "--per-sample", "--check"});
+    auto a = loco_cli::parse_args(argc, argv, {"--table", "--fps", "--scripts", "--foot-lock"},
+                                  {"--synthetic", "--per-clip", "--loo", "--json", "--check"});
     if (!a.error.empty()) return loco_cli::usage_error("quality", a.error);
+    run_setup s;
+    s.fps = a.get_number("--fps", 60);
+    if (!a.error.empty()) return loco_cli::usage_error("quality", a.error);
+    if (!(s.fps >= 10 && s.fps <= 1000)) return loco_cli::usage_error("quality", "--fps must be in [10, 1000]");
+    const std::string lock = a.get("--foot-lock", "on");
+    if (lock != "on" && lock != "off") return loco_cli::usage_error("quality", "--foot-lock takes on or off, got '" + lock + "'");
+    s.foot_lock = lock == "on";
+    s.json = a.has("--json");
+    s.table = a.get("--table");
+    s.per_clip = a.has("--per-clip");
+    s.loo = a.has("--loo");
+    s.check = a.has("--check");
+    const std::string scripts = a.get("--scripts", "all");
+    if (scripts != "all") s.scripts = split(scripts);
     const bool synthetic = a.has("--synthetic");
-    if (!synthetic && a.positional.empty()) return loco_cli::usage_error("quality", "expected LIB (or --synthetic)");
-    std::vector<std::string> clip_files(a.positional.begin() + (synthetic ? 0 : 1), a.positional.end());
-    std::vector<loco::motion_clip> clips;
-    std::vector<std::string> names;
-    for (const auto& f : clip_files) {
+    std::string lib_path;
+    for (const auto& p : a.positional) {
+        if (is_bvh(p)) continue;
+        if (synthetic || !lib_path.empty())
+            return loco_cli::usage_error("quality", "expected one LIB (or --synthetic) and BVH clips, got '" + p + "'");
+        lib_path = p;
+    }
+    if (!synthetic && lib_path.empty() && a.positional.empty())
+        return loco_cli::usage_error("quality", "expected LIB, --synthetic or BVH clips");
+    for (const auto& f : a.positional) {
+        if (!is_bvh(f)) continue;
         loco::bvh_read_options ro;
         ro.leading_tpose = loco::bvh_tpose::detect;
         auto c = loco::read_bvh_file(f, ro);
@@ -288,47 +374,49 @@ int run_quality(int argc, char** argv) {
             std::fprintf(stderr, "loco quality: %s\n", c.err().to_string().c_str());
             return loco_cli::exit_usage;
         }
-        clips.push_back(std::move(*c));
-        names.push_back(f);
+        s.clips.push_back(std::move(*c));
+        s.names.push_back(f);
     }
     if (synthetic) {
-        if (clips.empty())
-            for (const auto& s : off::default_synthetic_set()) {
-                auto c = off::synthesize_walk(s.command, s.name);
-                if (!c || c->standing) continue;  // standing has no stance to slide in
-                clips.push_back(std::move(c->clip));
-                names.push_back(s.name);
+        if (s.clips.empty())
+            for (const auto& sp : off::default_synthetic_set()) {
+                auto c = off::synthesize_walk(sp.command, sp.name);
+                if (!c || c->standing) continue;
+                s.clips.push_back(std::move(c->clip));
+                s.names.push_back(sp.name);
             }
         auto lib = loco_cli::builtin_library();
         if (!lib) {
             std::fprintf(stderr, "loco quality: %s\n", lib.err().to_string().c_str());
             return loco_cli::exit_failure;
         }
-        return run_measures<double>(*lib, clips, names, a);
+        return run_measures<double>(&*lib, s);
     }
-    const std::string path = a.positional.front();
-    auto info = loco::peek_library(path);
+    if (lib_path.empty()) return run_measures<double>(nullptr, s);
+    auto info = loco::peek_library(lib_path);
     if (!info) {
         std::fprintf(stderr, "loco quality: %s\n", info.err().to_string().c_str());
         return loco_cli::exit_usage;
     }
     if (info->scalar_size == 4) {
-        auto lib = loco::load_library<float>(path);
+        auto lib = loco::load_library<float>(lib_path);
         if (!lib) {
             std::fprintf(stderr, "loco quality: %s\n", lib.err().to_string().c_str());
             return loco_cli::exit_usage;
         }
-        return run_measures<float>(*lib, clips, names, a);
+        return run_measures<float>(&*lib, s);
     }
-    auto lib = loco::load_library<double>(path);
+    auto lib = loco::load_library<double>(lib_path);
     if (!lib) {
         std::fprintf(stderr, "loco quality: %s\n", lib.err().to_string().c_str());
         return loco_cli::exit_usage;
     }
-    return run_measures<double>(*lib, clips, names, a);
+    return run_measures<double>(&*lib, s);
 }
 
 }  // namespace
 
-LOCO_CLI_COMMAND("quality", "quality (LIB | --synthetic) [CLIPS...] [--table OUT.md] [--fps F] [--only M] [--per-sample] [--check]",
+LOCO_CLI_COMMAND("quality",
+                 "quality [LIB | --synthetic] [CLIPS.bvh...] [--scripts LIST] [--fps F] [--foot-lock on|off] [--per-clip] "
+                 "[--loo] [--table OUT.md] [--json] [--check]",
                  k_quality_help, run_quality);

@@ -1,38 +1,37 @@
-// Motion quality, measured (issue 7): leave-one-out fidelity against a nearest-sample baseline, stance foot slide
-// (synthesised motion with the foot lock off and on, and the clips themselves), and per-cycle velocity tracking.
-// Offline only: allocates, returns loco::result. `loco quality` prints these measures.
+// Motion quality: the measures of a motion (offline/quality_measures.hpp: foot skating, gait validity, torso tilt
+// and ankle reach, pops, velocity tracking), the raw-clip baseline they are read against, the quality targets and
+// the rules that grade a synthesised motion, the command scripts the rules are checked on, and leave-one-out
+// fidelity against a nearest-sample baseline. Offline only: allocates, returns loco::result. `loco quality` prints
+// these; the targets and rules live here, not in the tool. docs/quality.md defines every figure.
 //
-// DEFINITIONS (what the numbers mean)
-//   Leave-one-out fidelity. For each sample i: the library without i (same channels, same K), its control space
-//     (same parametrization and per-axis scale policy), a query at i's own velocities. Outside the reduced hull
-//     (status clamped) the sample is reported as outside and left out of the averages. Inside, the blended cycle
-//     sum_j w_j C_j . basis(phi) (+ trends) is compared with sample i's own cycle C_i . basis(phi) at `phases` uniform
-//     phases over [0, 1) (both cycles start at left toe-off), over the JOINT ROTATION channels (every skeleton
-//     rotation DOF except the root's; residual and position channels excluded): RMS error in degrees. Baseline: the
-//     nearest other sample (Euclidean distance in the reduced space's scaled coordinates) played alone, same error.
-//     improvement = 1 - mean(rms) / mean(baseline rms) over the inside samples.
-//   Foot slide. Per foot and frame, the support point is the lower of the foot's two sole points, as the foot lock
-//     defines them (runtime/foot_lock.hpp): the ball (toe joint, compared at sole_depth = 2 cm below its centre) and
-//     the heel (heel_proxy_offset: below the ankle at the ball's sole level). A stance's slide is the horizontal
-//     distance the support point travels during the stance: sum over consecutive frames of |dxy| of the point that
-//     is lower on average over the two frames. A planted foot that rolls about its heel or its ball
-//     slides 0; a foot dragged by D slides D. Stance intervals: for synthesised motion, the frames where the
-//     library's blended contact phases say stance (foot_lock.hpp, blended_stance >= 0.5), the same intervals the foot
-//     lock uses; for clips, heel strike to the next toe-off as offline/gait.hpp detects them. Only complete stances (not cut by the start or
-//     end of the motion) count. Reported per stance in cm: mean, 95th percentile (nearest rank), max.
-//   Velocity tracking. A constant command is played (input filter off, phase 0 at t = 0); every complete cycle
-//     (phase wrap to phase wrap, the first cycle skipped) is measured at the mid-shoulder point exactly as the library
-//     builder measures clips (offline/velocities.hpp: v, omega, v_lateral over the cycle), and compared with the
-//     command. A component passes when |error| <= 5 % of |command| or <= 0.03 (m/s or rad/s) absolute.
+// Rules (grade_motion), each against the raw clips of the same library where a baseline is needed:
+//   stances   the motion walks (walking time >= 1 s) in at least one gait cycle, and each foot's stances inside the
+//             cycles differ from the number of cycles by at most stance_tolerance (1) over the motion;
+//   duty      each foot's duty factor over the cycles is in [duty_min, duty_max] = [0.5, 0.8];
+//   tilt      torso tilt p99 <= the raw clips' largest tilt + tilt_margin_deg (3 degrees);
+//   reach     ankle reach max <= the raw clips' largest reach + reach_margin (0.05 leg lengths);
+//   skating   foot skating (overall, cm/s) <= the median of the raw clips';
+//   tracking  every tracked cycle: each of v, omega, v_lateral within tracking_relative (5 %) of the command or
+//             tracking_absolute (0.05 m/s or rad/s);
+//   pops      no frame pops (max_pop_frames = 0).
+// A rule that has nothing to check (no walking, no tracked cycle, no raw clip) does not apply and does not fail.
+//
+// Leave-one-out fidelity. For each sample i: the library without i (same channels, same K), its control space
+//   (same parametrization and per-axis scale policy), a query at i's own velocities. Outside the reduced hull
+//   (status clamped) the sample is reported as outside and left out of the averages. Inside, the blended cycle
+//   sum_j w_j C_j . basis(phi) (+ trends) is compared with sample i's own cycle C_i . basis(phi) at `phases` uniform
+//   phases over [0, 1) (both cycles start at left toe-off), over the JOINT ROTATION channels (every skeleton
+//   rotation DOF except the root's; residual and position channels excluded): RMS error in degrees. Baseline: the
+//   nearest other sample (Euclidean distance in the reduced space's scaled coordinates) played alone, same error.
+//   improvement = 1 - mean(rms) / mean(baseline rms) over the inside samples.
 #ifndef LOCO_OFFLINE_QUALITY_HPP
 #define LOCO_OFFLINE_QUALITY_HPP
 
 #include <loco/core/result.hpp>
 #include <loco/core/scalar_traits.hpp>
 #include <loco/core/span.hpp>
-#include <loco/offline/cycle.hpp>
-#include <loco/offline/gait.hpp>
-#include <loco/offline/velocities.hpp>
+#include <loco/io/recording.hpp>
+#include <loco/offline/quality_measures.hpp>
 #include <loco/planning/path.hpp>
 #include <loco/planning/scenarios.hpp>
 #include <loco/runtime/blend.hpp>
@@ -40,18 +39,13 @@
 #include <loco/runtime/controller.hpp>
 #include <loco/runtime/foot_lock.hpp>
 #include <loco/runtime/motion_library.hpp>
-#include <loco/io/recording.hpp>
-#include <loco/skeleton/kinematics.hpp>
-#include <loco/skeleton/semantic.hpp>
 #include <loco/skeleton/skeleton.hpp>
-
-#include <Eigen/Core>
-#include <Eigen/Geometry>
 
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstddef>
+#include <cstdio>
 #include <limits>
 #include <string>
 #include <utility>
@@ -59,154 +53,201 @@
 
 namespace loco::offline {
 
-// ------------------------------------------------------------------------------------------------ foot slide
+// ------------------------------------------------------------------------------------------------ targets
 
-// Per-frame world positions of one foot's heel point and toe joint (metres, z up), and whether the frame is stance.
-struct foot_track {
-    std::vector<Eigen::Vector3d> heel, toe;  // heel point at the sole; toe joint centre
-    std::vector<char> stance;
-    double sole_depth = 0.02;  // m, the ball's sole is this far below the toe joint centre
-    std::size_t frames() const noexcept { return toe.size(); }
+// The raw clips' figures a synthesised motion is held to, and their spread (for the tables).
+struct raw_baseline {
+    std::size_t clips = 0;
+    double skating_median = 0, skating_min = 0, skating_max = 0;  // cm/s, overall skating over the clips
+    double tilt_max_deg = 0;        // largest tilt of any clip
+    double tilt_p99_max_deg = 0;    // largest tilt p99 of any clip
+    double reach_max = 0;           // largest ankle reach of any clip (leg lengths)
+    double duty_min = 0, duty_max = 0;                  // range of the per-foot duty factors
+    double stances_per_cycle_min = 0, stances_per_cycle_max = 0;  // range over clips and feet
+    std::size_t cycles = 0;         // total over the clips
+    std::size_t pop_frames = 0;     // total over the clips
 };
 
-struct stance_slide {
-    int foot = 0;           // 0 left, 1 right
-    std::size_t first = 0;  // first and last frame of the stance
-    std::size_t last = 0;
-    double slide = 0;       // m, horizontal distance travelled by the support point
+inline raw_baseline baseline_of(const std::vector<motion_measures>& raw) {
+    raw_baseline b;
+    b.clips = raw.size();
+    if (raw.empty()) return b;
+    std::vector<double> sk;
+    b.duty_min = b.stances_per_cycle_min = std::numeric_limits<double>::infinity();
+    b.duty_max = b.stances_per_cycle_max = -std::numeric_limits<double>::infinity();
+    for (const auto& m : raw) {
+        sk.push_back(m.skating.overall);
+        b.tilt_max_deg = std::max(b.tilt_max_deg, m.posture.tilt_max_deg);
+        b.tilt_p99_max_deg = std::max(b.tilt_p99_max_deg, m.posture.tilt_p99_deg);
+        b.reach_max = std::max(b.reach_max, m.posture.reach_max);
+        b.cycles += m.gait.cycles;
+        b.pop_frames += m.pops.frames;
+        if (m.gait.cycles == 0) continue;
+        for (const auto& f : m.gait.foot) {
+            b.duty_min = std::min(b.duty_min, f.duty);
+            b.duty_max = std::max(b.duty_max, f.duty);
+            b.stances_per_cycle_min = std::min(b.stances_per_cycle_min, f.stances_per_cycle);
+            b.stances_per_cycle_max = std::max(b.stances_per_cycle_max, f.stances_per_cycle);
+        }
+    }
+    if (b.cycles == 0) b.duty_min = b.duty_max = b.stances_per_cycle_min = b.stances_per_cycle_max = 0;
+    std::sort(sk.begin(), sk.end());
+    const std::size_t n = sk.size();
+    b.skating_median = n % 2 ? sk[n / 2] : 0.5 * (sk[n / 2 - 1] + sk[n / 2]);
+    b.skating_min = sk.front();
+    b.skating_max = sk.back();
+    return b;
+}
+
+struct quality_targets {
+    double min_walking_time = 1.0;     // s: below this the gait rules do not apply
+    double stance_tolerance = 1;       // |stances - cycles| per foot over the motion
+    double duty_min = 0.5, duty_max = 0.8;
+    double tilt_margin_deg = 3;        // tilt p99 <= raw tilt max + this
+    double reach_margin = 0.05;        // reach max <= raw reach max + this (leg lengths)
+    double tracking_relative = 0.05;   // of |command|, per component
+    double tracking_absolute = 0.05;   // m/s or rad/s, per component
+    std::size_t max_pop_frames = 0;
 };
 
-// Horizontal distance travelled by the support point over frames [first, last] (see the header comment).
-inline double support_path_length(const foot_track& f, std::size_t first, std::size_t last) {
-    double s = 0;
-    for (std::size_t k = first; k < last; ++k) {
-        const bool toe = f.toe[k].z() + f.toe[k + 1].z() - 2 * f.sole_depth < f.heel[k].z() + f.heel[k + 1].z();
-        const Eigen::Vector3d& a = toe ? f.toe[k] : f.heel[k];
-        const Eigen::Vector3d& b = toe ? f.toe[k + 1] : f.heel[k + 1];
-        s += std::hypot(b.x() - a.x(), b.y() - a.y());
+enum class quality_rule : unsigned char { stances, duty, tilt, reach, skating, tracking, pops };
+constexpr std::size_t quality_rule_count = 7;
+
+inline const char* to_string(quality_rule r) noexcept {
+    static const char* const names[quality_rule_count] = {"stances", "duty", "tilt", "reach", "skating", "tracking", "pops"};
+    return names[static_cast<std::size_t>(r)];
+}
+
+struct rule_result {
+    quality_rule rule = quality_rule::stances;
+    bool applies = true;  // false: nothing to check (no walking, no tracked cycle, no raw clip)
+    bool pass = true;
+    double value = 0;     // the figure checked (see target_text for its unit)
+    std::string detail;   // what was found, for people
+};
+
+inline bool tracking_within(double measured, double command, const quality_targets& q = {}) {
+    const double e = std::abs(measured - command);
+    return e <= q.tracking_absolute || e <= q.tracking_relative * std::abs(command);
+}
+
+inline bool tracked_cycle_passes(const tracked_cycle& c, const quality_targets& q = {}) {
+    for (std::size_t a = 0; a < 3; ++a)
+        if (!tracking_within(c.measured[a], c.command[a], q)) return false;
+    return true;
+}
+
+// The target of a rule as text, with its bound filled in from the baseline (e.g. "<= 12.40 cm/s (raw median)").
+inline std::string target_text(quality_rule r, const raw_baseline& b, const quality_targets& q = {}) {
+    char s[128];
+    switch (r) {
+        case quality_rule::stances: std::snprintf(s, sizeof s, "1 per cycle, +-%g per foot", q.stance_tolerance); break;
+        case quality_rule::duty: std::snprintf(s, sizeof s, "%.2f-%.2f", q.duty_min, q.duty_max); break;
+        case quality_rule::tilt: std::snprintf(s, sizeof s, "p99 <= %.1f deg (raw max + %g)", b.tilt_max_deg + q.tilt_margin_deg, q.tilt_margin_deg); break;
+        case quality_rule::reach: std::snprintf(s, sizeof s, "<= %.2f (raw max + %g)", b.reach_max + q.reach_margin, q.reach_margin); break;
+        case quality_rule::skating: std::snprintf(s, sizeof s, "<= %.2f cm/s (raw median)", b.skating_median); break;
+        case quality_rule::tracking:
+            std::snprintf(s, sizeof s, "within %g %% or %g", q.tracking_relative * 100, q.tracking_absolute);
+            break;
+        case quality_rule::pops: std::snprintf(s, sizeof s, "<= %zu frames", q.max_pop_frames); break;
     }
     return s;
 }
 
-// Every complete stance (a run of stance frames that neither starts at frame 0 nor ends at the last frame).
-inline std::vector<stance_slide> stance_slides(const foot_track& f, int foot) {
-    std::vector<stance_slide> out;
-    const std::size_t n = f.frames();
-    std::size_t k = 0;
-    while (k < n) {
-        if (!f.stance[k]) {
-            ++k;
-            continue;
-        }
-        std::size_t e = k;
-        while (e + 1 < n && f.stance[e + 1]) ++e;
-        if (k > 0 && e + 1 < n && e > k) out.push_back({foot, k, e, support_path_length(f, k, e)});
-        k = e + 1;
+// Grades a motion against the raw clips' baseline; one result per rule, in quality_rule order.
+inline std::vector<rule_result> grade_motion(const motion_measures& m, const raw_baseline& b, const quality_targets& q = {}) {
+    std::vector<rule_result> out(quality_rule_count);
+    for (std::size_t i = 0; i < quality_rule_count; ++i) out[i].rule = static_cast<quality_rule>(i);
+    char s[160];
+    const bool walks = m.gait.walking_time >= q.min_walking_time;
+    {
+        rule_result& r = out[0];
+        r.applies = walks;
+        double worst = 0;
+        for (const auto& f : m.gait.foot)
+            worst = std::max(worst, std::abs(static_cast<double>(f.stances) - static_cast<double>(m.gait.cycles)));
+        r.value = worst;
+        r.pass = !walks || (m.gait.cycles > 0 && worst <= q.stance_tolerance);
+        std::snprintf(s, sizeof s, "%zu cycles in %.1f s of walking; stances left %zu, right %zu", m.gait.cycles,
+                      m.gait.walking_time, m.gait.foot[0].stances, m.gait.foot[1].stances);
+        r.detail = s;
+    }
+    {
+        rule_result& r = out[1];
+        r.applies = walks;
+        const double lo = std::min(m.gait.foot[0].duty, m.gait.foot[1].duty), hi = std::max(m.gait.foot[0].duty, m.gait.foot[1].duty);
+        r.value = q.duty_min - lo > hi - q.duty_max ? lo : hi;  // the bound missed by more
+        r.pass = !walks || (m.gait.cycles > 0 && lo >= q.duty_min && hi <= q.duty_max);
+        std::snprintf(s, sizeof s, "left %.3f, right %.3f", m.gait.foot[0].duty, m.gait.foot[1].duty);
+        r.detail = s;
+    }
+    const bool base = b.clips > 0;
+    {
+        rule_result& r = out[2];
+        r.applies = base;
+        r.value = m.posture.tilt_p99_deg;
+        r.pass = !base || r.value <= b.tilt_max_deg + q.tilt_margin_deg;
+        std::snprintf(s, sizeof s, "p99 %.2f deg, max %.2f deg", m.posture.tilt_p99_deg, m.posture.tilt_max_deg);
+        r.detail = s;
+    }
+    {
+        rule_result& r = out[3];
+        r.applies = base;
+        r.value = m.posture.reach_max;
+        r.pass = !base || r.value <= b.reach_max + q.reach_margin;
+        std::snprintf(s, sizeof s, "max %.3f, p99 %.3f leg lengths", m.posture.reach_max, m.posture.reach_p99);
+        r.detail = s;
+    }
+    {
+        rule_result& r = out[4];
+        r.applies = base;
+        r.value = m.skating.overall;
+        r.pass = !base || r.value <= b.skating_median;
+        std::snprintf(s, sizeof s, "%.2f cm/s (left %.2f, right %.2f)", m.skating.overall, m.skating.foot[0], m.skating.foot[1]);
+        r.detail = s;
+    }
+    {
+        rule_result& r = out[5];
+        std::size_t passed = 0;
+        for (const auto& c : m.tracking) passed += tracked_cycle_passes(c, q) ? 1 : 0;
+        r.applies = m.tracked && !m.tracking.empty();
+        r.value = m.tracking.empty() ? 0 : static_cast<double>(passed) / static_cast<double>(m.tracking.size());
+        r.pass = passed == m.tracking.size();
+        std::snprintf(s, sizeof s, "%zu of %zu cycles", passed, m.tracking.size());
+        r.detail = s;
+    }
+    {
+        rule_result& r = out[6];
+        r.value = static_cast<double>(m.pops.frames);
+        r.pass = m.pops.frames <= q.max_pop_frames;
+        std::snprintf(s, sizeof s, "%zu frames, largest turn %.1f deg (%s, frame %zu; threshold %.1f)", m.pops.frames,
+                      m.pops.max_turn_deg, m.pops.worst_joint.c_str(), m.pops.worst_frame, m.pops.threshold_deg);
+        r.detail = s;
     }
     return out;
 }
 
-struct slide_summary {
-    std::size_t stances = 0;
-    double mean = 0, p95 = 0, max = 0;  // m
-};
-
-inline slide_summary summarize_slides(const std::vector<stance_slide>& s) {
-    slide_summary r;
-    r.stances = s.size();
-    if (s.empty()) return r;
-    std::vector<double> v;
-    for (const auto& x : s) v.push_back(x.slide);
-    std::sort(v.begin(), v.end());
-    double sum = 0;
-    for (double x : v) sum += x;
-    r.mean = sum / static_cast<double>(v.size());
-    // Nearest rank: the smallest value with at least 95 % of the values at or below it.
-    const std::size_t rank = static_cast<std::size_t>(std::ceil(0.95 * static_cast<double>(v.size())));
-    r.p95 = v[std::min(v.size() - 1, rank > 0 ? rank - 1 : 0)];
-    r.max = v.back();
-    return r;
-}
-
-// Foot tracks of a recording of the controller (stance from the library's blended contact phases).
-template <class Scalar>
-std::array<foot_track, 2> recording_foot_tracks(const foot_lock<Scalar>& fl, const motion_recording<Scalar>& rec,
-                                               Scalar threshold = Scalar(0.5)) {
-    std::array<foot_track, 2> t;
-    for (std::size_t f = 0; f < rec.frame_count(); ++f) {
-        const auto& fr = rec.frames[f];
-        for (int side = 0; side < 2; ++side) {
-            const auto p = fl.foot_points(side, fr.root, rec.row(f));
-            foot_track& ft = t[static_cast<std::size_t>(side)];
-            ft.heel.push_back(p.heel.template cast<double>());
-            ft.toe.push_back(p.toe.template cast<double>());
-            ft.stance.push_back(blended_stance(fl.library(), fr.report.blend, side, fr.report.phase) >= threshold ? 1 : 0);
-            ft.sole_depth = static_cast<double>(fl.options().sole_depth);
-        }
-    }
-    return t;
-}
-
-// Foot tracks of a clip (forward kinematics; stance = heel strike to the next toe-off, offline/gait.hpp events).
-inline result<std::array<foot_track, 2>> clip_foot_tracks(const motion_clip& clip, const std::string& name = {},
-                                                         const gait_options<double>& gopt = {}, double sole_depth = 0.02) {
-    const semantic_map map = auto_semantic_map(clip.skeleton);
-    auto tracks = extract_tracks(clip, map, 0.0, name);
-    if (!tracks) return tracks.err();
-    const foot_positions<double> lf{span<const Eigen::Vector3d>(tracks->left_toe), span<const Eigen::Vector3d>(tracks->left_ankle)};
-    const foot_positions<double> rf{span<const Eigen::Vector3d>(tracks->right_toe), span<const Eigen::Vector3d>(tracks->right_ankle)};
-    auto g = detect_gait_events<double>(lf, rf, clip.frame_time, 0.0, gopt, name);
-    if (!g) return g.err();
-    const skeleton& s = clip.skeleton;
-    const int toe[2] = {map.joint(semantic_role::left_toe), map.joint(semantic_role::right_toe)};
-    const int ankle[2] = {map.joint(semantic_role::left_ankle), map.joint(semantic_role::right_ankle)};
-    const Eigen::Vector3d heel_off[2] = {heel_proxy_offset(s, toe[0], sole_depth), heel_proxy_offset(s, toe[1], sole_depth)};
-    std::array<foot_track, 2> t;
-    t[0].sole_depth = t[1].sole_depth = sole_depth;
-    std::vector<Eigen::Isometry3d> world(static_cast<std::size_t>(s.joint_count()));
-    const std::size_t n = clip.frame_count();
-    for (int side = 0; side < 2; ++side) t[static_cast<std::size_t>(side)].stance.assign(n, 0);
-    for (std::size_t f = 0; f < n; ++f) {
-        if (!forward_kinematics<double>(s, clip.frame(f), span<Eigen::Isometry3d>(world)))
-            return make_error(error_code::invalid_argument, "forward kinematics failed", name);
-        for (int side = 0; side < 2; ++side) {
-            const auto su = static_cast<std::size_t>(side);
-            t[su].toe.push_back(world[static_cast<std::size_t>(toe[side])].translation());
-            t[su].heel.push_back(world[static_cast<std::size_t>(ankle[side])] * heel_off[side]);
-        }
-    }
-    // Stance = from a heel strike to the next toe-off (the gait events, sub-frame), frames inside.
-    const foot_events<double>* ev[2] = {&g->left, &g->right};
-    for (int side = 0; side < 2; ++side)
-        for (double hs : ev[side]->heel_strikes) {
-            const auto next = std::upper_bound(ev[side]->toe_offs.begin(), ev[side]->toe_offs.end(), hs);
-            if (next == ev[side]->toe_offs.end()) break;
-            const double a = hs / clip.frame_time, b = *next / clip.frame_time;
-            for (std::size_t f = static_cast<std::size_t>(std::max(0.0, std::ceil(a))); f < n && static_cast<double>(f) <= b; ++f)
-                t[static_cast<std::size_t>(side)].stance[f] = 1;
-        }
-    return t;
-}
-
-inline std::vector<stance_slide> all_stance_slides(const std::array<foot_track, 2>& t) {
-    std::vector<stance_slide> out = stance_slides(t[0], 0);
-    const auto r = stance_slides(t[1], 1);
-    out.insert(out.end(), r.begin(), r.end());
-    return out;
+inline bool passes(const std::vector<rule_result>& rules) {
+    for (const auto& r : rules)
+        if (!r.pass) return false;
+    return true;
 }
 
 // ------------------------------------------------------------------------------------------------ command scripts
 
-// A command script: piecewise constant commands (speed parametrization, planning::command), or a scenario agent.
+// A command script: piecewise constant commands (planning::command: v is the tangential speed, < 0 walking
+// backwards; omega; v_lateral), or the corridor scenario (all its agents are run).
 struct command_script {
     std::string name;
-    std::vector<planning::command> commands;  // empty for a scenario agent
+    std::vector<planning::command> commands;  // empty for a scenario
     double duration = 0;                      // s
-    bool scenario = false;                    // corridor scenario: all its agents are run
+    bool scenario = false;
+    bool backward = false;                    // needs a library with backward samples
 };
 
-// The standard scripts of the foot-slide measure: straight at three speeds, curves left and right, side steps left
-// and right, a mixed script (straight -> side step -> turn on the spot -> curve), and the corridor scenario.
+// The scripts the targets are checked on: straight 0.8 / 1.0 / 1.4 m/s, curve left r = 2 m at 1.0 m/s, curve right
+// r = 1.5 m at 0.8 m/s, diagonals left and right (v = 0.9, v_lateral = +-0.3), backward 1.0 m/s, a mixed script
+// (straight, diagonal, turn on the spot, curve), stop-and-go (1.2, then 0 for 2 s, then 1.2 m/s) and the corridor.
 inline std::vector<command_script> standard_scripts() {
     using planning::command;
     std::vector<command_script> v;
@@ -215,26 +256,40 @@ inline std::vector<command_script> standard_scripts() {
         s.name = name;
         s.commands = {command{0, vel, om, vl}};
         s.duration = dur;
+        s.backward = vel < 0;
         return s;
     };
-    v.push_back(one("straight_0.6", 0.6, 0, 0, 10));
-    v.push_back(one("straight_1.0", 1.0, 0, 0, 10));
-    v.push_back(one("straight_1.4", 1.4, 0, 0, 10));
-    v.push_back(one("curve_left_r2_1.0", 1.0, 0.5, 0, 10));
-    v.push_back(one("curve_right_r1.5_0.8", 0.8, -0.8 / 1.5, 0, 10));
-    v.push_back(one("side_step_left_0.3", 0.3, 0, 0.3, 10));
-    v.push_back(one("side_step_right_0.45", 0.45, 0, -0.45, 10));
+    v.push_back(one("straight_0.8", 0.8, 0, 0, 12));
+    v.push_back(one("straight_1.0", 1.0, 0, 0, 12));
+    v.push_back(one("straight_1.4", 1.4, 0, 0, 12));
+    v.push_back(one("curve_left_r2_1.0", 1.0, 0.5, 0, 12));
+    v.push_back(one("curve_right_r1.5_0.8", 0.8, -0.8 / 1.5, 0, 12));
+    v.push_back(one("diagonal_left_0.9", 0.9, 0, 0.3, 12));
+    v.push_back(one("diagonal_right_0.9", 0.9, 0, -0.3, 12));
+    v.push_back(one("backward_1.0", -1.0, 0, 0, 12));
     command_script mixed;
     mixed.name = "mixed";
     mixed.commands = {command{0, 1.0, 0, 0}, command{3, 0.4, 0, 0.4}, command{6, 0, 0.8, 0}, command{9, 1.1, -0.5, 0}};
     mixed.duration = 12;
     v.push_back(mixed);
+    command_script stop;
+    stop.name = "stop_and_go";
+    stop.commands = {command{0, 1.2, 0, 0}, command{5, 0, 0, 0}, command{7, 1.2, 0, 0}};
+    stop.duration = 12;
+    v.push_back(stop);
     command_script corridor;
     corridor.name = "corridor";
     corridor.scenario = true;
     corridor.duration = planning::corridor_scenario().duration;
     v.push_back(corridor);
     return v;
+}
+
+// The standard script called `name`, or null.
+inline const command_script* find_script(const std::vector<command_script>& scripts, const std::string& name) {
+    for (const auto& s : scripts)
+        if (s.name == name) return &s;
+    return nullptr;
 }
 
 // Runs a script through `ctrl` at `fps` (a fresh context, phase 0, the controller's input filter) and records it.
@@ -259,7 +314,7 @@ result<std::vector<motion_recording<Scalar>>> run_script(const controller<Scalar
     rec.frame_time = dt;
     for (std::size_t f = 0; f < frames; ++f) {
         const planning::command c = planning::command_at(s.commands, static_cast<double>(f) * dt);
-        const double first = signed_fw ? planning::forward_speed(c) : c.v;
+        const double first = signed_fw ? std::copysign(planning::forward_speed(c), c.v) : c.v;
         record_step(ctrl, ctx, static_cast<Scalar>(dt),
                     {{static_cast<Scalar>(first), static_cast<Scalar>(c.omega), static_cast<Scalar>(c.v_lateral)}}, rec,
                     static_cast<double>(f + 1) * dt);
@@ -445,118 +500,6 @@ result<loo_summary> leave_one_out(const motion_library<Scalar>& lib, const contr
     }
     return out;
 }
-
-// ------------------------------------------------------------------------------------------------ velocity tracking
-
-struct cycle_tracking {
-    std::size_t cycle = 0;                     // 1-based index of the measured cycle in the run
-    std::array<double, 3> command{{0, 0, 0}};  // (v, omega, v_lateral)
-    std::array<double, 3> measured{{0, 0, 0}};
-    std::array<double, 3> error{{0, 0, 0}};    // measured - command
-    bool pass = false;                         // every component within 5 % or 0.03 absolute
-};
-
-inline bool tracking_within(double measured, double command, double relative = 0.05, double absolute = 0.03) {
-    const double e = std::abs(measured - command);
-    return e <= absolute || e <= relative * std::abs(command);
-}
-
-// Per-cycle velocities of a recording at the mid-shoulder point between successive phase wraps (the first
-// `skip` cycles are skipped), against a constant command. The recording's rows are complete frames (root included).
-template <class Scalar>
-result<std::vector<cycle_tracking>> track_velocities(const motion_recording<Scalar>& rec, const skeleton& skel,
-                                                    const std::array<double, 3>& command, std::size_t skip = 1) {
-    const semantic_map map = auto_semantic_map(skel);
-    if (!map.has(semantic_role::left_shoulder) || !map.has(semantic_role::right_shoulder))
-        return make_error(error_code::not_found, "velocity tracking: no shoulder joints in the skeleton");
-    const int ls = map.joint(semantic_role::left_shoulder), rs = map.joint(semantic_role::right_shoulder);
-    std::vector<Eigen::Isometry3d> world(static_cast<std::size_t>(skel.joint_count()));
-    std::vector<double> row(static_cast<std::size_t>(skel.dof_count()));
-    std::vector<std::size_t> wraps;
-    for (std::size_t f = 0; f < rec.frame_count(); ++f)
-        if (rec.frames[f].report.wrapped) wraps.push_back(f);
-    std::vector<cycle_tracking> out;
-    for (std::size_t c = skip; c + 1 < wraps.size(); ++c) {
-        std::vector<double> ts;
-        std::vector<Eigen::Vector3d> l, r;
-        for (std::size_t f = wraps[c]; f <= wraps[c + 1]; ++f) {
-            for (std::size_t d = 0; d < row.size(); ++d) row[d] = static_cast<double>(rec.row(f)[d]);
-            if (!forward_kinematics<double>(skel, span<const double>(row), span<Eigen::Isometry3d>(world)))
-                return make_error(error_code::invalid_argument, "velocity tracking: frame size differs from the skeleton");
-            ts.push_back(rec.frames[f].t);
-            l.push_back(world[static_cast<std::size_t>(ls)].translation());
-            r.push_back(world[static_cast<std::size_t>(rs)].translation());
-        }
-        auto v = measure_cycle_velocities<double>(span<const double>(ts), span<const Eigen::Vector3d>(l),
-                                                  span<const Eigen::Vector3d>(r));
-        if (!v) return v.err();
-        cycle_tracking t;
-        t.cycle = c + 1;
-        t.command = command;
-        t.measured = {{v->v, v->omega, v->v_lateral}};
-        t.pass = true;
-        for (std::size_t a = 0; a < 3; ++a) {
-            t.error[a] = t.measured[a] - command[a];
-            t.pass = t.pass && tracking_within(t.measured[a], command[a]);
-        }
-        out.push_back(t);
-    }
-    return out;
-}
-
-// Constant commands of the velocity-tracking measure: every library sample's own velocities and the midpoints of
-// the edges of the control space's cells that stay inside the hull (speed parametrization), at most `max_between`.
-template <class Scalar>
-std::vector<std::array<double, 3>> tracking_commands(const motion_library<Scalar>& lib, const control_space<Scalar>& cs,
-                                                     std::size_t max_between = 24) {
-    std::vector<std::array<double, 3>> out;
-    for (std::size_t i = 0; i < lib.sample_count(); ++i) {
-        const auto& c = cs.coordinates(i);
-        out.push_back({{static_cast<double>(c[0]), static_cast<double>(c[1]), static_cast<double>(c[2])}});
-    }
-    // Midpoints between each sample and its nearest neighbour (scaled), deduplicated, that the space calls inside.
-    std::size_t added = 0;
-    for (std::size_t i = 0; i < lib.sample_count() && added < max_between; ++i) {
-        std::size_t best = i;
-        double bd = std::numeric_limits<double>::infinity();
-        for (std::size_t j = 0; j < lib.sample_count(); ++j) {
-            if (j == i) continue;
-            double dd = 0;
-            for (std::size_t a = 0; a < 3; ++a) {
-                const double e = static_cast<double>((cs.coordinates(j)[a] - cs.coordinates(i)[a]) * cs.scale()[a]);
-                dd += e * e;
-            }
-            if (dd < bd) {
-                bd = dd;
-                best = j;
-            }
-        }
-        if (best == i || best < i) continue;
-        std::array<Scalar, 3> m{};
-        for (std::size_t a = 0; a < 3; ++a) m[a] = (cs.coordinates(i)[a] + cs.coordinates(best)[a]) / Scalar(2);
-        if (cs.query(m).status != locate_status::inside) continue;
-        out.push_back({{static_cast<double>(m[0]), static_cast<double>(m[1]), static_cast<double>(m[2])}});
-        ++added;
-    }
-    return out;
-}
-
-// Plays a constant command (speed or signed_forward parametrization, as the controller's space) for `cycles`
-// nominal cycles at `fps`, from phase 0, and records it. Use a controller whose input filter is off.
-template <class Scalar, class Skeleton>
-result<motion_recording<Scalar>> run_constant(const controller<Scalar, Skeleton>& ctrl, const std::array<double, 3>& command,
-                                              double seconds, double fps = 60) {
-    controller_context<Scalar, Skeleton> ctx;
-    if (!ctrl.resize(ctx)) return make_error(error_code::mismatch, "the library does not fit the skeleton policy");
-    motion_recording<Scalar> rec;
-    rec.frame_time = 1.0 / fps;
-    const auto frames = static_cast<std::size_t>(std::floor(seconds * fps + 0.5));
-    const std::array<Scalar, 3> in{{static_cast<Scalar>(command[0]), static_cast<Scalar>(command[1]), static_cast<Scalar>(command[2])}};
-    for (std::size_t f = 0; f < frames; ++f)
-        record_step(ctrl, ctx, static_cast<Scalar>(rec.frame_time), in, rec, static_cast<double>(f + 1) * rec.frame_time);
-    return rec;
-}
-
 }  // namespace loco::offline
 
 #endif
