@@ -1,9 +1,11 @@
-// `loco quality` end to end on the built-in synthetic library: every measure prints its JSON object, the targets are
-// met (--check), the Markdown table is written; bad usage exits 2.
+// `loco quality` end to end on the built-in synthetic library, with raw clips made by `loco synth` (lock off: the
+// baseline a locked output beats; lock on: the baseline an unlocked output misses): the tables go to stdout and no
+// file is written unless --table says where; --check exits 1 exactly when a rule fails; bad usage exits 2.
 #include "support/test_support.hpp"
 
 #include <doctest/doctest.h>
 
+#include <dirent.h>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -11,49 +13,143 @@
 #include <string>
 #include <vector>
 
+#include <sys/stat.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 namespace {
 
-std::size_t count_with(const loco_test::tool_run& r, const std::string& needle) {
-    std::size_t n = 0;
-    for (const auto& l : r.lines) n += l.find(needle) != std::string::npos ? 1 : 0;
-    return n;
+std::string quality_tmp() {
+    static const std::string dir = [] {
+        char t[] = "/tmp/loco_test_tool_quality_XXXXXX";
+        const char* d = ::mkdtemp(t);
+        REQUIRE(d != nullptr);
+        return std::string(d);
+    }();
+    return dir;
+}
+
+// Runs the tool inside `dir` (the current folder of the run); stdout captured, stderr discarded.
+loco_test::tool_run quality_run_in(const std::string& dir, const std::string& args) {
+    loco_test::tool_run r;
+    const std::string cmd = "cd '" + dir + "' && '" + loco_test::tool_path() + "' " + args + " 2>/dev/null";
+    std::FILE* p = ::popen(cmd.c_str(), "r");
+    REQUIRE(p != nullptr);
+    char buf[4096];
+    std::size_t n;
+    while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
+    const int st = ::pclose(p);
+    r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+    std::stringstream ss(r.out);
+    std::string line;
+    while (std::getline(ss, line)) r.lines.push_back(line);
+    return r;
+}
+
+std::vector<std::string> quality_dir_entries(const std::string& dir) {
+    std::vector<std::string> out;
+    if (DIR* d = opendir(dir.c_str())) {
+        while (const dirent* e = readdir(d)) {
+            const std::string n = e->d_name;
+            if (n != "." && n != "..") out.push_back(n);
+        }
+        closedir(d);
+    }
+    return out;
+}
+
+std::size_t quality_count(const loco_test::tool_run& r, const std::string& needle) {
+    std::size_t k = 0;
+    for (const auto& l : r.lines) k += l.find(needle) != std::string::npos ? 1 : 0;
+    return k;
 }
 
 }  // namespace
 
-TEST_CASE("loco quality --synthetic: all measures, targets met, table written") {
+TEST_CASE("loco quality: raw baseline beside the output, files only where asked, --check follows the rules") {
     if (loco_test::tool_path().empty()) {
-        MESSAGE("SKIPPED: the loco tool is not built (LOCO_BUILD_EXAMPLES=OFF)");
+        MESSAGE("SKIPPED: the loco tool is not built (LOCO_BUILD_TOOLS=OFF)");
         return;
     }
-    const std::string table = "loco_test_quality_table.md";
-    const loco_test::tool_run r = loco_test::run_tool("quality --synthetic --check --table " + table);
-    CHECK(r.status == 0);
-    // 9 scripts (the corridor has two agents): 10 recordings x lock off/on, plus the pooled pair and the clips row.
-    CHECK(count_with(r, "\"measure\":\"foot_slide\"") == 23);
-    CHECK(count_with(r, "\"script\":\"all\",\"foot_lock\":\"on\"") == 1);
-    CHECK(count_with(r, "\"script\":\"clips\"") == 1);
-    CHECK(count_with(r, "\"measure\":\"leave_one_out\"") == 1);
-    CHECK(count_with(r, "\"measure\":\"velocity_tracking\"") == 1);
-    CHECK(count_with(r, "\"pass\":false") == 0);
-    CHECK(count_with(r, "\"pass\":true") == 3);
-    std::ifstream f(table);
-    REQUIRE(f.good());
-    std::stringstream ss;
-    ss << f.rdbuf();
-    const std::string md = ss.str();
-    CHECK(md.find("| measure | case | foot lock |") == 0);
-    CHECK(md.find("leave-one-out RMS") != std::string::npos);
-    CHECK(md.find("velocity tracking") != std::string::npos);
-    std::remove(table.c_str());
+    const std::string tmp = quality_tmp();
+    static bool made = false;  // doctest runs the case once per subcase: make the inputs once
+    if (!made) {
+        const std::string lib = tmp + "/synthetic.loco", csv = tmp + "/straight.csv";
+        REQUIRE(loco_test::run_tool("build -o '" + lib + "' --synthetic").status == 0);
+        {
+            std::ofstream f(csv);
+            f << "t,v,omega,v_lateral\n0,1.0,0,0\n";
+        }
+        // Raw clips: the library's own straight walk, with and without the foot lock.
+        for (const char* lock : {"off", "on"})
+            REQUIRE(loco_test::run_tool("synth '" + lib + "' --commands '" + csv + "' -o '" + tmp + "/raw_" + lock +
+                                        ".bvh' --duration 12 --foot-lock " + lock)
+                        .status == 0);
+        made = true;
+    }
+    const std::string work = tmp + "/work";
+    std::system(("rm -rf '" + work + "'").c_str());
+    REQUIRE(::mkdir(work.c_str(), 0700) == 0);
+
+    SUBCASE("tables on stdout, nothing written, --check passes against the unlocked walk") {
+        const auto r = quality_run_in(work, "quality --synthetic '" + tmp + "/raw_off.bvh' --scripts straight_1.0 --check");
+        CHECK(r.status == 0);
+        CHECK(quality_dir_entries(work).empty());
+        REQUIRE(!r.lines.empty());
+        CHECK(r.lines.front() == "## Raw clips and loco's output");
+        CHECK(quality_count(r, "| **raw clips (1)** |") == 1);
+        CHECK(quality_count(r, "| **target** |") == 1);
+        CHECK(quality_count(r, "| straight_1.0 (lock on) |") == 1);
+        CHECK(quality_count(r, "| yes |") == 1);
+        CHECK(quality_count(r, "\"measure\"") == 0);
+    }
+    SUBCASE("--check fails when a rule fails: an unlocked walk against the locked one skates more") {
+        const auto r = quality_run_in(work, "quality --synthetic '" + tmp + "/raw_on.bvh' --scripts straight_1.0 --foot-lock off --check");
+        CHECK(r.status == 1);
+        CHECK(quality_count(r, "NO: skating") == 1);
+        // Without --check the same run succeeds.
+        CHECK(quality_run_in(work, "quality --synthetic '" + tmp + "/raw_on.bvh' --scripts straight_1.0 --foot-lock off").status == 0);
+        CHECK(quality_dir_entries(work).empty());
+    }
+    SUBCASE("--table writes the tables there and prints JSON lines; --json prints them alone") {
+        const auto r = quality_run_in(work, "quality --synthetic '" + tmp + "/raw_off.bvh' --scripts straight_1.0,corridor --table t.md");
+        CHECK(r.status == 0);
+        CHECK(quality_dir_entries(work) == std::vector<std::string>{"t.md"});
+        CHECK(quality_count(r, "{\"measure\":\"baseline\",\"clips\":1,") == 1);
+        CHECK(quality_count(r, "{\"measure\":\"targets\",") == 1);
+        CHECK(quality_count(r, "\"kind\":\"raw\"") == 1);
+        CHECK(quality_count(r, "\"kind\":\"output\"") == 3);  // straight, corridor A and B
+        CHECK(quality_count(r, "\"script\":\"corridor\",\"agent\":\"A\"") == 1);
+        CHECK(quality_count(r, "\"tracked_cycles\":") == 1);  // the corridor's agents follow paths: no script
+        std::ifstream f(work + "/t.md");
+        std::stringstream ss;
+        ss << f.rdbuf();
+        CHECK(ss.str().find("| corridor B (lock on) |") != std::string::npos);
+        std::remove((work + "/t.md").c_str());
+        const auto j = quality_run_in(work, "quality --synthetic '" + tmp + "/raw_off.bvh' --scripts straight_1.0 --json");
+        CHECK(j.status == 0);
+        CHECK(j.lines.size() == 4);
+        CHECK(quality_count(j, "{\"measure\":") == 4);
+        CHECK(quality_dir_entries(work).empty());
+    }
+    SUBCASE("clips alone: the baseline only") {
+        const auto r = quality_run_in(work, "quality '" + tmp + "/raw_off.bvh' '" + tmp + "/raw_on.bvh' --per-clip");
+        CHECK(r.status == 0);
+        CHECK(quality_count(r, "| **raw clips (2)** |") == 1);
+        CHECK(quality_count(r, "| raw: ") == 2);
+        CHECK(quality_count(r, "(lock ") == 0);
+    }
+    std::system(("rm -rf '" + work + "'").c_str());
 }
 
 TEST_CASE("loco quality: usage errors exit 2") {
     if (loco_test::tool_path().empty()) return;
     CHECK(loco_test::run_tool("quality").status == 2);
-    CHECK(loco_test::run_tool("quality --synthetic --only nothing").status == 2);
+    CHECK(loco_test::run_tool("quality --synthetic --scripts nothing").status == 2);
+    CHECK(loco_test::run_tool("quality --synthetic --scripts backward_1.0").status == 2);  // no backward samples
     CHECK(loco_test::run_tool("quality /nonexistent/library.lib").status == 2);
+    CHECK(loco_test::run_tool("quality /nonexistent/clip.bvh").status == 2);
     CHECK(loco_test::run_tool("quality --synthetic --fps 1").status == 2);
+    CHECK(loco_test::run_tool("quality --synthetic --foot-lock maybe").status == 2);
+    CHECK(loco_test::run_tool("quality a.loco b.loco").status == 2);
 }
