@@ -4,6 +4,7 @@
 
 #include <doctest/doctest.h>
 
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
@@ -77,6 +78,13 @@ inline tool_run run_tool(const std::string& args) {
 }
 
 // Logs a seed so that a failing randomized test can be replayed.
+// The number after "key": in a one-line JSON object (NaN when the key is missing, so that any comparison fails).
+inline double json_number(const std::string& line, const std::string& key) {
+    const auto p = line.find("\"" + key + "\":");
+    if (p == std::string::npos) return std::nan("");
+    return std::strtod(line.c_str() + p + key.size() + 3, nullptr);
+}
+
 inline std::uint64_t logged_seed(std::uint64_t seed, const char* what) {
     MESSAGE(std::string(what) << ": seed " << seed);
     return seed;

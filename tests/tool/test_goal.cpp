@@ -22,6 +22,8 @@
 
 namespace {
 
+using loco_test::json_number;
+
 constexpr double k_goal_pi = 3.14159265358979323846;
 
 // A scratch directory, removed with its files when the test program exits.
@@ -57,12 +59,6 @@ int run_tool(const std::string& args, std::string& out) {
     const int rc = std::system(cmd.c_str());
     out = read_text(log);
     return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-}
-
-double json_number(const std::string& json, const std::string& key) {
-    const auto p = json.find("\"" + key + "\":");
-    REQUIRE(p != std::string::npos);
-    return std::strtod(json.c_str() + p + key.size() + 3, nullptr);
 }
 
 std::string library_file() {

@@ -14,6 +14,8 @@
 
 namespace {
 
+using loco_test::json_number;
+
 std::string tmp_dir() {
     static std::string dir = [] {
         char t[] = "/tmp/loco_test_tool_runtime_XXXXXX";
@@ -36,13 +38,6 @@ int run(const std::string& args, std::string* out = nullptr) {
         *out = ss.str();
     }
     return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-}
-
-// Number after "key": in a one-line JSON object.
-double json_number(const std::string& line, const std::string& key) {
-    const auto p = line.find("\"" + key + "\":");
-    if (p == std::string::npos) return std::nan("");
-    return std::strtod(line.c_str() + p + key.size() + 3, nullptr);
 }
 
 std::vector<std::map<std::string, std::string>> read_csv(const std::string& path) {
