@@ -327,7 +327,7 @@ TEST_CASE("README.md and docs/ carry no history: no commit hashes, CI timings or
         const std::string text = docs_check::read_text(page);
         const std::string low = docs_check::lower(text);
         for (const char* phrase : phrases)
-            if (low.find(phrase) != std::string::npos) FAIL_CHECK(docs_check::rel(page) << " says '" << phrase << "'");
+            if (low.find(phrase) != std::string::npos) FAIL_CHECK(docs_check::rel(page) << " says '" << std::string(phrase) << "'");
         if (git)
             for (const std::string& w : docs_check::hex_words(text))
                 if (docs_check::is_commit(root, w)) FAIL_CHECK(docs_check::rel(page) << " names commit " << w);
@@ -340,8 +340,14 @@ TEST_CASE("the README's embedding example is this file's walk(), and it runs") {
     const auto readme = docs_check::first_cpp_block(docs_check::read_text(root / "README.md"));
     const auto here = docs_check::marked_region(docs_check::read_text(root / "tests" / "tool" / "test_docs.cpp"));
     REQUIRE(!here.empty());
-    CHECK_MESSAGE(readme == here, "the first ```cpp block of README.md differs from the README example region of "
-                                  "tests/tool/test_docs.cpp: edit both together");
+    if (readme != here) {
+        std::size_t i = 0;
+        while (i < readme.size() && i < here.size() && readme[i] == here[i]) ++i;
+        FAIL_CHECK("the first ```cpp block of README.md differs from the README example region of "
+                   "tests/tool/test_docs.cpp at line "
+                   << (i + 1) << " of the block:\n    README.md: " << (i < readme.size() ? readme[i] : std::string("(ends)"))
+                   << "\n    test_docs: " << (i < here.size() ? here[i] : std::string("(ends)")) << "\nEdit both together.");
+    }
 
     char dir_template[] = "/tmp/loco_test_docs_XXXXXX";
     const char* dir = ::mkdtemp(dir_template);
