@@ -330,7 +330,7 @@ result<goal_plan<Scalar>> plan_goal(const ground_pose<Scalar>& from, const groun
     // Initial guesses, tried in order until one converges: (1) the straight-line guess, (2) turn-walk-turn, (3), (4)
     // the straight-line guess slower and faster. When the goal lies more than 90 degrees off the initial heading and
     // beyond twice the fade radius, turn-walk-turn goes first: there the straight-line guess asks for walking
-    // backwards and, on the goals we tried, converged more slowly and sometimes to a costlier local optimum.
+    // backwards, which converges more slowly and can end in a costlier local optimum.
     const double dxg = x1 - x0, dyg = y1 - y0, dist = std::sqrt(dxg * dxg + dyg * dyg);
     const bool behind = dist > 2 * w.fade_radius && std::abs(wrap_angle(std::atan2(dyg, dxg) - t0)) > 1.5707963267948966;
     const int order_ahead[4] = {0, 1, 2, 3}, order_behind[4] = {1, 0, 2, 3};

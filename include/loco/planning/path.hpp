@@ -1,4 +1,4 @@
-// Predefined paths -> velocity commands (issue 6). Two ways to describe where a walker goes:
+// Predefined paths -> velocity commands. Two ways to describe where a walker goes:
 //   - a list of segments (walk straight, arc of radius r left/right, turn on the spot, side step or diagonal step
 //     holding the heading, stop/wait), each with its speeds; segments_to_commands() turns them into a piecewise
 //     constant command schedule (t, v, omega, v_lateral) and reference_trajectory() integrates eq. (2) along it;
