@@ -166,6 +166,16 @@ TEST_CASE("the plain synthetic walker passes every measure; the fixtures' failur
     for (const auto& c : ch.tracking) CHECK((c.t1 < 4 || c.t0 >= 5));
     CHECK(ch.tracking.size() < plain.tracking.size());
 
+    SUBCASE("the stances rule needs cycles that cover the walking") {
+        // The same figures with the cycles found in only a short part of the walk: not a walk.
+        motion_measures m = plain;
+        m.gait.cycles = 1;
+        m.gait.cycled_time = plain.gait.cycled_time / static_cast<double>(plain.gait.cycles);
+        for (auto& f : m.gait.foot) f.stances = 1;
+        CHECK_FALSE(rule_of(grade_motion(m, base), quality_rule::stances).pass);
+        m.gait.walking_time = m.gait.cycled_time * 2.5;  // one cycle and part of one at each end
+        CHECK(rule_of(grade_motion(m, base), quality_rule::stances).pass);
+    }
     SUBCASE("a stance foot that drags") {
         const double u = 0.3;  // m/s
         const motion_measures m = measured_motion(loco_test::dragging_walk(u));

@@ -24,8 +24,9 @@ namespace {
 namespace off = loco::offline;
 
 const char* const k_quality_help =
-    "measure motion quality: the raw clips (the baseline) and the library's output for command scripts, side by\n"
-    "side, graded by the library's targets (offline/quality.hpp; definitions in docs/quality.md)\n"
+    "measure motion quality: raw clips and a library's output side by side, graded by the library's rules\n"
+    "(the raw clips are the baseline; the output is the library's walk along command scripts; the rules and targets\n"
+    "are offline/quality.hpp's; every measure is defined in docs/quality.md)\n"
     "  LIB              a library file (loco build -o LIB ...); without LIB (only CLIPS) the clips are measured alone\n"
     "  CLIPS...         BVH files (*.bvh): the raw clips whose figures are the baseline (with --synthetic and no\n"
     "                   CLIPS: the synthetic walker's 67 walking clips)\n"
@@ -45,13 +46,13 @@ const char* const k_quality_help =
     "  stances per gait cycle and duty factor per foot over the walking spans, standstill time, torso tilt p99 / max\n"
     "  (deg), ankle reach max (leg lengths), pop frames, velocity tracking (cycles within target of the command)\n"
     "rules (offline/quality.hpp): stances 1 per cycle +-1 per foot; duty 0.5-0.8; tilt p99 <= raw max + 3 deg;\n"
-    "  reach <= raw max + 0.05; skating <= raw median; tracking within 5 % or 0.05; 0 pops\n"
+    "  reach <= raw max + 0.05; skating <= raw median; tracking within 5 % or 0.05 (commands inside the hull); 0 pops\n"
     "JSON keys: measure (baseline, targets, motion, leave_one_out), kind (raw or output), name, script, agent,\n"
     "  foot_lock, skating_cm_s, skating_left_cm_s, skating_right_cm_s, cycles, stances_left, stances_right,\n"
     "  stances_per_cycle_left/right, duty_left/right, walking_s, standstill_s, tilt_p99_deg, tilt_max_deg,\n"
     "  reach_max, reach_p99, pop_frames, max_turn_deg (largest joint turn between frames), max_turn_joint,\n"
-    "  max_turn_frame, tracked_cycles, tracked_passed, worst_v, worst_omega,\n"
-    "  worst_v_lateral, pass, failed (rule names)\n";
+    "  max_turn_frame, tracked_cycles, tracked_inside (command inside the hull), tracked_passed (of those),\n"
+    "  worst_v, worst_omega, worst_v_lateral (largest |error| inside the hull), pass, failed (rule names)\n";
 
 std::string num(double v, int digits = 2) {
     char b[48];
@@ -73,10 +74,12 @@ struct measured {
     std::vector<off::rule_result> rules;
 };
 
+// Largest |error| per component over the cycles whose command is inside the hull.
 std::array<double, 3> worst_error(const off::motion_measures& m) {
     std::array<double, 3> w{{0, 0, 0}};
     for (const auto& c : m.tracking)
-        for (std::size_t a = 0; a < 3; ++a) w[a] = std::max(w[a], std::abs(c.error[a]));
+        if (c.inside_hull)
+            for (std::size_t a = 0; a < 3; ++a) w[a] = std::max(w[a], std::abs(c.error[a]));
     return w;
 }
 
@@ -102,10 +105,15 @@ loco_cli::json_object motion_json(const measured& x, const char* kind, const cha
     o.add("pop_frames", static_cast<unsigned long>(m.pops.frames)).add("max_turn_deg", m.pops.max_turn_deg).add(
         "max_turn_joint", m.pops.worst_joint).add("max_turn_frame", static_cast<unsigned long>(m.pops.worst_frame));
     if (m.tracked) {
-        std::size_t passed = 0;
-        for (const auto& c : m.tracking) passed += off::tracked_cycle_passes(c) ? 1 : 0;
+        std::size_t passed = 0, inside = 0;
+        for (const auto& c : m.tracking)
+            if (c.inside_hull) {
+                ++inside;
+                passed += off::tracked_cycle_passes(c) ? 1 : 0;
+            }
         const auto w = worst_error(m);
-        o.add("tracked_cycles", static_cast<unsigned long>(m.tracking.size())).add("tracked_passed", static_cast<unsigned long>(passed));
+        o.add("tracked_cycles", static_cast<unsigned long>(m.tracking.size())).add("tracked_inside", static_cast<unsigned long>(inside)).add(
+            "tracked_passed", static_cast<unsigned long>(passed));
         o.add("worst_v", w[0]).add("worst_omega", w[1]).add("worst_v_lateral", w[2]);
     }
     if (!x.rules.empty()) {
@@ -128,11 +136,20 @@ std::string md_row(const std::string& label, const off::motion_measures& m, cons
     }
     std::string tracking = "-";
     if (m.tracked && !m.tracking.empty()) {
-        std::size_t passed = 0;
-        for (const auto& c : m.tracking) passed += off::tracked_cycle_passes(c) ? 1 : 0;
+        std::size_t passed = 0, inside = 0;
+        for (const auto& c : m.tracking)
+            if (c.inside_hull) {
+                ++inside;
+                passed += off::tracked_cycle_passes(c) ? 1 : 0;
+            }
         const auto w = worst_error(m);
-        tracking = std::to_string(passed) + "/" + std::to_string(m.tracking.size()) + " (worst " + num(w[0], 3) + " / " +
-                   num(w[1], 3) + " / " + num(w[2], 3) + ")";
+        if (inside == 0)
+            tracking = std::to_string(m.tracking.size()) + " cycles, command outside the hull";
+        else
+            tracking = std::to_string(passed) + "/" + std::to_string(inside) + " (worst " + num(w[0], 3) + " / " +
+                       num(w[1], 3) + " / " + num(w[2], 3) + ")";
+        if (inside > 0 && inside < m.tracking.size())
+            tracking += ", " + std::to_string(m.tracking.size() - inside) + " outside the hull";
     } else if (m.tracked) {
         tracking = "no settled cycle";
     }
@@ -304,6 +321,7 @@ int run_measures(const loco::motion_library<Scalar>* lib, const run_setup& s) {
                 x.m = std::move(*m);
                 x.script = sc->name;
                 x.agent = agent;
+                off::mark_hull(x.m, *space);
                 x.rules = off::grade_motion(x.m, base, targets);
                 all_pass = all_pass && off::passes(x.rules);
                 json.push_back(motion_json(x, "output", lock).str());

@@ -5,14 +5,15 @@
 // these; the targets and rules live here, not in the tool. docs/quality.md defines every figure.
 //
 // Rules (grade_motion), each against the raw clips of the same library where a baseline is needed:
-//   stances   the motion walks (walking time >= 1 s) in at least one gait cycle, and each foot's stances inside the
-//             cycles differ from the number of cycles by at most stance_tolerance (1) over the motion;
+//   stances   the motion walks (walking time >= 1 s) in at least one gait cycle; the cycles cover the walking time
+//             but for at most twice the mean cycle period per walking span (+ uncycled_slack, 0.5 s); and each
+//             foot's stances inside the cycles differ from the number of cycles by at most stance_tolerance (1);
 //   duty      each foot's duty factor over the cycles is in [duty_min, duty_max] = [0.5, 0.8];
 //   tilt      torso tilt p99 <= the raw clips' largest tilt + tilt_margin_deg (3 degrees);
 //   reach     ankle reach max <= the raw clips' largest reach + reach_margin (0.05 leg lengths);
 //   skating   foot skating (overall, cm/s) <= the median of the raw clips';
-//   tracking  every tracked cycle: each of v, omega, v_lateral within tracking_relative (5 %) of the command or
-//             tracking_absolute (0.05 m/s or rad/s);
+//   tracking  every tracked cycle whose command lies inside the control space's hull (mark_hull): each of v,
+//             omega, v_lateral within tracking_relative (5 %) of the command or tracking_absolute (0.05 m/s or rad/s);
 //   pops      no frame pops (max_pop_frames = 0).
 // A rule that has nothing to check (no walking, no tracked cycle, no raw clip) does not apply and does not fail.
 //
@@ -102,6 +103,7 @@ inline raw_baseline baseline_of(const std::vector<motion_measures>& raw) {
 struct quality_targets {
     double min_walking_time = 1.0;     // s: below this the gait rules do not apply
     double stance_tolerance = 1;       // |stances - cycles| per foot over the motion
+    double uncycled_slack = 0.5;       // s of walking outside the cycles allowed beyond one cycle per span end
     double duty_min = 0.5, duty_max = 0.8;
     double tilt_margin_deg = 3;        // tilt p99 <= raw tilt max + this
     double reach_margin = 0.05;        // reach max <= raw reach max + this (leg lengths)
@@ -167,9 +169,13 @@ inline std::vector<rule_result> grade_motion(const motion_measures& m, const raw
         for (const auto& f : m.gait.foot)
             worst = std::max(worst, std::abs(static_cast<double>(f.stances) - static_cast<double>(m.gait.cycles)));
         r.value = worst;
-        r.pass = !walks || (m.gait.cycles > 0 && worst <= q.stance_tolerance);
-        std::snprintf(s, sizeof s, "%zu cycles in %.1f s of walking; stances left %zu, right %zu", m.gait.cycles,
-                      m.gait.walking_time, m.gait.foot[0].stances, m.gait.foot[1].stances);
+        // The cycles cover the walking but for the part of a cycle at each end of each walking span.
+        const double period = m.gait.cycles ? m.gait.cycled_time / static_cast<double>(m.gait.cycles) : 0;
+        const double uncycled = m.gait.walking_time - m.gait.cycled_time;
+        const bool covered = uncycled <= 2 * period * static_cast<double>(m.gait.walking_spans) + q.uncycled_slack;
+        r.pass = !walks || (m.gait.cycles > 0 && worst <= q.stance_tolerance && covered);
+        std::snprintf(s, sizeof s, "%zu cycles covering %.1f of %.1f s of walking; stances left %zu, right %zu",
+                      m.gait.cycles, m.gait.cycled_time, m.gait.walking_time, m.gait.foot[0].stances, m.gait.foot[1].stances);
         r.detail = s;
     }
     {
@@ -208,12 +214,17 @@ inline std::vector<rule_result> grade_motion(const motion_measures& m, const raw
     }
     {
         rule_result& r = out[5];
-        std::size_t passed = 0;
-        for (const auto& c : m.tracking) passed += tracked_cycle_passes(c, q) ? 1 : 0;
-        r.applies = m.tracked && !m.tracking.empty();
-        r.value = m.tracking.empty() ? 0 : static_cast<double>(passed) / static_cast<double>(m.tracking.size());
-        r.pass = passed == m.tracking.size();
-        std::snprintf(s, sizeof s, "%zu of %zu cycles", passed, m.tracking.size());
+        std::size_t passed = 0, inside = 0;
+        for (const auto& c : m.tracking)
+            if (c.inside_hull) {
+                ++inside;
+                passed += tracked_cycle_passes(c, q) ? 1 : 0;
+            }
+        r.applies = m.tracked && inside > 0;
+        r.value = inside ? static_cast<double>(passed) / static_cast<double>(inside) : 0;
+        r.pass = passed == inside;
+        std::snprintf(s, sizeof s, "%zu of %zu cycles with the command inside the hull (%zu outside)", passed, inside,
+                      m.tracking.size() - inside);
         r.detail = s;
     }
     {
@@ -225,6 +236,18 @@ inline std::vector<rule_result> grade_motion(const motion_measures& m, const raw
         r.detail = s;
     }
     return out;
+}
+
+// Marks each tracked cycle whose command lies outside the control space (the tracking rule holds inside only).
+template <class Scalar>
+void mark_hull(motion_measures& m, const control_space<Scalar>& space) {
+    const bool signed_fw = space.parametrization() == control_parametrization::signed_forward;
+    for (auto& c : m.tracking) {
+        const planning::command k{0, c.command[0], c.command[1], c.command[2]};
+        const double first = signed_fw ? std::copysign(planning::forward_speed(k), k.v) : k.v;
+        const std::array<Scalar, 3> x{{static_cast<Scalar>(first), static_cast<Scalar>(k.omega), static_cast<Scalar>(k.v_lateral)}};
+        c.inside_hull = space.query(x).status == locate_status::inside;
+    }
 }
 
 inline bool passes(const std::vector<rule_result>& rules) {

@@ -187,6 +187,7 @@ struct gait_measure {
     std::size_t cycles = 0;          // complete cycles in the walking spans
     int reference_foot = 0;          // 0 left toe-offs bound the cycles, 1 right (somewhere the left never lifted)
     std::array<foot_gait, 2> foot;
+    std::size_t walking_spans = 0;   // runs of frames outside standstills
     double walking_time = 0;         // s, outside standstills
     double cycled_time = 0;          // s, inside cycles
     double standstill_time = 0;      // s
@@ -256,6 +257,7 @@ inline gait_measure gait_validity(const motion_tracks& t, const gait_analysis<do
         std::size_t e = k;
         while (e + 1 < n && !still[e + 1]) ++e;
         const double a = t.time(k), b = t.time(e);
+        ++out.walking_spans;
         out.walking_time += b - a;
         std::vector<double> lto[2];
         for (std::size_t f = 0; f < 2; ++f)
@@ -374,6 +376,7 @@ struct tracked_cycle {
     std::array<double, 3> command{{0, 0, 0}};   // (v, omega, v_lateral), v signed
     std::array<double, 3> measured{{0, 0, 0}};  // the same, measured
     std::array<double, 3> error{{0, 0, 0}};     // measured - command
+    bool inside_hull = true;                    // the command lies inside the library's control space (quality.hpp)
 };
 
 // The command's (v, omega, v_lateral); v < 0 walks backwards.
