@@ -29,7 +29,7 @@ struct reject_case {
 
 // line:column is where the offending token starts (or where the input ended for truncations).
 const reject_case k_rejects[] = {
-    {"reject_brace_in_name.bvh", 2, 6, "joint name 'Hip: {' contains '{' or '}'"},
+    {"reject_brace_in_name.bvh", 2, 11, "joint name 'Hip: {' contains '{' or '}'"},
     {"reject_channel_count_short.bvh", 10, 5, "CHANNELS 4 of joint 'Leg' lists only 3 channel names"},
     {"reject_channel_count_too_big.bvh", 9, 14, "channel count '7' is not an integer in 0..6"},
     {"reject_channel_twice.bvh", 9, 36, "channel 'Zrotation' listed twice"},
@@ -64,6 +64,15 @@ const reject_case k_rejects[] = {
     {"reject_truncated_motion.bvh", 21, 1, "truncated motion data: 'Frames: 3' declared, 2 frame lines found"},
     {"reject_unclosed_end_site.bvh", 13, 1, "'}' expected to close End Site"},
     {"reject_unknown_channel.bvh", 9, 26, "unknown channel 'Wrotation'"},
+    // Names (the rule at the top of io/bvh.hpp): the column is the offending byte's, the message shows it as \xNN.
+    {"reject_nul_in_joint_name.bvh", 6, 13, "joint name 'Left\\x00Leg' contains the control byte 0x00"},
+    {"reject_control_byte_in_name.bvh", 6, 13, "joint name 'Left\\x1B[31mLeg' contains the control byte 0x1B"},
+    {"reject_tab_inside_name.bvh", 6, 13, "joint name 'Left\\x09Leg' contains the control byte 0x09"},
+    {"reject_name_not_utf8.bvh", 6, 10, "joint name 'H\\xE9ft' is not valid UTF-8 (byte 0xE9)"},
+    {"reject_name_overlong_utf8.bvh", 6, 12, "joint name 'Leg\\xC0\\xAFx' is not valid UTF-8 (byte 0xC0)"},
+    {"reject_name_utf8_surrogate.bvh", 6, 12, "joint name 'Leg\\xED\\xA0\\x80' is not valid UTF-8 (byte 0xED)"},
+    {"reject_name_truncated_utf8.bvh", 6, 12, "joint name 'Leg\\xE2\\x82' is not valid UTF-8 (byte 0xE2)"},
+    {"reject_nul_in_channel_name.bvh", 9, 26, "unknown channel 'Yrot\\x00tion'"},
 };
 
 struct accept_case {
@@ -81,6 +90,7 @@ const accept_case k_accepts[] = {
     {"accept_name_with_spaces.bvh", 2, 9, 1},
     {"accept_position_channels_everywhere.bvh", 2, 12, 1},
     {"accept_scientific_notation.bvh", 2, 9, 2},
+    {"accept_utf8_name.bvh", 2, 9, 1},
     {"accept_zero_frames.bvh", 2, 9, 0},
 };
 
@@ -149,6 +159,14 @@ TEST_CASE("bad_bvh corpus: each accepted oddity parses, and its values are right
     auto names = loco::read_bvh_file(corpus_dir() + "/accept_name_with_spaces.bvh");
     REQUIRE(names.ok());
     CHECK(names->skeleton.find_joint("Left Leg (upper)") == 1);
+    // UTF-8 names (2-, 3- and 4-byte sequences) are kept byte for byte and written back as they came.
+    const std::string utf8_name = "H\xC3\xBC" "fte \xE5\xB7\xA6\xE8\x84\x9A \xF0\x9F\xA6\xB5";
+    auto utf8 = loco::read_bvh_file(corpus_dir() + "/accept_utf8_name.bvh");
+    REQUIRE(utf8.ok());
+    CHECK(utf8->skeleton.name(1) == utf8_name);
+    auto utf8_again = loco::read_bvh(loco::write_bvh(*utf8));
+    REQUIRE_MESSAGE(utf8_again.ok(), utf8_again.err().to_string());
+    CHECK(utf8_again->skeleton.name(1) == utf8_name);
     auto crlf = loco::read_bvh_file(corpus_dir() + "/accept_crlf_tabs_bom.bvh");
     REQUIRE(crlf.ok());
     CHECK(crlf->skeleton.name(0) == "Hips");
@@ -163,6 +181,39 @@ TEST_CASE("bad_bvh corpus: each accepted oddity parses, and its values are right
     std::vector<Eigen::Isometry3d> w(2);
     REQUIRE(loco::forward_kinematics<double>(pos->skeleton, pos->frame(0), loco::span<Eigen::Isometry3d>(w)));
     CHECK((w[1].translation() - w[0].translation()).norm() == doctest::Approx(40 * pos->skeleton.unit_scale()));
+}
+
+TEST_CASE("bvh: every single byte inside a joint name, against the name rule") {
+    // "JOINT Le?g" with each byte value: printable ASCII (braces aside) is accepted and kept, control bytes and
+    // lone bytes >= 0x80 (never valid UTF-8 alone) are rejected at the byte's column (13) on line 6.
+    auto text = loco::read_text_file(corpus_dir() + "/accept_name_with_spaces.bvh");
+    REQUIRE(text.ok());
+    const std::string joint_line = "JOINT Left Leg (upper)";
+    const std::size_t at = text->find(joint_line);
+    REQUIRE(at != std::string::npos);
+    int accepted = 0, rejected = 0;
+    for (int b = 0; b < 256; ++b) {
+        if (b == '\n') continue;  // ends the line: a different file
+        const std::string name = std::string("Left") + static_cast<char>(b) + "Leg";
+        std::string t = *text;
+        t.replace(at, joint_line.size(), "JOINT " + name);
+        CAPTURE(b);
+        auto r = loco::read_bvh(t);
+        const bool want = b >= 0x20 && b < 0x7F && b != '{' && b != '}';
+        REQUIRE(r.ok() == want);
+        if (want) {
+            CHECK(r->skeleton.name(1) == name);
+            ++accepted;
+        } else {
+            CHECK(r.err().line == 6);
+            CHECK(r.err().column == 13);
+            // The message is printable: no control byte, no byte >= 0x80 (the bad byte is spelled \xNN).
+            for (char c : r.err().message) CHECK((static_cast<unsigned char>(c) >= 0x20 && static_cast<unsigned char>(c) < 0x7F));
+            ++rejected;
+        }
+    }
+    CHECK(accepted == 0x7F - 0x20 - 2);
+    CHECK(rejected == 255 - accepted);
 }
 
 TEST_CASE("bvh: max_depth option and deep nesting without recursion") {

@@ -10,11 +10,16 @@
 // Rejected, with line, column and reason: a missing HIERARCHY/MOTION keyword, a truncated hierarchy, a joint without
 // OFFSET, an OFFSET or CHANNELS after a child, a channel count outside 0..6, an unknown or repeated channel, a
 // duplicate joint name, nesting deeper than options.max_depth (default 256; the parser uses an explicit stack, never
-// recursion), a joint name containing '{' or '}', a non-integer or negative frame count, a non-numeric, non-finite
+// recursion), a joint name that breaks the name rule below, a non-integer or negative frame count, a non-numeric, non-finite
 // or zero/negative frame time, a frame line with too few or too many values, a non-numeric or non-finite value,
 // fewer or more frame lines than "Frames:"
 // declares (memory is reserved from the bytes actually present, never from the declared count), a hierarchy without
 // any channel.
+// Names: a ROOT/JOINT name is the rest of its line with the blanks around it trimmed; it must be valid UTF-8 (no
+// overlong form, surrogate or code point past U+10FFFF), hold no control byte (0x00-0x1F, tab included, or 0x7F)
+// and no '{' or '}'. The error points at the offending byte. Channel names and the keywords (End Site, OFFSET, ...)
+// are ASCII words: anything else there is an unknown channel or an unexpected word. Columns count bytes from 1.
+// Bytes that are not printable UTF-8 are shown as \xNN in error messages, so a message is always printable text.
 // Writing converts back to the file's units (clip.skeleton.unit_scale()) and degrees; read -> write -> read gives the
 // same hierarchy and the same numbers to the printed precision (options.significant_digits).
 #ifndef LOCO_IO_BVH_HPP
@@ -310,17 +315,80 @@ private:
         return std::string(at, static_cast<std::size_t>(e - at));
     }
     // `at` must be on the current line.
-    error fail_ptr(const char* at, std::string reason) const {
-        return make_error(error_code::parse_error, std::move(reason), m_file, m_line, column(at));
+    error fail_ptr(const char* at, const std::string& reason) const {
+        return make_error(error_code::parse_error, printable(reason), m_file, m_line, column(at));
     }
     error fail_at(std::string_view w, std::string reason) const {
         if (w.empty()) {
             if (reason.rfind("truncated", 0) != 0) reason = "unexpected end of file: " + reason;
-            return fail_ptr(m_p, std::move(reason));
+            return fail_ptr(m_p, reason);
         }
-        return fail_ptr(m_word_ptr, std::move(reason));
+        return fail_ptr(m_word_ptr, reason);
     }
-    error fail_here(std::string reason) const { return fail_ptr(m_p, std::move(reason)); }
+    error fail_here(const std::string& reason) const { return fail_ptr(m_p, reason); }
+
+    // Length of the UTF-8 sequence at s[i] (1..4), or 0 when the bytes there are not valid UTF-8.
+    static std::size_t utf8_length(std::string_view s, std::size_t i) noexcept {
+        const auto b = [&](std::size_t k) { return static_cast<unsigned char>(s[k]); };
+        const unsigned c = b(i);
+        if (c < 0x80) return 1;
+        std::size_t n = 0;
+        unsigned lo = 0x80, hi = 0xBF;  // allowed range of the second byte (excludes overlongs and surrogates)
+        if (c >= 0xC2 && c <= 0xDF) n = 2;
+        else if (c == 0xE0) { n = 3; lo = 0xA0; }
+        else if (c >= 0xE1 && c <= 0xEC) n = 3;
+        else if (c == 0xED) { n = 3; hi = 0x9F; }
+        else if (c >= 0xEE && c <= 0xEF) n = 3;
+        else if (c == 0xF0) { n = 4; lo = 0x90; }
+        else if (c >= 0xF1 && c <= 0xF3) n = 4;
+        else if (c == 0xF4) { n = 4; hi = 0x8F; }
+        else return 0;
+        if (s.size() - i < n) return 0;
+        if (b(i + 1) < lo || b(i + 1) > hi) return 0;
+        for (std::size_t k = 2; k < n; ++k)
+            if (b(i + k) < 0x80 || b(i + k) > 0xBF) return 0;
+        return n;
+    }
+    static bool is_control(unsigned char c) noexcept { return c < 0x20 || c == 0x7F; }
+
+    // `s` with control bytes and bytes that are not valid UTF-8 written as \xNN (for messages).
+    static std::string printable(std::string_view s) {
+        std::string o;
+        o.reserve(s.size());
+        for (std::size_t i = 0; i < s.size();) {
+            const std::size_t n = utf8_length(s, i);
+            const auto c = static_cast<unsigned char>(s[i]);
+            if (n == 0 || (n == 1 && is_control(c))) {
+                static const char hex[] = "0123456789ABCDEF";
+                o += "\\x";
+                o += hex[c >> 4];
+                o += hex[c & 15];
+                ++i;
+            } else {
+                o.append(s.data() + i, n);
+                i += n;
+            }
+        }
+        return o;
+    }
+
+    // Checks a ROOT/JOINT name against the name rule (see the top of this file); the error points at the bad byte.
+    result<void> check_name(std::string_view name, const char* at) const {
+        for (std::size_t i = 0; i < name.size();) {
+            const auto c = static_cast<unsigned char>(name[i]);
+            char code[8];
+            std::snprintf(code, sizeof code, "0x%02X", c);
+            if (is_control(c))
+                return fail_ptr(at + i, "joint name '" + std::string(name) + "' contains the control byte " + code);
+            if (c == '{' || c == '}')
+                return fail_ptr(at + i, "joint name '" + std::string(name) + "' contains '{' or '}'");
+            const std::size_t n = utf8_length(name, i);
+            if (n == 0)
+                return fail_ptr(at + i, "joint name '" + std::string(name) + "' is not valid UTF-8 (byte " + code + ")");
+            i += n;
+        }
+        return {};
+    }
 
     static bool parse_double(std::string_view w, double& v) noexcept {
         const char* b = w.data();
@@ -490,9 +558,9 @@ private:
             while (!name.empty() && is_space(name.back())) name.remove_suffix(1);
         }
         if (name.empty()) return fail_ptr(m_word_ptr, "joint without a name");
-        // A name with braces could not be written back unambiguously ("JOINT a {" opens the block).
-        if (name.find_first_of("{}") != std::string_view::npos)
-            return fail_ptr(m_word_ptr, "joint name '" + std::string(name) + "' contains '{' or '}'");
+        // A name with braces could not be written back unambiguously ("JOINT a {" opens the block); control bytes
+        // and broken UTF-8 would reach every output that prints names (BVH, JSON, SVG).
+        if (auto r = check_name(name, m_word_ptr); !r) return r;
         p.name = std::string(name);
         p.parent = parent;
         if (!brace) {
