@@ -209,6 +209,27 @@ bool foot_lock_option(const char* cmd, const loco_cli::args& a, bool& on, int& s
     return true;
 }
 
+// Bounds of the walk length (one rule for synth, follow, demo): --fps in [10, 1000] like every loco command; at most
+// one day of motion; at most 10^7 frames when the walk streams to disk (synth: memory stays bounded, the BVH grows
+// ~0.8 KB a frame), 10^6 when it is kept in memory to the end (follow, demo, synth --svg: about 1 KB a frame).
+constexpr double k_min_fps = 10, k_max_fps = 1000;
+constexpr double k_max_duration = 86400;  // s
+constexpr double k_max_streamed_frames = 1e7, k_max_recorded_frames = 1e6;
+
+std::string fps_problem(double fps) {
+    if (fps >= k_min_fps && fps <= k_max_fps) return {};
+    return "--fps must be in [10, 1000], got " + loco_cli::fmt(fps);
+}
+// Empty when `duration` s at `fps` is a walk the command can make; else the reason.
+std::string length_problem(const char* what, double duration, double fps, double max_frames, const char* why) {
+    if (!(duration > 0 && duration <= k_max_duration))
+        return std::string(what) + " must be in (0, 86400] s, got " + loco_cli::fmt(duration);
+    if (duration * fps > max_frames)
+        return std::string(what) + " x fps = " + loco_cli::fmt(duration * fps) + " frames; at most " +
+               loco_cli::fmt(max_frames) + " " + why;
+    return {};
+}
+
 // The controller of synth/follow/demo/bench-step; with foot_lock, each step holds the stance feet in place with
 // two-bone IK (controller_options::foot_lock, runtime/foot_lock.hpp). Prints why when the library cannot be locked.
 template <class Scalar>
@@ -230,14 +251,27 @@ int run_synth(int argc, char** argv) {
     int fl_status = 0;
     if (!foot_lock_option("synth", a, foot_lock, fl_status)) return fl_status;
     const double fps = a.get_number("--fps", 60);
-    if (!a.error.empty() || !(fps > 0 && fps <= 1000)) return loco_cli::usage_error("synth", a.error.empty() ? "--fps must be in (0, 1000]" : a.error);
+    if (!a.error.empty()) return loco_cli::usage_error("synth", a.error);
+    if (const std::string p = fps_problem(fps); !p.empty()) return loco_cli::usage_error("synth", p);
+    const double given_duration = a.get_number("--duration", 0);
+    if (!a.error.empty()) return loco_cli::usage_error("synth", a.error);
+    // Without --svg the walk streams to disk frame by frame; the SVG needs every frame, so --svg keeps them.
+    const bool keep = a.has("--svg");
+    const double max_frames = keep ? k_max_recorded_frames : k_max_streamed_frames;
+    const char* why = keep ? "with --svg (every frame is kept in memory for the drawing)" : "(each frame is one BVH line)";
+    if (a.has("--duration"))
+        if (const std::string p = length_problem("--duration", given_duration, fps, max_frames, why); !p.empty())
+            return loco_cli::usage_error("synth", p);
     auto cmds = read_commands(a.get("--commands"));
     if (!cmds) {
         std::fprintf(stderr, "loco synth: %s\n", cmds.err().to_string().c_str());
         return loco_cli::exit_usage;
     }
-    const double duration = a.get_number("--duration", cmds->back().t + 5.0);
-    if (!a.error.empty() || !(duration > 0)) return loco_cli::usage_error("synth", a.error.empty() ? "--duration must be > 0" : a.error);
+    const double duration = a.has("--duration") ? given_duration : cmds->back().t + 5.0;
+    if (const std::string p = length_problem("the duration (last command row's t + 5)", duration, fps, max_frames, why); !p.empty())
+        return loco_cli::usage_error("synth", p);
+    const auto frames = static_cast<std::size_t>(std::floor(duration * fps + 0.5));
+    if (frames == 0) return loco_cli::usage_error("synth", "--duration x --fps rounds to 0 frames");
     int status = 0;
     loco::motion_library<double> lib;
     if (!load_as<double>("synth", a.positional[0], lib, status)) return status;
@@ -256,21 +290,44 @@ int run_synth(int argc, char** argv) {
     loco::motion_recording<double> rec;
     rec.name = "synth";
     rec.frame_time = 1.0 / fps;
-    const auto frames = static_cast<std::size_t>(std::floor(duration * fps + 0.5));
+    loco::recording_stream_writer<double> stream;
+    if (!keep)
+        if (auto r = stream.open(lib, frames, rec.frame_time, a.get("-o"), a.get("--trace")); !r) {
+            std::fprintf(stderr, "loco synth: %s\n", r.err().to_string().c_str());
+            return loco_cli::exit_failure;
+        }
+    std::vector<double> row(lib.dof_count());
+    loco::ground_pose<double> last{0, 0, 0};
     const bool signed_fw = space->parametrization() == loco::control_parametrization::signed_forward;
     for (std::size_t f = 0; f < frames; ++f) {
         const double t = static_cast<double>(f) / fps;
         const lp::command c = lp::command_at(cmds.value(), t);
         // (v, omega, v_l) rows; a signed_forward library takes v_f = sign(v) sqrt(max(v^2 - v_l^2, 0)).
         const double first = signed_fw ? std::copysign(lp::forward_speed({0, std::abs(c.v), 0, c.v_lateral}), c.v) : c.v;
-        loco::record_step(ctrl, ctx, 1.0 / fps, {{first, c.omega, c.v_lateral}}, rec, t + 1.0 / fps);
+        const std::array<double, 3> in{{first, c.omega, c.v_lateral}};
+        if (keep) {
+            loco::record_step(ctrl, ctx, 1.0 / fps, in, rec, t + 1.0 / fps);
+            last = rec.frames.back().ground;
+        } else {
+            const auto fr = loco::step_frame(ctrl, ctx, 1.0 / fps, in, loco::span<double>(row), t + 1.0 / fps);
+            if (auto r = stream.write_frame(fr, loco::span<const double>(row)); !r) {
+                std::fprintf(stderr, "loco synth: %s\n", r.err().to_string().c_str());
+                return loco_cli::exit_failure;
+            }
+            last = fr.ground;
+        }
     }
-    loco::motion_svg_options so;
-    so.title = "loco synth";
-    if (!write_outputs("synth", lib, {&rec}, {a.get("-o")}, {a.get("--trace")}, a.get("--svg"), so)) return loco_cli::exit_failure;
+    if (keep) {
+        loco::motion_svg_options so;
+        so.title = "loco synth";
+        if (!write_outputs("synth", lib, {&rec}, {a.get("-o")}, {a.get("--trace")}, a.get("--svg"), so)) return loco_cli::exit_failure;
+    } else if (auto r = stream.finish(); !r) {
+        std::fprintf(stderr, "loco synth: %s\n", r.err().to_string().c_str());
+        return loco_cli::exit_failure;
+    }
     loco_cli::json_object j;
     j.add("output", a.get("-o")).add("frames", static_cast<unsigned long>(frames)).add("fps", fps);
-    j.add("x", rec.frames.back().ground.x).add("y", rec.frames.back().ground.y).add("theta", rec.frames.back().ground.theta);
+    j.add("x", last.x).add("y", last.y).add("theta", last.theta);
     j.print();
     return loco_cli::exit_ok;
 }
@@ -284,7 +341,9 @@ int run_follow(int argc, char** argv) {
     int fl_status = 0;
     if (!foot_lock_option("follow", a, foot_lock, fl_status)) return fl_status;
     const double fps = a.get_number("--fps", 60), extra = a.get_number("--extra", 2.0);
-    if (!a.error.empty() || !(fps > 0 && fps <= 1000) || !(extra >= 0)) return loco_cli::usage_error("follow", a.error.empty() ? "bad --fps or --extra" : a.error);
+    if (!a.error.empty()) return loco_cli::usage_error("follow", a.error);
+    if (const std::string p = fps_problem(fps); !p.empty()) return loco_cli::usage_error("follow", p);
+    if (!(extra >= 0 && extra <= k_max_duration)) return loco_cli::usage_error("follow", "--extra must be in [0, 86400] s");
     loco::ground_pose<double> start{0, 0, 0};
     if (a.has("--start") && !parse_pose(a.get("--start"), start)) return loco_cli::usage_error("follow", "--start needs x,y,theta");
     auto text = loco::read_text_file(a.get("--path"));
@@ -314,6 +373,10 @@ int run_follow(int argc, char** argv) {
     sc.name = "follow";
     sc.agents.push_back({"walker", start, segs.value()});
     sc.duration = lp::segments_to_commands(segs.value()).value().back().t + extra;
+    if (const std::string p = length_problem("the walk (path + --extra)", sc.duration, fps, k_max_recorded_frames,
+                                             "(follow keeps every frame in memory)");
+        !p.empty())
+        return loco_cli::usage_error("follow", p);
     lp::scenario_run_options ro;
     ro.fps = fps;
     ro.feedback = !a.has("--no-feedback");
@@ -345,7 +408,8 @@ int run_demo(int argc, char** argv) {
     if (!foot_lock_option("demo", a, foot_lock, fl_status)) return fl_status;
     if (!a.positional.empty()) return loco_cli::usage_error("demo", "unexpected argument '" + a.positional[0] + "'");
     const double fps = a.get_number("--fps", 60);
-    if (!a.error.empty() || !(fps > 0 && fps <= 1000)) return loco_cli::usage_error("demo", "--fps must be in (0, 1000]");
+    if (!a.error.empty()) return loco_cli::usage_error("demo", a.error);
+    if (const std::string p = fps_problem(fps); !p.empty()) return loco_cli::usage_error("demo", p);
     std::string out = a.get("--out", "loco-demo");
     ::mkdir(out.c_str(), 0777);
     struct stat st {};
@@ -452,8 +516,10 @@ int run_bench_step(int argc, char** argv) {
     if (a.positional.size() != 1) return loco_cli::usage_error("bench-step", "expected one library file");
     const double agents = a.get_number("--agents", 1000), steps = a.get_number("--steps", 700);
     const std::string scalar = a.get("--scalar", "float");
-    if (!a.error.empty() || !(agents >= 1) || !(steps >= 7) || (scalar != "float" && scalar != "double"))
-        return loco_cli::usage_error("bench-step", a.error.empty() ? "--agents >= 1, --steps >= 7, --scalar float|double" : a.error);
+    // Each agent holds a controller context (a few KB): 10^5 agents stay well under a gigabyte.
+    if (!a.error.empty() || !(agents >= 1 && agents <= 1e5) || !(steps >= 7 && steps <= 1e8) ||
+        (scalar != "float" && scalar != "double"))
+        return loco_cli::usage_error("bench-step", a.error.empty() ? "--agents in [1, 100000], --steps in [7, 10^8], --scalar float|double" : a.error);
     int status = 0;
     if (scalar == "float") {
         loco::motion_library<float> lib;

@@ -26,7 +26,9 @@
 #define LOCO_IO_BVH_HPP
 
 #include <loco/core/result.hpp>
+#include <loco/core/span.hpp>
 #include <loco/core/strict_fp.hpp>
+#include <loco/io/output_file.hpp>
 #include <loco/skeleton/skeleton.hpp>
 
 #include <Eigen/Core>
@@ -37,6 +39,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <system_error>
@@ -643,109 +646,189 @@ inline void bvh_append_number(std::string& out, double v, int digits) {
     const int n = std::snprintf(buf, sizeof buf, "%.*g", digits, v);
     out.append(buf, static_cast<std::size_t>(n > 0 ? n : 0));
 }
+
+// What write_bvh and bvh_stream_writer share: the header text and the layout of one frame line.
+class bvh_layout {
+public:
+    bvh_layout(const skeleton& s, const bvh_write_options& options)
+        : m_s(&s), m_digits(std::min(std::max(options.significant_digits, 1), 17)),
+          m_inv_scale(s.unit_scale() > 0 ? 1.0 / s.unit_scale() : 1.0), m_nl(options.line_end) {}
+
+    // HIERARCHY ... "Frame Time:" line. Joints depth-first in index order; also fixes the frame-line order.
+    void append_header(std::string& out, std::size_t frame_count, double frame_time) {
+        const skeleton& s = *m_s;
+        const int n = s.joint_count();
+        std::vector<std::vector<int>> children(static_cast<std::size_t>(n));
+        for (int j = 0; j < n; ++j)
+            if (s.parent(j) >= 0) children[static_cast<std::size_t>(s.parent(j))].push_back(j);
+        out += "HIERARCHY" + m_nl;
+        m_order.clear();
+        m_order.reserve(static_cast<std::size_t>(n));
+        // Explicit stack of (joint, next child index); no recursion.
+        std::vector<std::pair<int, std::size_t>> stack;
+        auto indent = [&](std::size_t depth) { out.append(depth, '\t'); };
+        auto offset_line = [&](const Eigen::Vector3d& o, std::size_t depth) {
+            indent(depth);
+            out += "OFFSET";
+            for (int i = 0; i < 3; ++i) {
+                out += ' ';
+                bvh_append_number(out, o[i] * m_inv_scale, m_digits);
+            }
+            out += m_nl;
+        };
+        auto open = [&](int j) {
+            const std::size_t depth = stack.size();
+            indent(depth);
+            out += (s.parent(j) < 0 ? "ROOT " : "JOINT ") + s.name(j) + m_nl;
+            indent(depth);
+            out += "{" + m_nl;
+            offset_line(s.offset(j), depth + 1);
+            if (s.channel_count(j) > 0) {
+                indent(depth + 1);
+                out += "CHANNELS " + std::to_string(s.channel_count(j));
+                for (channel_type c : s.channels(j)) out += std::string(" ") + to_string(c);
+                out += m_nl;
+            }
+            m_order.push_back(j);
+            stack.emplace_back(j, 0);
+        };
+        for (int r = 0; r < n; ++r) {
+            if (s.parent(r) >= 0) continue;
+            open(r);
+            while (!stack.empty()) {
+                auto& top = stack.back();
+                const auto& ch = children[static_cast<std::size_t>(top.first)];
+                if (top.second < ch.size()) {
+                    open(ch[top.second++]);
+                    continue;
+                }
+                const int j = top.first;
+                const std::size_t depth = stack.size() - 1;
+                if (s.has_end_site(j)) {
+                    indent(depth + 1);
+                    out += "End Site" + m_nl;
+                    indent(depth + 1);
+                    out += "{" + m_nl;
+                    offset_line(s.end_site(j), depth + 2);
+                    indent(depth + 1);
+                    out += "}" + m_nl;
+                }
+                indent(depth);
+                out += "}" + m_nl;
+                stack.pop_back();
+            }
+        }
+        out += "MOTION" + m_nl;
+        out += "Frames: " + std::to_string(frame_count) + m_nl;
+        out += "Frame Time: ";
+        bvh_append_number(out, frame_time, 10);
+        out += m_nl;
+    }
+
+    // One frame line from a row of skeleton DOFs (metres, radians; converted to double before printing). Appends
+    // to `out` without allocating once `out` has held a line this long. append_header must have run.
+    template <class Value>
+    void append_frame(std::string& out, span<const Value> row) const {
+        const skeleton& s = *m_s;
+        constexpr double to_deg = 180.0 / 3.14159265358979323846264338327950288;
+        bool first = true;
+        for (int j : m_order) {
+            const auto ch = s.channels(j);
+            for (std::size_t i = 0; i < ch.size(); ++i) {
+                if (!first) out += ' ';
+                first = false;
+                const double v = static_cast<double>(row[static_cast<std::size_t>(s.first_dof(j)) + i]);
+                bvh_append_number(out, is_position(ch[i]) ? v * m_inv_scale : v * to_deg, m_digits);
+            }
+        }
+        out += m_nl;
+    }
+
+private:
+    const skeleton* m_s;
+    int m_digits;
+    double m_inv_scale;
+    std::string m_nl;
+    std::vector<int> m_order;  // DFS joint order = order of the channels in each frame line
+};
 }  // namespace detail
 
 // Writes the clip as BVH text (file units = skeleton.unit_scale(), degrees). Joints are written depth-first in index
 // order (for a clip read from a file that is the file's order), frames with one line each.
 inline std::string write_bvh(const motion_clip& clip, const bvh_write_options& options = {}) {
-    const skeleton& s = clip.skeleton;
-    const int digits = std::min(std::max(options.significant_digits, 1), 17);
-    const double inv_scale = s.unit_scale() > 0 ? 1.0 / s.unit_scale() : 1.0;
-    const std::string nl = options.line_end;
-    const int n = s.joint_count();
-    std::vector<std::vector<int>> children(static_cast<std::size_t>(n));
-    for (int j = 0; j < n; ++j)
-        if (s.parent(j) >= 0) children[static_cast<std::size_t>(s.parent(j))].push_back(j);
-    std::string out = "HIERARCHY" + nl;
-    std::vector<int> order;  // DFS joint order = order of the channels in each frame line
-    order.reserve(static_cast<std::size_t>(n));
-    // Explicit stack of (joint, next child index); no recursion.
-    std::vector<std::pair<int, std::size_t>> stack;
-    auto indent = [&](std::size_t depth) { out.append(depth, '\t'); };
-    auto offset_line = [&](const Eigen::Vector3d& o, std::size_t depth) {
-        indent(depth);
-        out += "OFFSET";
-        for (int i = 0; i < 3; ++i) {
-            out += ' ';
-            detail::bvh_append_number(out, o[i] * inv_scale, digits);
-        }
-        out += nl;
-    };
-    auto open = [&](int j) {
-        const std::size_t depth = stack.size();
-        indent(depth);
-        out += (s.parent(j) < 0 ? "ROOT " : "JOINT ") + s.name(j) + nl;
-        indent(depth);
-        out += "{" + nl;
-        offset_line(s.offset(j), depth + 1);
-        if (s.channel_count(j) > 0) {
-            indent(depth + 1);
-            out += "CHANNELS " + std::to_string(s.channel_count(j));
-            for (channel_type c : s.channels(j)) out += std::string(" ") + to_string(c);
-            out += nl;
-        }
-        order.push_back(j);
-        stack.emplace_back(j, 0);
-    };
-    for (int r = 0; r < n; ++r) {
-        if (s.parent(r) >= 0) continue;
-        open(r);
-        while (!stack.empty()) {
-            auto& top = stack.back();
-            const auto& ch = children[static_cast<std::size_t>(top.first)];
-            if (top.second < ch.size()) {
-                open(ch[top.second++]);
-                continue;
-            }
-            const int j = top.first;
-            const std::size_t depth = stack.size() - 1;
-            if (s.has_end_site(j)) {
-                indent(depth + 1);
-                out += "End Site" + nl;
-                indent(depth + 1);
-                out += "{" + nl;
-                offset_line(s.end_site(j), depth + 2);
-                indent(depth + 1);
-                out += "}" + nl;
-            }
-            indent(depth);
-            out += "}" + nl;
-            stack.pop_back();
-        }
-    }
-    out += "MOTION" + nl;
-    out += "Frames: " + std::to_string(clip.frame_count()) + nl;
-    out += "Frame Time: ";
-    detail::bvh_append_number(out, clip.frame_time, 10);
-    out += nl;
-    const double to_deg = 180.0 / 3.14159265358979323846264338327950288;
-    for (std::size_t f = 0; f < clip.frame_count(); ++f) {
-        const auto fr = clip.frame(f);
-        bool first = true;
-        for (int j : order) {
-            const auto ch = s.channels(j);
-            for (std::size_t i = 0; i < ch.size(); ++i) {
-                if (!first) out += ' ';
-                first = false;
-                const double v = fr[static_cast<std::size_t>(s.first_dof(j)) + i];
-                detail::bvh_append_number(out, is_position(ch[i]) ? v * inv_scale : v * to_deg, digits);
-            }
-        }
-        out += nl;
-    }
+    detail::bvh_layout layout(clip.skeleton, options);
+    std::string out;
+    layout.append_header(out, clip.frame_count(), clip.frame_time);
+    for (std::size_t f = 0; f < clip.frame_count(); ++f) layout.append_frame(out, clip.frame(f));
     return out;
 }
 
+// Writes the clip to `path` all or nothing (io/output_file.hpp).
 inline result<void> write_bvh_file(const std::string& path, const motion_clip& clip,
                                    const bvh_write_options& options = {}) {
-    const std::string text = write_bvh(clip, options);
-    std::FILE* f = std::fopen(path.c_str(), "wb");
-    if (!f) return make_error(error_code::io_error, "cannot open file for writing", path);
-    const std::size_t n = std::fwrite(text.data(), 1, text.size(), f);
-    const bool ok = n == text.size() && std::fclose(f) == 0;
-    if (!ok) return make_error(error_code::io_error, "write error", path);
-    return {};
+    return write_file_atomically(path, write_bvh(clip, options));
 }
+
+// BVH written frame by frame to a file, in memory bounded by one frame line (for recordings too long to hold):
+// open() writes the header, with the frame count given up front; write_frame() appends one line; finish() checks
+// that exactly that many frames came and renames the temporary file to `path` (io/output_file.hpp: nothing is
+// left under `path` on any error). The bytes are those write_bvh gives for the same skeleton, frame time and rows.
+// The skeleton must outlive the writer.
+class bvh_stream_writer {
+public:
+    result<void> open(const std::string& path, const skeleton& s, std::size_t frame_count, double frame_time,
+                      const bvh_write_options& options = {}) {
+        if (s.dof_count() <= 0)
+            return make_error(error_code::invalid_argument, "cannot write BVH: the skeleton has no channels", path);
+        if (!(frame_time > 0) || !std::isfinite(frame_time))
+            return make_error(error_code::invalid_argument, "cannot write BVH: frame time must be finite and > 0", path);
+        if (auto r = m_file.open(path); !r) return r;
+        m_layout.emplace(s, options);
+        m_dofs = static_cast<std::size_t>(s.dof_count());
+        m_declared = frame_count;
+        m_written = 0;
+        m_line.clear();
+        m_layout->append_header(m_line, frame_count, frame_time);
+        m_file.write(m_line);
+        return {};
+    }
+
+    // One frame: `row` holds the skeleton's DOFs (metres, radians). Frames past the declared count are an error.
+    template <class Value>
+    result<void> write_frame(span<const Value> row) {
+        if (!m_file.is_open()) return make_error(error_code::io_error, "BVH stream is not open");
+        if (row.size() != m_dofs) return fail("frame row has " + std::to_string(row.size()) + " values, the skeleton " +
+                                              std::to_string(m_dofs) + " DOFs");
+        if (m_written == m_declared) return fail("more frames than the " + std::to_string(m_declared) + " declared");
+        m_line.clear();
+        m_layout->append_frame(m_line, row);
+        m_file.write(m_line);
+        ++m_written;
+        return {};
+    }
+
+    result<void> finish() {
+        if (!m_file.is_open()) return make_error(error_code::io_error, "BVH stream is not open");
+        if (m_written != m_declared)
+            return fail(std::to_string(m_written) + " frames written, " + std::to_string(m_declared) + " declared");
+        return m_file.commit();
+    }
+
+    std::size_t frames_written() const noexcept { return m_written; }
+    // Bytes this writer holds beyond its fixed members (the reused line buffer), for tests of the memory bound.
+    std::size_t buffer_capacity() const noexcept { return m_line.capacity(); }
+
+private:
+    error fail(const std::string& why) {
+        error e = make_error(error_code::invalid_argument, "BVH stream: " + why + "; nothing written", m_file.path());
+        m_file.discard();
+        return e;
+    }
+    output_file m_file;
+    std::optional<detail::bvh_layout> m_layout;
+    std::size_t m_dofs = 0, m_declared = 0, m_written = 0;
+    std::string m_line;
+};
 
 }  // namespace loco
 

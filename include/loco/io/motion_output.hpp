@@ -14,6 +14,7 @@
 
 #include <loco/core/result.hpp>
 #include <loco/io/bvh.hpp>
+#include <loco/io/output_file.hpp>
 #include <loco/io/svg.hpp>
 #include <loco/runtime/motion_library.hpp>
 #include <loco/io/recording.hpp>
@@ -24,82 +25,206 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <string>
 #include <utility>
 #include <vector>
 
 namespace loco {
 
-// The recording as a motion_clip on the library's skeleton (needs the library's hierarchy).
+namespace detail {
+// The library's full hierarchy, checked against a recording's row width (BVH output needs joint offsets).
 template <class Scalar>
-result<motion_clip> recording_to_clip(const motion_recording<Scalar>& rec, const motion_library<Scalar>& lib) {
+result<const skeleton*> bvh_skeleton_of(const motion_library<Scalar>& lib, std::size_t dofs) {
     const skeleton& h = lib.skeleton().hierarchy;
     if (h.joint_count() == 0)
         return make_error(error_code::unsupported,
                           "the library has no skeleton hierarchy (only joint names), so BVH cannot be written; rebuild "
                           "or re-save it with a loco that stores the hierarchy");
-    if (static_cast<std::size_t>(h.dof_count()) != rec.dofs)
+    if (static_cast<std::size_t>(h.dof_count()) != dofs)
         return make_error(error_code::mismatch, "recording and library skeleton have different DOF counts");
+    return &h;
+}
+}  // namespace detail
+
+// The recording as a motion_clip on the library's skeleton (needs the library's hierarchy).
+template <class Scalar>
+result<motion_clip> recording_to_clip(const motion_recording<Scalar>& rec, const motion_library<Scalar>& lib) {
+    auto h = detail::bvh_skeleton_of(lib, rec.dofs);
+    if (!h) return h.err();
     motion_clip c;
-    c.skeleton = h;
+    c.skeleton = **h;
     c.frame_time = rec.frame_time;
     c.frames.resize(rec.channels.size());
     for (std::size_t i = 0; i < rec.channels.size(); ++i) c.frames[i] = static_cast<double>(rec.channels[i]);
     return c;
 }
 
+// Writes the recording as BVH, frame by frame (bvh_stream_writer: no copy of the recording; the bytes are
+// write_bvh(recording_to_clip(rec, lib))). All or nothing: `path` is only replaced when everything was written.
 template <class Scalar>
 status_result write_recording_bvh(const std::string& path, const motion_recording<Scalar>& rec, const motion_library<Scalar>& lib) {
-    auto c = recording_to_clip(rec, lib);
-    if (!c) {
-        error e = c.err();
+    auto h = detail::bvh_skeleton_of(lib, rec.dofs);
+    if (!h) {
+        error e = h.err();
         e.file = path;
         return e;
     }
-    return write_bvh_file(path, c.value());
+    bvh_stream_writer w;
+    if (auto r = w.open(path, **h, rec.frame_count(), rec.frame_time); !r) return r;
+    for (std::size_t f = 0; f < rec.frame_count(); ++f)
+        if (auto r = w.write_frame(rec.row(f)); !r) return r;
+    return w.finish();
 }
 
-inline std::string trace_number(double v) {
+namespace detail {
+inline void trace_append_number(std::string& out, double v) {
     char b[40];
-    std::snprintf(b, sizeof b, "%.9g", v);
-    return b;
+    const int n = std::snprintf(b, sizeof b, "%.9g", v);
+    out.append(b, static_cast<std::size_t>(n > 0 ? n : 0));
+}
+inline void trace_append_int(std::string& out, long v) {
+    char b[24];
+    const int n = std::snprintf(b, sizeof b, "%ld", v);
+    out.append(b, static_cast<std::size_t>(n > 0 ? n : 0));
+}
+}  // namespace detail
+
+inline std::string trace_number(double v) {
+    std::string s;
+    detail::trace_append_number(s, v);
+    return s;
+}
+
+// The trace's header row (with its newline).
+inline std::string trace_csv_header() {
+    std::string s = "t,phase,x,y,theta,v,omega,v_lateral,clamped,v_forward,period,status,cell";
+    for (int i = 0; i < 4; ++i) s += ",sample" + std::to_string(i) + ",weight" + std::to_string(i);
+    return s + "\n";
+}
+
+// Appends one frame's trace row (with its newline). No allocation once `out` has held a row this long.
+template <class Scalar>
+void append_trace_row(std::string& out, const recorded_frame<Scalar>& f) {
+    const auto& r = f.report;
+    auto num = [&](auto x) {
+        detail::trace_append_number(out, static_cast<double>(x));
+        out += ',';
+    };
+    num(f.t);
+    num(r.phase);
+    num(f.ground.x);
+    num(f.ground.y);
+    num(f.ground.theta);
+    num(r.filtered[0]);
+    num(r.filtered[1]);
+    num(r.filtered[2]);
+    out += r.status == locate_status::clamped ? "1," : "0,";
+    num(r.v_forward);
+    num(r.period);
+    out += to_string(r.status);
+    out += ',';
+    detail::trace_append_int(out, r.cell);
+    for (int i = 0; i < 4; ++i) {
+        const bool used = i < r.blend.count;
+        out += ',';
+        detail::trace_append_int(out, used ? r.blend.samples[static_cast<std::size_t>(i)] : -1);
+        out += ',';
+        detail::trace_append_number(out, static_cast<double>(used ? r.blend.weights[static_cast<std::size_t>(i)] : Scalar(0)));
+    }
+    out += '\n';
 }
 
 template <class Scalar>
 std::string trace_csv(const motion_recording<Scalar>& rec) {
-    std::string s = "t,phase,x,y,theta,v,omega,v_lateral,clamped,v_forward,period,status,cell";
-    for (int i = 0; i < 4; ++i) s += ",sample" + std::to_string(i) + ",weight" + std::to_string(i);
-    s += "\n";
-    for (const auto& f : rec.frames) {
-        const auto& r = f.report;
-        auto n = [](auto x) { return trace_number(static_cast<double>(x)); };
-        s += n(f.t) + "," + n(r.phase) + "," + n(f.ground.x) + "," + n(f.ground.y) + "," + n(f.ground.theta) + "," +
-             n(r.filtered[0]) + "," + n(r.filtered[1]) + "," + n(r.filtered[2]) + "," +
-             (r.status == locate_status::clamped ? "1" : "0") + "," + n(r.v_forward) + "," + n(r.period) + "," +
-             to_string(r.status) + "," + std::to_string(r.cell);
-        for (int i = 0; i < 4; ++i) {
-            const bool used = i < r.blend.count;
-            s += "," + std::to_string(used ? r.blend.samples[static_cast<std::size_t>(i)] : -1) + "," +
-                 n(used ? r.blend.weights[static_cast<std::size_t>(i)] : Scalar(0));
-        }
-        s += "\n";
-    }
+    std::string s = trace_csv_header();
+    for (const auto& f : rec.frames) append_trace_row(s, f);
     return s;
 }
 
+// The CSV trace written row by row to a file, in memory bounded by one row; all or nothing like
+// bvh_stream_writer (finish() renames the temporary file to `path`). The bytes are trace_csv's for the same frames.
+class trace_csv_stream_writer {
+public:
+    result<void> open(const std::string& path) {
+        if (auto r = m_file.open(path); !r) return r;
+        m_file.write(trace_csv_header());
+        return {};
+    }
+    template <class Scalar>
+    void write_frame(const recorded_frame<Scalar>& f) {
+        m_line.clear();
+        append_trace_row(m_line, f);
+        m_file.write(m_line);
+    }
+    result<void> finish() { return m_file.commit(); }
+    std::size_t buffer_capacity() const noexcept { return m_line.capacity(); }
+
+private:
+    output_file m_file;
+    std::string m_line;
+};
+
+// Writes `text` to `path` all or nothing (io/output_file.hpp).
 inline status_result write_text_file(const std::string& path, const std::string& text) {
-    std::ofstream out(path, std::ios::binary);
-    if (!out) return make_error(error_code::io_error, "cannot open '" + path + "' for writing");
-    out << text;
-    if (!out) return make_error(error_code::io_error, "error while writing '" + path + "'");
-    return {};
+    return write_file_atomically(path, text);
 }
 
 template <class Scalar>
 status_result write_trace_csv(const std::string& path, const motion_recording<Scalar>& rec) {
-    return write_text_file(path, trace_csv(rec));
+    trace_csv_stream_writer w;
+    if (auto r = w.open(path); !r) return r;
+    for (const auto& f : rec.frames) w.write_frame(f);
+    return w.finish();
 }
+
+// BVH and CSV trace of a walk written while it is synthesized, frame by frame, in memory bounded by one frame (for
+// walks too long to record): the outputs of write_recording_bvh and write_trace_csv for the same frames, byte for
+// byte. Either path may be empty (that output is not written). The frame count is given up front (the BVH header
+// holds it); finish() renames both files into place, and on any error neither is left behind. The library must
+// outlive the writer.
+template <class Scalar>
+class recording_stream_writer {
+public:
+    result<void> open(const motion_library<Scalar>& lib, std::size_t frame_count, double frame_time,
+                      const std::string& bvh_path, const std::string& trace_path) {
+        m_dofs = lib.dof_count();
+        m_bvh_on = !bvh_path.empty();
+        m_trace_on = !trace_path.empty();
+        if (m_bvh_on) {
+            auto h = detail::bvh_skeleton_of(lib, m_dofs);
+            if (!h) {
+                error e = h.err();
+                e.file = bvh_path;
+                return e;
+            }
+            if (auto r = m_bvh.open(bvh_path, **h, frame_count, frame_time); !r) return r;
+        }
+        if (m_trace_on)
+            if (auto r = m_trace.open(trace_path); !r) return r;
+        return {};
+    }
+    // `row`: the frame's complete skeleton DOF row (what record_step stores in motion_recording::channels).
+    result<void> write_frame(const recorded_frame<Scalar>& f, span<const Scalar> row) {
+        if (m_bvh_on)
+            if (auto r = m_bvh.write_frame(row); !r) return r;
+        if (m_trace_on) m_trace.write_frame(f);
+        return {};
+    }
+    result<void> finish() {
+        if (m_bvh_on)
+            if (auto r = m_bvh.finish(); !r) return r;
+        if (m_trace_on)
+            if (auto r = m_trace.finish(); !r) return r;
+        return {};
+    }
+    std::size_t buffer_capacity() const noexcept { return m_bvh.buffer_capacity() + m_trace.buffer_capacity(); }
+
+private:
+    bvh_stream_writer m_bvh;
+    trace_csv_stream_writer m_trace;
+    std::size_t m_dofs = 0;
+    bool m_bvh_on = false, m_trace_on = false;
+};
 
 struct motion_svg_options {
     std::string title;
