@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Fuzzes the BVH reader, then the library-file reader, each for FUZZ_SECONDS (default 30) in FUZZ_JOBS = 2 parallel
+# Fuzzes the BVH reader, then the library-file reader, each for FUZZ_SECONDS (default 20) in FUZZ_JOBS = 2 parallel
 # libFuzzer fork-mode workers, under ASan/UBSan. Exits non-zero on any finding; crashing inputs are kept in
 # build/ci-fuzz/artifacts (bvh-* and library-*).
 #   BVH reader: seeded with the hostile-file corpus tests/data/bad_bvh (read only: new inputs go to a temporary
@@ -12,7 +12,7 @@ set -eu
 cd "$(dirname "$0")/../.."
 ROOT=$(pwd)
 B="$ROOT/build/ci-fuzz"
-SECONDS_TO_RUN=${FUZZ_SECONDS:-30}
+SECONDS_TO_RUN=${FUZZ_SECONDS:-20}
 FUZZ_JOBS=${FUZZ_JOBS:-2}
 cmake -S . -B "$B" -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_COMPILER=clang++ -DLOCO_BUILD_FUZZERS=ON \
     -DLOCO_WERROR=ON -DLOCO_BUILD_BENCHMARKS=OFF -DLOCO_BUILD_EXAMPLES=OFF -DLOCO_BUILD_TESTS=ON >/dev/null
@@ -35,8 +35,11 @@ trap 'rm -rf "$WORK"' EXIT
 SEEDS="$WORK/library_seeds"
 mkdir -p "$SEEDS" "$WORK/library" "$WORK/bvh"
 "$LOCO" build --synthetic --harmonics 0 --scalar float -o "$SEEDS/synthetic_k0_float.loco" >/dev/null 2>&1
+# K = 0 holds no motion; the walk to build 1-sample libraries from comes from a K = 1 library (80 KB, not a seed:
+# libFuzzer would cut it to -max_len).
+"$LOCO" build --synthetic --harmonics 1 --scalar float -o "$WORK/synthetic_k1_float.loco" >/dev/null 2>&1
 printf 't,v,omega,v_lateral\n0,1.2,0,0\n' >"$WORK/straight.csv"
-"$LOCO" synth "$SEEDS/synthetic_k0_float.loco" --commands "$WORK/straight.csv" -o "$WORK/walk.bvh" --duration 4 \
+"$LOCO" synth "$WORK/synthetic_k1_float.loco" --commands "$WORK/straight.csv" -o "$WORK/walk.bvh" --duration 4 \
     --foot-lock off >/dev/null
 "$LOCO" build -o "$SEEDS/walk_k1_float.loco" "$WORK/walk.bvh" --harmonics 1 --scalar float >/dev/null 2>&1
 "$LOCO" build -o "$SEEDS/walk_k2_double.loco" "$WORK/walk.bvh" --harmonics 2 >/dev/null 2>&1

@@ -94,7 +94,7 @@ TEST_CASE("loco synth: absurd --duration / --fps are usage errors, before any wo
     check_refused(base + " --fps 9.99", "--fps must be in [10, 1000]", out);
     // Both in range, their product is not: 2 * 10^7 frames streamed, 1.2 * 10^6 kept for --svg.
     check_refused(base + " --fps 1000 --duration 20000", "at most 10000000", out);
-    check_refused(base + " --duration 20000 --svg '" + limits_tmp() + "/x.svg'", "at most 1000000 with --svg", out);
+    check_refused(base + " --duration 20000 --svg '" + limits_tmp() + "/x.svg'", "at most 1000000 when every frame is kept", out);
     // The default duration comes from the commands: a last row at t = 10^12 s is refused the same way.
     const std::string far = "'" + write_commands("far.csv", "0,1,0,0\n1e12,1,0,0\n") + "'";
     check_refused("synth " + lib + " --commands " + far + " -o '" + out + "'", "(0, 86400] s", out);

@@ -211,7 +211,8 @@ bool foot_lock_option(const char* cmd, const loco_cli::args& a, bool& on, int& s
 
 // Bounds of the walk length (one rule for synth, follow, demo): --fps in [10, 1000] like every loco command; at most
 // one day of motion; at most 10^7 frames when the walk streams to disk (synth: memory stays bounded, the BVH grows
-// ~0.8 KB a frame), 10^6 when it is kept in memory to the end (follow, demo, synth --svg: about 1 KB a frame).
+// ~0.8 KB a frame), 10^6 when it is kept in memory to the end (follow, demo, synth with --svg or a non-BVH output:
+// about 1 KB a frame).
 constexpr double k_min_fps = 10, k_max_fps = 1000;
 constexpr double k_max_duration = 86400;  // s
 constexpr double k_max_streamed_frames = 1e7, k_max_recorded_frames = 1e6;
@@ -255,10 +256,15 @@ int run_synth(int argc, char** argv) {
     if (const std::string p = fps_problem(fps); !p.empty()) return loco_cli::usage_error("synth", p);
     const double given_duration = a.get_number("--duration", 0);
     if (!a.error.empty()) return loco_cli::usage_error("synth", a.error);
-    // Without --svg the walk streams to disk frame by frame; the SVG needs every frame, so --svg keeps them.
-    const bool keep = a.has("--svg");
+    // A BVH output (and its trace) streams to disk frame by frame; the SVG needs every frame, and other output
+    // formats are written from the whole recording, so those keep every frame in memory.
+    const std::string out_path = a.get("-o");
+    const bool bvh_out = out_path.size() >= 4 && (out_path.compare(out_path.size() - 4, 4, ".bvh") == 0 ||
+                                                  out_path.compare(out_path.size() - 4, 4, ".BVH") == 0);
+    const bool keep = a.has("--svg") || !bvh_out;
     const double max_frames = keep ? k_max_recorded_frames : k_max_streamed_frames;
-    const char* why = keep ? "with --svg (every frame is kept in memory for the drawing)" : "(each frame is one BVH line)";
+    const char* why = keep ? "when every frame is kept in memory (--svg, or an output other than .bvh)"
+                           : "(each frame is one BVH line)";
     if (a.has("--duration"))
         if (const std::string p = length_problem("--duration", given_duration, fps, max_frames, why); !p.empty())
             return loco_cli::usage_error("synth", p);

@@ -21,7 +21,9 @@
 // are ASCII words: anything else there is an unknown channel or an unexpected word. Columns count bytes from 1.
 // Bytes that are not printable UTF-8 are shown as \xNN in error messages, so a message is always printable text.
 // Writing converts back to the file's units (clip.skeleton.unit_scale()) and degrees; read -> write -> read gives the
-// same hierarchy and the same numbers to the printed precision (options.significant_digits).
+// same hierarchy and the same numbers to the printed precision (options.significant_digits). Files are written all or
+// nothing (io/output_file.hpp); bvh_stream_writer writes the same bytes as write_bvh frame by frame, for motion too
+// long to hold in memory.
 #ifndef LOCO_IO_BVH_HPP
 #define LOCO_IO_BVH_HPP
 

@@ -1,7 +1,10 @@
 // Writers for synthesized motion (io/recording.hpp): BVH (the library's skeleton and joint names, the
 // recording's frame rate, root motion mapped back to the file's axes), a per-frame CSV trace, and an SVG with a top
 // view (ground trajectories, footprints, stick figures at regular intervals, walls) above a side view (stick figures in
-// the x-z plane). Offline: allocates, returns loco::result.
+// the x-z plane). Offline: allocates, returns loco::result. Files are written all or nothing (io/output_file.hpp).
+// A walk too long to record is streamed instead: step_frame (io/recording.hpp) into recording_stream_writer, which
+// writes the BVH and the trace frame by frame, byte for byte what the in-memory writers give, in memory bounded by
+// one frame.
 //
 // Trace CSV: a header row, then one row per frame:
 //   t,phase,x,y,theta,v,omega,v_lateral,clamped,v_forward,period,status,cell,sample0,weight0,...,sample3,weight3
@@ -180,8 +183,8 @@ status_result write_trace_csv(const std::string& path, const motion_recording<Sc
 // BVH and CSV trace of a walk written while it is synthesized, frame by frame, in memory bounded by one frame (for
 // walks too long to record): the outputs of write_recording_bvh and write_trace_csv for the same frames, byte for
 // byte. Either path may be empty (that output is not written). The frame count is given up front (the BVH header
-// holds it); finish() renames both files into place, and on any error neither is left behind. The library must
-// outlive the writer.
+// holds it). Until finish(), nothing exists under either name, and an error or an abandoned writer leaves nothing;
+// finish() renames the BVH, then the trace, into place. The library must outlive the writer.
 template <class Scalar>
 class recording_stream_writer {
 public:
