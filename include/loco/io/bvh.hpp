@@ -10,11 +10,10 @@
 // Rejected, with line, column and reason: a missing HIERARCHY/MOTION keyword, a truncated hierarchy, a joint without
 // OFFSET, an OFFSET or CHANNELS after a child, a channel count outside 0..6, an unknown or repeated channel, a
 // duplicate joint name, nesting deeper than options.max_depth (default 256; the parser uses an explicit stack, never
-// recursion), a joint name that breaks the name rule below, a non-integer or negative frame count, a non-numeric, non-finite
-// or zero/negative frame time, a frame line with too few or too many values, a non-numeric or non-finite value,
-// fewer or more frame lines than "Frames:"
-// declares (memory is reserved from the bytes actually present, never from the declared count), a hierarchy without
-// any channel.
+// recursion), a joint name that breaks the name rule below, a non-integer or negative frame count, a non-numeric,
+// non-finite or zero/negative frame time, a frame line with too few or too many values, a non-numeric or non-finite
+// value, fewer or more frame lines than "Frames:" declares (memory is reserved from the bytes actually present, never
+// from the declared count), a hierarchy without any channel.
 // Names: a ROOT/JOINT name is the rest of its line with the blanks around it trimmed; it must be valid UTF-8 (no
 // overlong form, surrogate or code point past U+10FFFF), hold no control byte (0x00-0x1F, tab included, or 0x7F)
 // and no '{' or '}'. The error points at the offending byte. Channel names and the keywords (End Site, OFFSET, ...)
