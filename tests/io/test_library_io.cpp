@@ -120,12 +120,19 @@ TEST_CASE("every flipped byte is rejected") {
 
 TEST_CASE("wrong version and wrong scalar type give clear messages") {
     std::string bytes = loco::serialize_library(loco_test::tiny_library<double>());
-    std::string v2 = bytes;
-    v2[8] = 2;
-    auto r = loco::deserialize_library<double>(v2, "v2.lib");
+    // A version 1 file (the file's root joint as the motion root) is refused, naming both versions.
+    std::string v1 = bytes;
+    v1[8] = 1;
+    auto r = loco::deserialize_library<double>(v1, "v1.lib");
     REQUIRE(!r.ok());
     CHECK(r.err().code == loco::error_code::version_mismatch);
-    CHECK(r.err().message.find("version 2") != std::string::npos);
+    CHECK(r.err().message.find("version 1") != std::string::npos);
+    CHECK(r.err().message.find("reads version " + std::to_string(loco::library_format_version)) != std::string::npos);
+    std::string v3 = bytes;
+    v3[8] = 3;
+    r = loco::deserialize_library<double>(v3, "v3.lib");
+    REQUIRE(!r.ok());
+    CHECK(r.err().message.find("version 3") != std::string::npos);
     auto f = loco::deserialize_library<float>(bytes, "d.lib");
     REQUIRE(!f.ok());
     CHECK(f.err().code == loco::error_code::version_mismatch);

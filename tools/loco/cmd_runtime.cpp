@@ -40,6 +40,11 @@ loco::motion_library<To> convert_library(const loco::motion_library<From>& lib) 
         o.root_position_dofs = d.root_position_dofs;
         o.root_rotation_dofs = d.root_rotation_dofs;
         o.root_rotation_order = d.root_rotation_order;
+        o.root_joint = d.root_joint;
+        o.carrier_dofs = d.carrier_dofs;
+        for (From x : d.carrier_values) o.carrier_values.push_back(static_cast<To>(x));
+        for (std::size_t k = 0; k < 4; ++k) o.carrier_rotation[k] = static_cast<To>(d.carrier_rotation[k]);
+        for (std::size_t k = 0; k < 3; ++k) o.carrier_position[k] = static_cast<To>(d.carrier_position[k]);
         for (std::size_t k = 0; k < 4; ++k) {
             o.file_to_world[k] = static_cast<To>(d.file_to_world[k]);
             o.base_rotation[k] = static_cast<To>(d.base_rotation[k]);

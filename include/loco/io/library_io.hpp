@@ -1,13 +1,14 @@
 // Motion library files (.lib): save / load a motion_library<Scalar> in a versioned, checked binary format, and
 // emit a C++ header holding a library as constexpr data (for builds with no file I/O). Offline: allocates.
 //
-// FILE FORMAT, version 1. All integers little-endian (written byte by byte, whatever the host order); scalars are
+// FILE FORMAT, version 2. All integers little-endian (written byte by byte, whatever the host order); scalars are
 // the IEEE-754 bit patterns of the library's Scalar (binary32 or binary64), little-endian, so a save -> load round
 // trip is bit-identical.
 //
 //   header (40 bytes)
 //     0   8  magic "LOCOLIB\0"
-//     8   4  u32 format version (1)
+//     8   4  u32 format version (2; version 1 files, which took the file's root joint as the motion root, are
+//               refused with a message naming both versions)
 //     12  4  u32 endianness tag 0x01020304 (bytes 04 03 02 01)
 //     16  1  u8 scalar size in bytes (4 = float, 8 = double)
 //     17  1  u8 scalar kind (1 = IEEE-754 binary)
@@ -20,7 +21,9 @@
 //     skeleton: u32 joint count, per joint: str name, i32 parent; u64 dof_count; hierarchy (u8 present, then per
 //         joint f64 x3 offset, u8 channel count, u8 channel types, u8 has end site, f64 x3 end site; f64 x9
 //         file_to_world row-major; f64 unit scale — always binary64)
-//     i32 x3 root_position_dofs, i32 x3 root_rotation_dofs, str root_rotation_order
+//     i32 root_joint, i32 x3 root_position_dofs, i32 x3 root_rotation_dofs, str root_rotation_order
+//     u64 carrier DOF count, per carrier DOF: i32 dof, scalar value; scalar x4 carrier_rotation (w, x, y, z),
+//         scalar x3 carrier_position
 //     scalar x4 file_to_world (w, x, y, z), scalar x4 base_rotation (w, x, y, z)
 //     u32 channel count, per channel: u8 kind, i32 skeleton_dof, str name
 //     i32 harmonics K
@@ -58,7 +61,7 @@
 
 namespace loco {
 
-constexpr std::uint32_t library_format_version = 1;
+constexpr std::uint32_t library_format_version = 2;
 constexpr std::size_t library_header_size = 40;
 
 namespace detail {
@@ -265,9 +268,17 @@ std::string serialize_library(const motion_library<Scalar>& lib) {
     }
     w.u64(d.skeleton.dof_count);
     detail::write_hierarchy(w, d.skeleton.hierarchy);
+    w.i32(d.root_joint);
     for (int k : d.root_position_dofs) w.i32(k);
     for (int k : d.root_rotation_dofs) w.i32(k);
     w.str(d.root_rotation_order);
+    w.u64(d.carrier_dofs.size());
+    for (std::size_t k = 0; k < d.carrier_dofs.size(); ++k) {
+        w.i32(d.carrier_dofs[k]);
+        w.scalar(k < d.carrier_values.size() ? d.carrier_values[k] : Scalar(0));
+    }
+    for (Scalar q : d.carrier_rotation) w.scalar(q);
+    for (Scalar x : d.carrier_position) w.scalar(x);
     for (Scalar q : d.file_to_world) w.scalar(q);
     for (Scalar q : d.base_rotation) w.scalar(q);
     w.u32(static_cast<std::uint32_t>(d.channels.size()));
@@ -384,9 +395,17 @@ result<motion_library<Scalar>> deserialize_library(const std::string& bytes, con
     }
     d.skeleton.dof_count = static_cast<std::size_t>(r.u64("dof count"));
     if (!detail::read_hierarchy(r, d.skeleton.joint_names, d.skeleton.parents, d.skeleton.hierarchy)) return r.err();
+    d.root_joint = r.i32("root joint");
     for (int& k : d.root_position_dofs) k = r.i32("root position DOF");
     for (int& k : d.root_rotation_dofs) k = r.i32("root rotation DOF");
     d.root_rotation_order = r.str("root rotation order");
+    const std::size_t carriers = r.count(r.u64("carrier DOF count"), 4 + S, "carrier DOF");
+    for (std::size_t k = 0; k < carriers && r.ok(); ++k) {
+        d.carrier_dofs.push_back(r.i32("carrier DOF"));
+        d.carrier_values.push_back(r.scalar<Scalar>("carrier value"));
+    }
+    for (Scalar& q : d.carrier_rotation) q = r.scalar<Scalar>("carrier_rotation");
+    for (Scalar& x : d.carrier_position) x = r.scalar<Scalar>("carrier_position");
     for (Scalar& q : d.file_to_world) q = r.scalar<Scalar>("file_to_world");
     for (Scalar& q : d.base_rotation) q = r.scalar<Scalar>("base_rotation");
     const std::size_t channels = r.count(r.u32("channel count"), 9, "channel");
@@ -609,6 +628,22 @@ std::string emit_library_header(const motion_library<Scalar>& lib, const std::st
     o += "inline constexpr int root_rotation_dofs[3] = {" + std::to_string(d.root_rotation_dofs[0]) + ", " +
          std::to_string(d.root_rotation_dofs[1]) + ", " + std::to_string(d.root_rotation_dofs[2]) + "};\n";
     o += "inline constexpr const char* root_rotation_order = " + detail::cpp_string(d.root_rotation_order) + ";\n";
+    o += "inline constexpr int root_joint = " + std::to_string(d.root_joint) + ";\n";
+    {
+        std::string dofs_list, values_list;
+        for (std::size_t k = 0; k < d.carrier_dofs.size(); ++k) {
+            dofs_list += std::to_string(d.carrier_dofs[k]) + ", ";
+            values_list += detail::hex_literal(d.carrier_values[k]) + ", ";
+        }
+        o += "inline constexpr std::size_t carrier_count = " + std::to_string(d.carrier_dofs.size()) + ";\n";
+        o += "inline constexpr int carrier_dofs[] = {" + dofs_list + "0};\n";
+        o += "inline constexpr " + T + " carrier_values[] = {" + values_list + "0};\n";
+        o += "inline constexpr " + T + " carrier_rotation[4] = {";
+        for (Scalar q : d.carrier_rotation) o += detail::hex_literal(q) + ", ";
+        o += "};\ninline constexpr " + T + " carrier_position[3] = {";
+        for (Scalar x : d.carrier_position) o += detail::hex_literal(x) + ", ";
+        o += "};\n";
+    }
     o += "inline constexpr " + T + " file_to_world[4] = {";
     for (Scalar q : d.file_to_world) o += detail::hex_literal(q) + ", ";
     o += "};\ninline constexpr " + T + " base_rotation[4] = {";
@@ -646,6 +681,11 @@ std::string emit_library_header(const motion_library<Scalar>& lib, const std::st
     o += "        d.root_position_dofs[static_cast<std::size_t>(k)] = root_position_dofs[k];\n";
     o += "        d.root_rotation_dofs[static_cast<std::size_t>(k)] = root_rotation_dofs[k];\n    }\n";
     o += "    d.root_rotation_order = root_rotation_order;\n";
+    o += "    d.root_joint = root_joint;\n";
+    o += "    d.carrier_dofs.assign(carrier_dofs, carrier_dofs + carrier_count);\n";
+    o += "    d.carrier_values.assign(carrier_values, carrier_values + carrier_count);\n";
+    o += "    for (std::size_t k = 0; k < 4; ++k) d.carrier_rotation[k] = carrier_rotation[k];\n";
+    o += "    for (std::size_t k = 0; k < 3; ++k) d.carrier_position[k] = carrier_position[k];\n";
     o += "    for (std::size_t k = 0; k < 4; ++k) {\n";
     o += "        d.file_to_world[k] = file_to_world[k];\n";
     o += "        d.base_rotation[k] = base_rotation[k];\n    }\n";

@@ -180,6 +180,97 @@ private:
         return {};
     }
 
+    // The motion root (runtime/motion_library.hpp): the semantic map's pelvis, the joints above it (carriers) and
+    // their rest transform.
+    struct motion_root_info {
+        int pelvis = -1;
+        std::vector<int> chain;  // the file's root down to the pelvis (pelvis last)
+        std::array<int, 3> position_dofs{}, rotation_dofs{};
+        std::vector<int> carrier_dofs;
+        std::vector<double> carrier_values;  // rest values: 0 for rotations, the offset component for positions
+        Eigen::Matrix3d carrier_rotation = Eigen::Matrix3d::Identity();  // pelvis's parent, file axes
+        Eigen::Vector3d carrier_position = Eigen::Vector3d::Zero();
+    };
+    static result<motion_root_info> find_motion_root(const skeleton& sk, const std::string& name) {
+        motion_root_info m;
+        const semantic_map map = auto_semantic_map(sk);
+        m.pelvis = map.joint(semantic_role::pelvis);
+        if (m.pelvis < 0)
+            return make_error(error_code::not_found,
+                              "no pelvis joint (looked for Hips, pelvis, hip, root; set the semantic map's pelvis role)", name);
+        const int root = m.pelvis;
+        for (int a = 0; a < 3; ++a) m.position_dofs[static_cast<std::size_t>(a)] = sk.position_dof(root, a);
+        if (sk.rotation_count(root) != 3 || m.position_dofs[0] < 0 || m.position_dofs[1] < 0 || m.position_dofs[2] < 0)
+            return make_error(error_code::unsupported,
+                              "the pelvis joint '" + sk.name(root) + "' needs 3 position and 3 rotation channels", name);
+        for (int i = 0; i < 3; ++i) m.rotation_dofs[static_cast<std::size_t>(i)] = sk.rotation_dof(root, i);
+        for (int j = root; j >= 0; j = sk.parent(j)) m.chain.insert(m.chain.begin(), j);
+        std::vector<double> rest(static_cast<std::size_t>(sk.dof_count()), 0.0);
+        for (std::size_t k = 0; k + 1 < m.chain.size(); ++k) {
+            const int j = m.chain[k];
+            for (int i = 0; i < sk.channel_count(j); ++i) {
+                const int d = sk.first_dof(j) + i;
+                const channel_type c = sk.channels(j)[static_cast<std::size_t>(i)];
+                const double v = is_position(c) ? sk.offset(j)[channel_axis(c)] : 0.0;
+                m.carrier_dofs.push_back(d);
+                m.carrier_values.push_back(v);
+                rest[static_cast<std::size_t>(d)] = v;
+            }
+        }
+        // A joint hanging from a carrier but not from the pelvis would lose its carrier's motion: not supported.
+        for (int j = 0; j < sk.joint_count(); ++j) {
+            int a = j;
+            while (a >= 0 && a != root) a = sk.parent(a);
+            const bool under_pelvis = a == root;
+            const bool carrier = std::find(m.chain.begin(), m.chain.end(), j) != m.chain.end();
+            if (!under_pelvis && !carrier)
+                return make_error(error_code::unsupported,
+                                  "joint '" + sk.name(j) + "' is neither below the pelvis '" + sk.name(root) +
+                                      "' nor above it",
+                                  name);
+        }
+        const span<const double> r(rest);
+        for (std::size_t k = 0; k + 1 < m.chain.size(); ++k) {
+            const int j = m.chain[k];
+            m.carrier_position += m.carrier_rotation * joint_local_translation<double>(sk, j, r);
+            m.carrier_rotation = m.carrier_rotation * joint_local_rotation<double>(sk, j, r);
+        }
+        return m;
+    }
+
+    // The Catmull-Rom interpolation of catmull_rom() below as weights w[k] of the samples i - 1 + k (k = 0..3) at
+    // position u, with the same end rules (before the first sample and after the last: that sample; in the first and
+    // last interval the missing neighbour extrapolated linearly, 2 p1 - p2). Samples outside [0, n) get weight 0.
+    static void catmull_rom_weights(std::size_t n, double u, std::size_t& i, std::array<double, 4>& w) {
+        w = {{0, 0, 0, 0}};
+        if (n == 1 || u <= 0) {
+            i = 0;
+            w[1] = 1;
+            return;
+        }
+        if (u >= static_cast<double>(n - 1)) {
+            i = n - 1;
+            w[1] = 1;
+            return;
+        }
+        i = static_cast<std::size_t>(std::floor(u));
+        const double t = u - static_cast<double>(i), t2 = t * t, t3 = t2 * t;
+        w[0] = 0.5 * (-t + 2 * t2 - t3);
+        w[1] = 1 - 2.5 * t2 + 1.5 * t3;
+        w[2] = 0.5 * (t + 4 * t2 - 3 * t3);
+        w[3] = 0.5 * (-t2 + t3);
+        if (i == 0) {  // p0 = 2 p1 - p2
+            w[1] += 2 * w[0];
+            w[2] -= w[0];
+            w[0] = 0;
+        }
+        if (i + 2 >= n) {  // p3 = 2 p2 - p1
+            w[2] += 2 * w[3];
+            w[1] -= w[3];
+            w[3] = 0;
+        }
+    }
+
     static double catmull_rom(const std::vector<double>& v, double u) {
         const std::size_t n = v.size();
         if (n == 1) return v[0];
@@ -200,18 +291,12 @@ private:
         const std::size_t dofs = clip.dof_count();
         const cycle_velocities<double>& vel = cr.velocities;
         const double t0 = cr.cycle.t0, T = cr.cycle.period();
-        const int root = [&] {
-            for (int j = 0; j < sk.joint_count(); ++j)
-                if (sk.parent(j) < 0) return j;
-            return -1;
-        }();
-        if (root < 0) return make_error(error_code::invalid_argument, "skeleton has no root joint", name);
-        std::array<int, 3> pos_dofs{}, rot_dofs{};
-        for (int a = 0; a < 3; ++a) pos_dofs[static_cast<std::size_t>(a)] = sk.position_dof(root, a);
-        if (sk.rotation_count(root) != 3 || pos_dofs[0] < 0 || pos_dofs[1] < 0 || pos_dofs[2] < 0)
-            return make_error(error_code::unsupported,
-                              "the root joint '" + sk.name(root) + "' needs 3 position and 3 rotation channels", name);
-        for (int i = 0; i < 3; ++i) rot_dofs[static_cast<std::size_t>(i)] = sk.rotation_dof(root, i);
+        auto motion_root = find_motion_root(sk, name);
+        if (!motion_root) return motion_root.err();
+        const motion_root_info& mr = *motion_root;
+        const int root = mr.pelvis;
+        const std::array<int, 3>& pos_dofs = mr.position_dofs;
+        const std::array<int, 3>& rot_dofs = mr.rotation_dofs;
         const std::size_t Nu = static_cast<std::size_t>(N);
 
         // Resampled DOF rows at t_n.
@@ -267,10 +352,42 @@ private:
             return g;
         };
         const Eigen::Matrix3d F = sk.file_to_world();
-        auto pelvis_world = [&](const std::vector<double>& row, Eigen::Vector3d& p, Eigen::Quaterniond& q) {
-            const span<const double> r(row);
-            p = F * joint_local_translation<double>(sk, root, r);
-            q = Eigen::Quaterniond(F * joint_local_rotation<double>(sk, root, r));
+        // The pelvis world transform at every frame: forward kinematics through its ancestors (the carriers as
+        // recorded). Between frames it is interpolated as a rigid transform, which no rigid motion of the whole clip
+        // changes (interpolating its Euler channels would): the position by Catmull-Rom per component, the rotation
+        // by Catmull-Rom of the rotation vectors log(R_i^T R_k) of the four frames around t, relative to frame i.
+        const std::size_t frames = clip.frame_count();
+        std::vector<Eigen::Vector3d> frame_p(frames);
+        std::vector<Eigen::Matrix3d> frame_r(frames);
+        for (std::size_t f = 0; f < frames; ++f) {
+            const span<const double> r = clip.frame(f);
+            Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
+            Eigen::Vector3d t = Eigen::Vector3d::Zero();
+            for (int j : mr.chain) {  // the file's root first, the pelvis last
+                t += R * joint_local_translation<double>(sk, j, r);
+                R = R * joint_local_rotation<double>(sk, j, r);
+            }
+            frame_p[f] = F * t;
+            frame_r[f] = F * R;
+        }
+        auto pelvis_at = [&](double t, Eigen::Vector3d& p, Eigen::Quaterniond& q) {
+            std::size_t i = 0;
+            std::array<double, 4> w{};
+            catmull_rom_weights(frames, (t - tr.first_time) / tr.frame_time, i, w);
+            // Frames i - 1 .. i + 2 (clamped to the clip; the weights already fold the end extrapolation in).
+            p = Eigen::Vector3d::Zero();
+            Eigen::Vector3d rv = Eigen::Vector3d::Zero();
+            for (std::size_t k = 0; k < 4; ++k) {
+                if (w[k] == 0) continue;
+                const std::size_t f = std::min(frames - 1, i + k > 0 ? i + k - 1 : 0);
+                p += w[k] * frame_p[f];
+                const Eigen::AngleAxisd d(frame_r[i].transpose() * frame_r[f]);
+                rv += w[k] * d.angle() * d.axis();
+            }
+            const double a = rv.norm();
+            const Eigen::Matrix3d R =
+                a > 0 ? Eigen::Matrix3d(frame_r[i] * Eigen::AngleAxisd(a, rv / a).toRotationMatrix()) : frame_r[i];
+            q = Eigen::Quaterniond(R);
         };
         if (!m_started) {
             // B = mean pelvis orientation in the moving frame over this (the first) cycle.
@@ -279,7 +396,7 @@ private:
             for (std::size_t n = 0; n < Nu; ++n) {
                 Eigen::Vector3d p;
                 Eigen::Quaterniond q;
-                pelvis_world(rows[n], p, q);
+                pelvis_at(times[n], p, q);
                 const ground_pose<double> g = frame_at_t(times[n]);
                 Eigen::Quaterniond e = Eigen::Quaterniond(Eigen::AngleAxisd(-g.theta, Eigen::Vector3d::UnitZ())) * q;
                 if (n == 0) first = e;
@@ -291,10 +408,10 @@ private:
             m_base = b;
         }
         // Residual rows (6 values per sample) at t_n and at t1.
-        auto residual = [&](const std::vector<double>& row, double t) {
+        auto residual = [&](double t) {
             Eigen::Vector3d p;
             Eigen::Quaterniond q;
-            pelvis_world(row, p, q);
+            pelvis_at(t, p, q);
             ground_pose<double> g = frame_at_t(t);
             g.theta = wrap_angle(g.theta);
             return residual_from_root<double>(g, p, q, m_base);
@@ -305,6 +422,7 @@ private:
             const int di = static_cast<int>(d);
             if (std::find(pos_dofs.begin(), pos_dofs.end(), di) != pos_dofs.end()) continue;
             if (std::find(rot_dofs.begin(), rot_dofs.end(), di) != rot_dofs.end()) continue;
+            if (std::find(mr.carrier_dofs.begin(), mr.carrier_dofs.end(), di) != mr.carrier_dofs.end()) continue;
             joint_dofs.push_back(di);
         }
         const std::size_t C = root_residual_channels + joint_dofs.size();
@@ -312,11 +430,11 @@ private:
         std::vector<double> col_end(C);
         std::vector<char> col_rot(C, 0);
         for (std::size_t n = 0; n < Nu; ++n) {
-            const auto r = residual(rows[n], times[n]);
+            const auto r = residual(times[n]);
             for (std::size_t k = 0; k < 6; ++k) col[k][n] = r[k];
         }
         {
-            const auto r = residual(end_row, t0 + T);
+            const auto r = residual(t0 + T);
             for (std::size_t k = 0; k < 6; ++k) col_end[k] = r[k];
         }
         for (std::size_t k = 3; k < 6; ++k) col_rot[k] = 1;
@@ -337,9 +455,18 @@ private:
             m_reference = sk;
             m_reference_name = name;
             m_data.skeleton = library_skeleton::from(sk);
+            m_data.root_joint = root;
             m_data.root_position_dofs = pos_dofs;
             m_data.root_rotation_dofs = rot_dofs;
             m_data.root_rotation_order = sk.rotation_order(root);
+            m_data.carrier_dofs = mr.carrier_dofs;
+            m_data.carrier_values.clear();
+            for (double v : mr.carrier_values) m_data.carrier_values.push_back(static_cast<Scalar>(v));
+            const Eigen::Quaterniond cq(mr.carrier_rotation);
+            m_data.carrier_rotation = {{static_cast<Scalar>(cq.w()), static_cast<Scalar>(cq.x()), static_cast<Scalar>(cq.y()),
+                                        static_cast<Scalar>(cq.z())}};
+            for (std::size_t a = 0; a < 3; ++a)
+                m_data.carrier_position[a] = static_cast<Scalar>(mr.carrier_position[static_cast<Eigen::Index>(a)]);
             const Eigen::Quaterniond f(F);
             m_data.file_to_world = {{static_cast<Scalar>(f.w()), static_cast<Scalar>(f.x()), static_cast<Scalar>(f.y()),
                                      static_cast<Scalar>(f.z())}};

@@ -447,6 +447,141 @@ inline result<synthetic_clip> synthesize_walk(const walker_command& cmd, const s
     return out;
 }
 
+// The same motion written in another skeleton convention (a test fixture for the builder's root handling,
+// DESIGN.md 3 "skeletons as they come"). World joint positions are unchanged (up to round-off) except for the rigid
+// `heading` / `ground_shift` motion, which moves the whole body.
+struct skeleton_convention {
+    enum class carrier_kind : unsigned char {
+        none,      // the pelvis is the file's root
+        identity,  // a carrier joint above the pelvis at the origin, its channels (if any) all 0 (Bandai's joint_Root)
+        constant,  // a carrier whose channels hold a constant transform that is not its rest pose (rest offset
+                   // (0.05, 0, 0.02) m in file axes; channels: (0.3, -0.2, 0.1) m in world axes, 30 deg about up)
+        ground     // a carrier on the ground under the pelvis, turned with the pelvis heading (engine `root` bones)
+    };
+    carrier_kind carrier = carrier_kind::none;
+    bool carrier_channels = true;             // identity carrier: 6 channels (all 0) or none
+    std::string carrier_name = "root";        // also one of the semantic map's pelvis names: the map must prefer Hips
+    double pelvis_rest_roll = 0;              // rad, a rest rotation of the pelvis about its forward axis (Bandai: 90 deg)
+    bool position_channels_everywhere = false;  // every joint gets 3 position channels holding its offset (Bandai)
+    bool z_up = false;                        // file axes = loco's world axes (x forward, y left, z up)
+    std::string rotation_order = "ZXY";       // of every joint's rotation channels
+    double heading = 0;                       // rad, the whole clip turned about the vertical through the origin
+    Eigen::Vector2d ground_shift = Eigen::Vector2d::Zero();  // m, then moved on the ground (world x, y)
+};
+
+// Rewrites `plain` (a clip of synthetic_skeleton(): the pelvis `Hips` is joint 0 and the root, Y up) in convention
+// `c`. Offline (allocates).
+inline result<motion_clip> write_in_convention(const motion_clip& plain, const skeleton_convention& c) {
+    using mat3 = Eigen::Matrix3d;
+    using vec3 = Eigen::Vector3d;
+    using ct = channel_type;
+    const skeleton& ps = plain.skeleton;
+    if (ps.joint_count() < 1 || ps.parent(0) != -1)
+        return make_error(error_code::invalid_argument, "write_in_convention: joint 0 must be the root (the pelvis)");
+    for (int j = 1; j < ps.joint_count(); ++j)
+        if (ps.parent(j) < 0) return make_error(error_code::invalid_argument, "write_in_convention: one root only");
+    const std::string& order = c.rotation_order;
+    if (order.size() != 3 || order[0] == order[1] || order[1] == order[2] || order[0] == order[2] ||
+        order.find_first_not_of("XYZ") != std::string::npos)
+        return make_error(error_code::invalid_argument, "write_in_convention: rotation order must be a Tait-Bryan order");
+    auto rot_channel = [](char a) { return a == 'X' ? ct::x_rotation : (a == 'Y' ? ct::y_rotation : ct::z_rotation); };
+    const std::vector<ct> pos{ct::x_position, ct::y_position, ct::z_position};
+    std::vector<ct> rot;
+    for (char a : order) rot.push_back(rot_channel(a));
+    std::vector<ct> six = pos;
+    six.insert(six.end(), rot.begin(), rot.end());
+
+    const mat3 F = ps.file_to_world();
+    // New file axes: file' = M file. Z-up: file' = world (M = F, F' = identity).
+    const mat3 M = c.z_up ? F : mat3::Identity();
+    const mat3 Fn = F * M.transpose();
+    // Rest roll about the pelvis's forward axis (file +Z in the plain file), in the new file axes.
+    const vec3 fwd = M * vec3::UnitZ();
+    const mat3 Q = Eigen::AngleAxisd(c.pelvis_rest_roll, fwd).toRotationMatrix();
+    const mat3 G = Eigen::AngleAxisd(c.heading, vec3::UnitZ()).toRotationMatrix();
+    const vec3 shift(c.ground_shift.x(), c.ground_shift.y(), 0);
+
+    skeleton ns;
+    ns.set_file_to_world(Fn);
+    ns.set_unit_scale(ps.unit_scale());
+    using kind = skeleton_convention::carrier_kind;
+    const bool has_carrier = c.carrier != kind::none;
+    const bool carrier_six = c.carrier != kind::identity || c.carrier_channels;
+    const vec3 constant_offset(0.3, -0.2, 0.1);  // world
+    const mat3 constant_rot = Fn.transpose() * Eigen::AngleAxisd(0.5235987755982988, vec3::UnitZ()).toRotationMatrix() * Fn;
+    if (has_carrier) {
+        // The carrier's offset is its rest position; the constant carrier's channels hold something else.
+        const vec3 rest = c.carrier == kind::constant ? vec3(0.05, 0.0, 0.02) : vec3::Zero();
+        auto r = ns.add_joint(c.carrier_name, -1, rest, carrier_six ? six : std::vector<ct>{});
+        if (!r) return r.err();
+    }
+    const int shift_j = has_carrier ? 1 : 0;
+    for (int j = 0; j < ps.joint_count(); ++j) {
+        const int p = ps.parent(j);
+        vec3 off = M * ps.offset(j);
+        if (p == 0) off = Q.transpose() * off;
+        std::vector<ct> ch = j == 0 ? six : (c.position_channels_everywhere ? six : rot);
+        auto r = ns.add_joint(ps.name(j), p < 0 ? (has_carrier ? 0 : -1) : p + shift_j, j == 0 ? vec3::Zero() : off, ch);
+        if (!r) return r.err();
+        if (ps.has_end_site(j)) ns.set_end_site(*r, M * ps.end_site(j));
+    }
+    motion_clip out;
+    out.skeleton = ns;
+    out.frame_time = plain.frame_time;
+    const std::size_t frames = plain.frame_count(), dofs = static_cast<std::size_t>(ns.dof_count());
+    out.frames.assign(frames * dofs, 0.0);
+    const bool plain_order = order == ps.rotation_order(1 < ps.joint_count() ? 1 : 0) && !c.z_up;
+    auto put_euler = [&](span<double> row, int nj, const mat3& r) {
+        const auto e = to_euler_ordered<double>(order.c_str(), r);
+        for (int i = 0; i < 3; ++i) row[static_cast<std::size_t>(ns.rotation_dof(nj, i))] = e[static_cast<std::size_t>(i)];
+    };
+    for (std::size_t f = 0; f < frames; ++f) {
+        const span<const double> src = plain.frame(f);
+        span<double> row = out.frame(f);
+        // Pelvis world (plain: its parent is [F | 0]), moved rigidly, its axes relabelled and rolled.
+        const mat3 Wr = G * F * joint_local_rotation<double>(ps, 0, src);
+        const vec3 Wt = G * F * joint_local_translation<double>(ps, 0, src) + shift;
+        const mat3 Vp = Wr * M.transpose() * Q;
+        // Carrier world transform [F' Cr | F' Ct] and its channels.
+        mat3 Cr = mat3::Identity();
+        vec3 Ct = vec3::Zero();
+        if (c.carrier == kind::constant) {
+            Cr = constant_rot;
+            Ct = Fn.transpose() * constant_offset;
+        } else if (c.carrier == kind::ground) {
+            const vec3 fw = Wr * F.transpose() * vec3::UnitX();  // the pelvis's facing direction, world
+            const double yaw = std::atan2(fw.y(), fw.x());
+            Cr = Fn.transpose() * Eigen::AngleAxisd(yaw, vec3::UnitZ()).toRotationMatrix() * Fn;
+            Ct = Fn.transpose() * vec3(Wt.x(), Wt.y(), 0);
+        }
+        if (has_carrier && carrier_six) {
+            for (int a = 0; a < 3; ++a) row[static_cast<std::size_t>(ns.position_dof(0, a))] = Ct[a];
+            put_euler(row, 0, Cr);
+        }
+        // Pelvis local = carrier^-1 * [F'^-1 Vp | F'^-1 Wt].
+        const mat3 Lr = Cr.transpose() * Fn.transpose() * Vp;
+        const vec3 Lt = Cr.transpose() * (Fn.transpose() * Wt - Ct);
+        const int np = shift_j;
+        for (int a = 0; a < 3; ++a) row[static_cast<std::size_t>(ns.position_dof(np, a))] = Lt[a];
+        put_euler(row, np, Lr);
+        for (int j = 1; j < ps.joint_count(); ++j) {
+            const int nj = j + shift_j;
+            if (c.position_channels_everywhere)
+                for (int a = 0; a < 3; ++a) row[static_cast<std::size_t>(ns.position_dof(nj, a))] = ns.offset(nj)[a];
+            const bool rolled_child = ps.parent(j) == 0 && c.pelvis_rest_roll != 0;
+            if (plain_order && !rolled_child) {  // same local rotation, same order: the values as they were
+                for (int i = 0; i < 3; ++i)
+                    row[static_cast<std::size_t>(ns.rotation_dof(nj, i))] = src[static_cast<std::size_t>(ps.rotation_dof(j, i))];
+                continue;
+            }
+            mat3 r = M * joint_local_rotation<double>(ps, j, src) * M.transpose();
+            if (ps.parent(j) == 0) r = Q.transpose() * r;
+            put_euler(row, nj, r);
+        }
+    }
+    return out;
+}
+
 struct synthetic_spec {
     std::string name;
     walker_command command;

@@ -9,8 +9,8 @@
 // Input: (v, omega, v_lateral) in the control space's parametrization (speed: v >= 0 tangential speed;
 // signed_forward: the first component is the signed forward speed v_f). Buffers (caller-owned):
 //   channels  the skeleton's frame row (library.dof_count() scalars, skeleton DOF order). Every joint DOF is
-//             written each step; the root joint's 6 DOFs only with options.fill_root_channels (file axes, metres,
-//             radians in the root's rotation order), otherwise left untouched.
+//             written each step; the pelvis's 6 DOFs and the carriers' DOFs (the joints above the pelvis,
+//             motion_library.hpp) only with options.fill_root_channels (write_root_channels), otherwise untouched.
 //   root      the pelvis world transform (position in metres, orientation), always written.
 // Foot lock (options.foot_lock, off by default): after the pose is written, the stance feet are held where they
 // landed with two-bone IK (runtime/foot_lock.hpp); the legs' hip, knee and ankle channels are rewritten in the same
@@ -44,7 +44,7 @@ namespace loco {
 template <class Scalar>
 struct controller_options {
     input_filter_options<Scalar> filter;  // on by default
-    bool fill_root_channels = false;      // also write the root's 6 DOFs into the channel row (costs an Euler decomposition)
+    bool fill_root_channels = false;      // also write the pelvis's and carriers' DOFs (costs an Euler decomposition)
     foot_lock_options<Scalar> foot_lock;  // foot_lock.enabled: hold stance feet with two-bone IK after each step
 };
 
@@ -166,6 +166,10 @@ public:
                Skeleton skel = Skeleton{})
         : m_lib(&lib), m_space(&space), m_options(opt), m_skeleton(skel), m_base(to_quat(lib.data().base_rotation)),
           m_file_to_world(to_quat(lib.data().file_to_world)) {
+        const typename scalar_traits<Scalar>::quat cr = to_quat(lib.data().carrier_rotation).normalized();
+        m_parent_inv = cr.conjugate() * m_file_to_world.conjugate();
+        const auto& cp = lib.data().carrier_position;
+        m_parent_inv_position = cr.conjugate() * typename scalar_traits<Scalar>::vec3(cp[0], cp[1], cp[2]);
         if (opt.foot_lock.enabled) {
             auto fl = loco::foot_lock<Scalar>::create(lib, opt.foot_lock);
             if (fl) {
@@ -332,18 +336,22 @@ private:
 
 public:
 
-    // The root joint's 6 DOFs (file axes, metres; Euler angles in the root's rotation order) from a world transform.
+    // The pelvis's 6 DOFs and the carriers' DOFs (motion_library.hpp) from the pelvis world transform: the carriers
+    // get their fixed values (carrier_values), the pelvis its local transform
+    //   L_pelvis = [carrier_rotation | carrier_position]^-1 * [file_to_world | 0]^-1 * W_pelvis
+    // as position channels (metres, its parent's axes) and Euler angles in its rotation order.
     void write_root_channels(const root_transform<Scalar>& root, span<Scalar> channels) const noexcept {
         using T = scalar_traits<Scalar>;
         const auto& d = m_lib->data();
-        const typename T::quat inv = m_file_to_world.conjugate();
-        const typename T::vec3 p = inv * root.position;
-        const typename T::mat3 r = (inv * root.rotation).toRotationMatrix();
+        const typename T::vec3 p = m_parent_inv * root.position - m_parent_inv_position;
+        const typename T::mat3 r = (m_parent_inv * root.rotation).toRotationMatrix();
         const auto e = to_euler_ordered<Scalar>(d.root_rotation_order.c_str(), r);
         for (std::size_t a = 0; a < 3; ++a) {
             channels[static_cast<std::size_t>(d.root_position_dofs[a])] = p[static_cast<Eigen::Index>(a)];
             channels[static_cast<std::size_t>(d.root_rotation_dofs[a])] = e[a];
         }
+        for (std::size_t k = 0; k < d.carrier_dofs.size(); ++k)
+            channels[static_cast<std::size_t>(d.carrier_dofs[k])] = d.carrier_values[k];
     }
 
 private:
@@ -353,6 +361,10 @@ private:
     Skeleton m_skeleton;
     typename scalar_traits<Scalar>::quat m_base;
     typename scalar_traits<Scalar>::quat m_file_to_world;
+    // Inverse of the pelvis's parent world transform [file_to_world * carrier_rotation | file_to_world *
+    // carrier_position]: L = m_parent_inv * W - m_parent_inv_position.
+    typename scalar_traits<Scalar>::quat m_parent_inv = scalar_traits<Scalar>::quat::Identity();
+    typename scalar_traits<Scalar>::vec3 m_parent_inv_position = scalar_traits<Scalar>::vec3::Zero();
     loco::foot_lock<Scalar> m_foot_lock;  // immutable once built; refers to *m_lib
     bool m_foot_lock_on = false;
     std::string m_foot_lock_error;

@@ -1478,12 +1478,9 @@ public:
         fl.m_lib = &lib;
         fl.m_options = options;
         fl.m_dofs = lib.dof_count();
-        int root = -1;
-        for (int j = 0; j < s.joint_count(); ++j)
-            if (s.parent(j) < 0) {
-                root = j;
-                break;
-            }
+        // The chains start at the library's motion root (the pelvis, whose world transform the step writes), not at
+        // the file's root: joints above the pelvis (carriers) are not part of a leg.
+        const int root = lib.data().root_joint;
         for (int side = 0; side < 2; ++side) {
             const semantic_role roles[4] = {
                 side == 0 ? semantic_role::left_hip : semantic_role::right_hip,
@@ -1513,12 +1510,18 @@ public:
             // Path root -> ankle.
             int path[64];
             int n = 0;
-            for (int j = j4[2]; j >= 0 && n < 64; j = s.parent(j)) path[n++] = j;
+            for (int j = j4[2]; j >= 0 && n < 64; j = s.parent(j)) {
+                path[n++] = j;
+                if (j == root) break;
+            }
             if (n < 4)
                 return make_error(error_code::unsupported,
                                   "foot lock: the hip '" + s.name(j4[0]) + "' needs a parent joint (the pelvis)");
-            if (n > max_chain || path[n - 1] != root)
-                return make_error(error_code::unsupported, "foot lock: the chain from the root to '" + s.name(j4[2]) +
+            if (path[n - 1] != root)
+                return make_error(error_code::unsupported, "foot lock: '" + s.name(j4[2]) + "' is not below the pelvis '" +
+                                                               s.name(root) + "'");
+            if (n > max_chain)
+                return make_error(error_code::unsupported, "foot lock: the chain from the pelvis to '" + s.name(j4[2]) +
                                                                "' is longer than " + std::to_string(max_chain) + " joints");
             leg& L = fl.m_legs[static_cast<std::size_t>(side)];
             L.count = n;

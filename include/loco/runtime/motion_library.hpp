@@ -12,17 +12,29 @@
 // Channels (the columns of every table), in this exact order:
 //   columns 0..5  the ROOT RESIDUAL (DESIGN.md §3), channel_kind residual_forward .. residual_roll;
 //   columns 6..   the skeleton's remaining degrees of freedom (every DOF of the skeleton's frame row EXCEPT the six
-//                 root DOFs listed in root_position_dofs / root_rotation_dofs), in skeleton order, channel_kind
+//                 pelvis DOFs listed in root_position_dofs / root_rotation_dofs and the carrier_dofs), in skeleton
+//                 order, channel_kind
 //                 joint, skeleton_dof = the DOF's column in the skeleton's (frame, DOF) row. Rotations in radians,
 //                 positions in metres in FILE axes (the skeleton's convention).
 //
-// Root residual: the pelvis (root joint) motion in the moving frame of eq. (2). For each sample let
+// Motion root = the PELVIS (the semantic map's, skeleton/semantic.hpp), whatever sits above it in the file. The joints
+//   above it (carriers: an engine's `root` bone, Bandai's `joint_Root`) are not blended: their DOFs (carrier_dofs)
+//   are not library columns, and the runtime writes carrier_values into them (their rest values: 0 for a rotation
+//   channel, the offset component for a position channel). carrier_rotation / carrier_position is the transform of
+//   the pelvis's parent in FILE axes with the carriers at those values (the product of the carriers' local
+//   transforms; identity when the pelvis is the file's root), so that the pelvis world transform is
+//     W_pelvis = [file_to_world | 0] * [carrier_rotation | carrier_position] * L_pelvis,
+//   L_pelvis the pelvis's local transform from its own 6 channels (root_position_dofs, root_rotation_dofs).
+//   Offline, the carriers' channels as recorded (constant, or a ground projection that follows the walker) enter
+//   W_pelvis through forward kinematics; the residual below is taken from W_pelvis.
+//
+// Root residual: the pelvis motion in the moving frame of eq. (2). For each sample let
 //   (x(t), y(t), theta(t)) be eq. (2) integrated with the sample's own constant (v_forward, omega, v_lateral) over
 //   t in [0, T), started at the pose (x0, y0, theta0) that makes the cycle means of the mid-shoulder point's offset
 //   from the frame (forward and left) and of the shoulder heading theta_S(t) - theta(t) zero. (The frame then follows
 //   the mid-shoulder point P and the shoulder heading, in which the velocities are measured.) Then, with
 //   Rz(a) the rotation by a about world z, p_w the pelvis world position and R_w its world orientation
-//   (R_w = file_to_world * R_file, R_file the product of the root's rotation channels in their file order):
+//   (W_pelvis above; R_file the product of the pelvis's rotation channels in their file order):
 //     [forward, left, up] = Rz(theta)^T * (p_w - [x, y, 0])                      (metres; up = pelvis height)
 //     E(yaw, pitch, roll) = Rz(theta)^T * R_w * B^T,  E = Rz(yaw) * Ry(pitch) * Rx(roll)  (radians, moving axes
 //                                                      x forward, y left, z up)
@@ -129,11 +141,19 @@ struct library_skeleton {
 template <class Scalar>
 struct motion_library_data {
     library_skeleton skeleton;
-    // Skeleton DOF columns of the root joint's position (x, y, z channels in FILE axes, metres) and rotation channels
-    // (in the order they appear in the file; rotation_order names their axes, e.g. "ZXY": R_file = Rz * Rx * Ry).
+    // The motion root (the pelvis, see the header comment): its joint index, and the skeleton DOF columns of its
+    // position (x, y, z channels, metres, in its parent's axes) and rotation channels (in the order they appear in
+    // the file; rotation_order names their axes, e.g. "ZXY": R_file = Rz * Rx * Ry).
+    int root_joint = 0;
     std::array<int, 3> root_position_dofs{{0, 1, 2}};
     std::array<int, 3> root_rotation_dofs{{3, 4, 5}};
     std::string root_rotation_order = "ZXY";
+    // Joints above the pelvis (header comment): their DOFs (skeleton order), the value written into each, and the
+    // fixed transform of the pelvis's parent in file axes (quaternion (w, x, y, z); metres).
+    std::vector<int> carrier_dofs;
+    std::vector<Scalar> carrier_values;
+    std::array<Scalar, 4> carrier_rotation{{1, 0, 0, 0}};
+    std::array<Scalar, 3> carrier_position{{0, 0, 0}};
     // file_to_world (proper rotation) as quaternion (w, x, y, z) (= skeleton.hierarchy.file_to_world() when there is
     // a hierarchy); the runtime maps world root motion back to file axes with it.
     std::array<Scalar, 4> file_to_world{{1, 0, 0, 0}};
@@ -199,6 +219,24 @@ public:
             if (auto m = mark(k, "root position"); !m.empty()) return bad(m);
         for (int k : d.root_rotation_dofs)
             if (auto m = mark(k, "root rotation"); !m.empty()) return bad(m);
+        if (d.carrier_values.size() != d.carrier_dofs.size()) return bad("carrier_values and carrier_dofs differ in size");
+        for (int k : d.carrier_dofs)
+            if (auto m = mark(k, "carrier"); !m.empty()) return bad(m);
+        for (Scalar x : d.carrier_values)
+            if (!std::isfinite(x)) return bad("non-finite carrier value");
+        for (Scalar x : d.carrier_position)
+            if (!std::isfinite(x)) return bad("non-finite carrier position");
+        if (d.root_joint < 0 || static_cast<std::size_t>(d.root_joint) >= d.skeleton.joint_names.size())
+            return bad("root_joint " + std::to_string(d.root_joint) + " is not a joint of the skeleton");
+        if (const loco::skeleton& h = d.skeleton.hierarchy; h.joint_count() > 0) {
+            for (int a = 0; a < 3; ++a)
+                if (h.position_dof(d.root_joint, a) != d.root_position_dofs[static_cast<std::size_t>(a)] ||
+                    (h.rotation_count(d.root_joint) == 3 &&
+                     h.rotation_dof(d.root_joint, a) != d.root_rotation_dofs[static_cast<std::size_t>(a)]))
+                    return bad("root DOFs are not the channels of the root joint '" + h.name(d.root_joint) + "'");
+            if (h.rotation_count(d.root_joint) != 3 || h.rotation_order(d.root_joint) != d.root_rotation_order)
+                return bad("root_rotation_order disagrees with the root joint '" + h.name(d.root_joint) + "'");
+        }
         if (d.root_rotation_order.size() != 3) return bad("root_rotation_order must name 3 axes");
         for (char a : d.root_rotation_order)
             if (a != 'X' && a != 'Y' && a != 'Z') return bad("root_rotation_order must use X, Y, Z");
@@ -206,9 +244,10 @@ public:
             if (d.channels[j].kind != channel_kind::joint) return bad("channel " + std::to_string(j) + " must be a joint channel");
             if (auto m = mark(d.channels[j].skeleton_dof, ("channel " + std::to_string(j)).c_str()); !m.empty()) return bad(m);
         }
-        if (c - root_residual_channels + 6 != dofs)
-            return bad("the joint channels plus the 6 root DOFs must cover the skeleton's " + std::to_string(dofs) +
-                       " DOFs, got " + std::to_string(c - root_residual_channels + 6));
+        const std::size_t covered = c - root_residual_channels + 6 + d.carrier_dofs.size();
+        if (covered != dofs)
+            return bad("the joint channels, the 6 root DOFs and the carrier DOFs must cover the skeleton's " +
+                       std::to_string(dofs) + " DOFs, got " + std::to_string(covered));
         const std::size_t s = d.samples.size(), rows = 2 * static_cast<std::size_t>(d.harmonics) + 1;
         if (d.coefficients.size() != s * rows * c)
             return bad("coefficients has " + std::to_string(d.coefficients.size()) + " values, expected samples*(2K+1)*channels = " +
@@ -238,6 +277,9 @@ public:
         n2 = 0;
         for (Scalar q : d.file_to_world) n2 += q * q;
         if (!(std::abs(n2 - 1) < Scalar(1e-3))) return bad("file_to_world is not a unit quaternion");
+        n2 = 0;
+        for (Scalar q : d.carrier_rotation) n2 += q * q;
+        if (!(std::abs(n2 - 1) < Scalar(1e-3))) return bad("carrier_rotation is not a unit quaternion");
         return {};
     }
     status_result validate() const { return validate(m_data); }
