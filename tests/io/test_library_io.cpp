@@ -27,6 +27,10 @@ bool bit_identical(const loco::motion_library<Scalar>& a, const loco::motion_lib
         return false;
     if (std::memcmp(x.file_to_world.data(), y.file_to_world.data(), sizeof(x.file_to_world)) != 0) return false;
     if (std::memcmp(x.base_rotation.data(), y.base_rotation.data(), sizeof(x.base_rotation)) != 0) return false;
+    if (x.root_joint != y.root_joint || x.carrier_dofs != y.carrier_dofs || !same(x.carrier_values, y.carrier_values) ||
+        std::memcmp(x.carrier_rotation.data(), y.carrier_rotation.data(), sizeof(x.carrier_rotation)) != 0 ||
+        std::memcmp(x.carrier_position.data(), y.carrier_position.data(), sizeof(x.carrier_position)) != 0)
+        return false;
     for (std::size_t j = 0; j < x.channels.size(); ++j)
         if (x.channels[j].name != y.channels[j].name || x.channels[j].kind != y.channels[j].kind ||
             x.channels[j].skeleton_dof != y.channels[j].skeleton_dof)
@@ -77,7 +81,7 @@ TEST_CASE_TEMPLATE("save -> load is bit-identical", Scalar, float, double) {
     std::remove(path.c_str());
     // Header fields at their documented offsets.
     CHECK(bytes.compare(0, 8, std::string("LOCOLIB\0", 8)) == 0);
-    CHECK(static_cast<unsigned char>(bytes[8]) == 1);
+    CHECK(static_cast<unsigned char>(bytes[8]) == 2);
     CHECK(static_cast<unsigned char>(bytes[12]) == 0x04);
     CHECK(static_cast<unsigned char>(bytes[15]) == 0x01);
     CHECK(static_cast<unsigned char>(bytes[16]) == sizeof(Scalar));

@@ -112,6 +112,12 @@ inline constexpr int harmonics = 2;
 inline constexpr int root_position_dofs[3] = {0, 1, 2};
 inline constexpr int root_rotation_dofs[3] = {3, 4, 5};
 inline constexpr const char* root_rotation_order = "ZYX";
+inline constexpr int root_joint = 0;
+inline constexpr std::size_t carrier_count = 0;
+inline constexpr int carrier_dofs[] = {0};
+inline constexpr float carrier_values[] = {0};
+inline constexpr float carrier_rotation[4] = {0x1p+0f, 0x0p+0f, 0x0p+0f, 0x0p+0f, };
+inline constexpr float carrier_position[3] = {0x0p+0f, 0x0p+0f, 0x0p+0f, };
 inline constexpr float file_to_world[4] = {0x1p-1f, 0x1p-1f, 0x1p-1f, 0x1p-1f, };
 inline constexpr float base_rotation[4] = {0x1p+0f, 0x0p+0f, 0x0p+0f, 0x0p+0f, };
 inline constexpr const char* description = "tiny \"test\" library\012with a newline";
@@ -150,6 +156,11 @@ inline loco::result<loco::motion_library<float>> make_library() {
         d.root_rotation_dofs[static_cast<std::size_t>(k)] = root_rotation_dofs[k];
     }
     d.root_rotation_order = root_rotation_order;
+    d.root_joint = root_joint;
+    d.carrier_dofs.assign(carrier_dofs, carrier_dofs + carrier_count);
+    d.carrier_values.assign(carrier_values, carrier_values + carrier_count);
+    for (std::size_t k = 0; k < 4; ++k) d.carrier_rotation[k] = carrier_rotation[k];
+    for (std::size_t k = 0; k < 3; ++k) d.carrier_position[k] = carrier_position[k];
     for (std::size_t k = 0; k < 4; ++k) {
         d.file_to_world[k] = file_to_world[k];
         d.base_rotation[k] = base_rotation[k];

@@ -268,3 +268,71 @@ TEST_CASE("harmonics K is a setting; all cycles give one sample each") {
     CHECK(b.lib.sample_count() >= 2);
     CHECK(b.lib.sample(0).name.find("k4#") == 0);
 }
+
+TEST_CASE("all cycles: every regular cycle is a sample, an irregular one is dropped with the reason; a failed add changes nothing") {
+    // A 5-cycle walk whose third cycle (left toe-off to left toe-off) is played 40 % slower: sampled at 60 fps from
+    // the same walk at 1200 fps through a time warp of slope 1 / 1.4 over that cycle.
+    off::walker_options fine;
+    fine.fps = 1200;
+    fine.cycles = 5.4;
+    auto src = off::synthesize_walk({1.0, 0, 0}, "warped", fine);
+    REQUIRE(src.ok());
+    const auto& lto = src->left_toe_offs;
+    REQUIRE(lto.size() >= 5);
+    const double a = lto[2], b = lto[3], slow = 1.4;
+    const double src_end = static_cast<double>(src->clip.frame_count() - 1) / fine.fps;
+    auto warp = [&](double t) {  // new time -> source time
+        if (t < a) return t;
+        if (t < a + slow * (b - a)) return a + (t - a) / slow;
+        return b + (t - a - slow * (b - a));
+    };
+    loco::motion_clip clip;
+    clip.skeleton = src->clip.skeleton;
+    clip.frame_time = 1.0 / 60;
+    for (double t = 0; warp(t) <= src_end; t += clip.frame_time) {
+        const std::size_t f = static_cast<std::size_t>(std::lround(warp(t) * fine.fps));
+        const auto row = src->clip.frame(f);
+        clip.frames.insert(clip.frames.end(), row.begin(), row.end());
+    }
+    off::builder_options opt;
+    opt.all_cycles = true;
+    off::library_builder<double> builder(opt);
+    off::builder_clip in;
+    in.name = "warped.bvh";
+    in.clip = &clip;
+    auto r = builder.add(in);
+    REQUIRE_MESSAGE(r.ok(), r.err().to_string());
+    REQUIRE(builder.warnings().size() == 1);
+    const std::string& w = builder.warnings()[0];
+    MESSAGE(w);
+    CHECK(w.find("warped.bvh") == 0);
+    CHECK(w.find("dropped") != std::string::npos);
+    CHECK(w.find("off the clip's median") != std::string::npos);
+    // The dropped cycle is the slow one: every kept cycle has the walker's period.
+    CHECK(r->size() >= 3);
+    for (const auto& s : *r) CHECK(s.cycle.cycle.period() == doctest::Approx(src->period).epsilon(0.05));
+    // One cycle per clip keeps no warning.
+    off::library_builder<double> one;
+    auto r1 = one.add(in);
+    REQUIRE(r1.ok());
+    CHECK(r1->size() == 1);
+    CHECK(one.warnings().empty());
+
+    // A clip that fails (no complete cycle) leaves the builder as it was.
+    const std::size_t before = builder.sample_count();
+    off::walker_options shortopt;
+    shortopt.cycles = 1.05;
+    auto cut = off::synthesize_walk({1.0, 0, 0}, "short", shortopt);
+    REQUIRE(cut.ok());
+    off::builder_clip bad;
+    bad.name = "short.bvh";
+    bad.clip = &cut->clip;
+    auto rb = builder.add(bad);
+    REQUIRE(!rb.ok());
+    CHECK(rb.err().to_string().find("short.bvh") != std::string::npos);
+    CHECK(rb.err().message.find("no complete gait cycle") != std::string::npos);
+    CHECK(builder.sample_count() == before);
+    auto lib = builder.finish();
+    REQUIRE(lib.ok());
+    CHECK(lib->sample_count() == before);
+}

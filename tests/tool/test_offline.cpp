@@ -98,3 +98,123 @@ TEST_CASE("loco analyze on a synthetic clip written as BVH") {
     CHECK(loco_test::run_tool("analyze --t0 1").status == 2);
     std::remove("test_cmd_offline.bvh");
 }
+
+namespace {
+
+// Runs the tool with `args` and keeps what it wrote on stderr in `err` (run_tool discards it: its own redirection
+// is commented out by the trailing '#').
+loco_test::tool_run run_with_stderr(const std::string& args, std::string& err) {
+    const std::string errfile = "test_cmd_offline_stderr.txt";
+    const loco_test::tool_run r = loco_test::run_tool(args + " 2>" + errfile + " #");
+    err = slurp(errfile);
+    std::remove(errfile.c_str());
+    return r;
+}
+int run_tool_stderr(const std::string& args, std::string& err, std::size_t* out_lines = nullptr) {
+    const loco_test::tool_run r = run_with_stderr(args, err);
+    if (out_lines) *out_lines = r.lines.size();
+    return r.status;
+}
+
+bool file_exists(const std::string& p) { return std::ifstream(p).good(); }
+
+}  // namespace
+
+TEST_CASE("loco build: bad clips are skipped with a warning, --strict makes them errors, nothing written on failure") {
+    if (loco_test::tool_path().empty()) {
+        MESSAGE("SKIPPED: the loco tool is not built");
+        return;
+    }
+    namespace off = loco::offline;
+    auto good = off::synthesize_walk({1.0, 0, 0}, "good");
+    REQUIRE(good.ok());
+    off::walker_options shortopt;
+    shortopt.cycles = 1.05;  // starts at phase 0.75: one left toe-off only, no complete cycle
+    auto cut = off::synthesize_walk({1.0, 0, 0}, "short", shortopt);
+    REQUIRE(cut.ok());
+    off::skeleton_convention conv;
+    conv.carrier = off::skeleton_convention::carrier_kind::identity;
+    auto other = off::write_in_convention(good->clip, conv);
+    REQUIRE(other.ok());
+    REQUIRE(loco::write_bvh_file("test_cmd_offline_good.bvh", good->clip).ok());
+    REQUIRE(loco::write_bvh_file("test_cmd_offline_short.bvh", cut->clip).ok());
+    REQUIRE(loco::write_bvh_file("test_cmd_offline_carrier.bvh", *other).ok());
+    const std::string lib = "test_cmd_offline_bad_clips.lib";
+    std::remove(lib.c_str());
+    std::string err;
+    std::size_t rows = 0;
+
+    // Default: the short clip is skipped, named, with the reason; the good clip's cycles are all used.
+    CHECK(run_tool_stderr("build -o " + lib + " test_cmd_offline_good.bvh test_cmd_offline_short.bvh", err, &rows) == 0);
+    CHECK(err.find("warning: skipped test_cmd_offline_short.bvh") != std::string::npos);
+    CHECK(err.find("no complete gait cycle") != std::string::npos);
+    CHECK(rows >= 2);  // --cycles all: every complete cycle of the good clip
+    CHECK(file_exists(lib));
+    std::size_t one_rows = 0;
+    CHECK(run_tool_stderr("build -o " + lib + " --cycles one test_cmd_offline_good.bvh", err, &one_rows) == 0);
+    CHECK(one_rows == 1);
+    CHECK(run_tool_stderr("build -o " + lib + " --cycles two test_cmd_offline_good.bvh", err) == 2);
+    std::remove(lib.c_str());
+
+    // --strict: an error naming the file, and no library (nor a temporary file) left behind.
+    CHECK(run_tool_stderr("build -o " + lib + " --strict test_cmd_offline_good.bvh test_cmd_offline_short.bvh", err) == 1);
+    CHECK(err.find("test_cmd_offline_short.bvh") != std::string::npos);
+    CHECK(!file_exists(lib));
+    // Only bad clips: an error even without --strict.
+    CHECK(run_tool_stderr("build -o " + lib + " test_cmd_offline_short.bvh", err) == 1);
+    CHECK(!file_exists(lib));
+
+    // Different skeletons: an error naming both clips, with or without --strict; an existing library is kept as it was.
+    std::ofstream(lib) << "old";
+    CHECK(run_tool_stderr("build -o " + lib + " --emit-header test_cmd_offline_bad.hpp test_cmd_offline_good.bvh "
+                          "test_cmd_offline_carrier.bvh", err) == 1);
+    CHECK(err.find("test_cmd_offline_good.bvh") != std::string::npos);
+    CHECK(err.find("test_cmd_offline_carrier.bvh") != std::string::npos);
+    CHECK(slurp(lib) == "old");
+    CHECK(!file_exists("test_cmd_offline_bad.hpp"));
+    // The carrier clip alone builds (its pelvis is the motion root).
+    CHECK(run_tool_stderr("build -o " + lib + " --strict test_cmd_offline_carrier.bvh", err) == 0);
+    CHECK(slurp(lib) != "old");
+    for (const char* f : {"test_cmd_offline_good.bvh", "test_cmd_offline_short.bvh", "test_cmd_offline_carrier.bvh"}) std::remove(f);
+    std::remove(lib.c_str());
+}
+
+TEST_CASE("loco build on all 11 CMU-16 clips: every clip used or skipped with the reason") {
+    if (loco_test::tool_path().empty()) {
+        MESSAGE("SKIPPED: the loco tool is not built");
+        return;
+    }
+    LOCO_REQUIRE_MOCAP(dir);
+    const std::string d = dir + "/cmu16_retarget30";
+    const char* const clips[] = {"16_11_walk_veer_left",        "16_13_walk_veer_right",      "16_15_walk",
+                                 "16_17_walk_90-degree_left_turn", "16_19_walk_90-degree_right_turn", "16_21_walk",
+                                 "16_23_walk_veer_left",        "16_25_walk_veer_right",      "16_27_walk_90-degree_left_turn",
+                                 "16_29_walk_90-degree_right_turn", "16_33_slow_walk_stop"};
+    std::string files;
+    for (const char* c : clips) {
+        const std::string p = d + "/" + c + ".bvh";
+        if (!file_exists(p)) {
+            MESSAGE("SKIPPED: " << p << " not found");
+            return;
+        }
+        files += " '" + p + "'";
+    }
+    const std::string lib = "test_cmd_offline_cmu16.lib";
+    std::string err;
+    const loco_test::tool_run r = run_with_stderr("build -o " + lib + files, err);
+    REQUIRE(r.status == 0);
+    std::size_t from_33 = 0;
+    for (const auto& line : r.lines)
+        if (line.find("16_33") != std::string::npos) ++from_33;
+    const bool skipped_33 = err.find("skipped") != std::string::npos && err.find("16_33") != std::string::npos;
+    MESSAGE("CMU-16: " << r.lines.size() << " samples, " << from_33 << " from 16_33; stderr: " << err);
+    CHECK(r.lines.size() > 11);  // every complete cycle of every clip
+    CHECK((from_33 == 1) != skipped_33);
+    for (const char* c : clips) {
+        if (std::string(c) == "16_33_slow_walk_stop") continue;
+        bool found = false;
+        for (const auto& line : r.lines) found = found || line.find(c) != std::string::npos;
+        CHECK_MESSAGE(found, c);
+    }
+    std::remove(lib.c_str());
+}

@@ -50,16 +50,26 @@ const char* const k_build_help =
     "  -o LIB           output library file (required)\n"
     "  --synthetic      use the SYNTHETIC walker's 68 clips (procedural motion, not motion capture)\n"
     "  --harmonics K    Fourier harmonics per channel (default 8)\n"
-    "  --all-cycles     one sample per complete cycle of each clip; --cycle regular|turning as for analyze\n"
+    "  --cycles C       all (default for BVH files): every complete cycle of every clip, but cycles too irregular\n"
+    "                   to use (period more than 20 % off the clip's median, right toe-off more than 0.15 off phase\n"
+    "                   0.5; each dropped with a warning); one: one cycle per clip, chosen by --cycle\n"
+    "                   regular|turning as for analyze (the default for --synthetic, whose clips repeat one cycle)\n"
+    "  --strict         a clip that cannot be used is an error (default: skipped with a warning)\n"
     "  --scalar S       double (default) or float coefficients\n"
     "  --emit-header H  also write a C++ header with the library as constexpr data (namespace --namespace NS,\n"
     "                   default loco_library); include it and call NS::make_library(), no file I/O needed\n"
-    "  --units U, --tpose P as for analyze; every clip must have the same skeleton\n"
+    "  --units U, --tpose P as for analyze\n"
+    "\n"
+    "Clips: every clip must have the same skeleton (else an error naming two of them). A clip without a complete\n"
+    "cycle, or whose skeleton cannot be mapped (no pelvis, shoulders, ankles or toes; a pelvis without 3 position and\n"
+    "3 rotation channels), is skipped with a warning naming the file and the reason (an error with --strict).\n"
+    "The motion root is the pelvis; joints above it (a `root` carrier) are not blended. Nothing is written when the\n"
+    "build fails (the files are written under temporary names and renamed).\n"
     "\n"
     "row keys: sample, name, file, t0, t1, period, v, omega, v_lateral, v_forward, backward, pattern,\n"
     "          fourier_rms_deg (K-harmonic series vs the closed cycle, joint rotation channels), fourier_max_deg,\n"
     "          closure_rms_deg (what closing the cycle changed), warnings. A progress line goes to stderr on a\n"
-    "          terminal; a summary line goes to stderr at the end.";
+    "          terminal; warnings (\"loco build: warning: ...\") and a summary line go to stderr.";
 
 const char* const k_info_help =
     "describe a motion library: a summary line, then one line per sample (JSON)\n"
@@ -220,7 +230,9 @@ int build_and_save(loco_cli::args& a, const off::builder_options& bo, bool synth
         files.assign(reps.size(), "(synthetic)");
     } else {
         off::library_builder<Scalar> b(bo);
+        const bool strict = a.has("--strict");
         const std::size_t n = a.positional.size();
+        std::size_t used = 0;
         for (std::size_t i = 0; i < n; ++i) {
             const std::string& file = a.positional[i];
             progress(i, n, basename_of(file));
@@ -237,34 +249,50 @@ int build_and_save(loco_cli::args& a, const off::builder_options& bo, bool synth
             in.first_time = rep.tpose_dropped ? clip->frame_time : 0.0;
             auto r = b.add(in);
             if (!r) {
-                progress(n, n, {});
-                std::fprintf(stderr, "loco build: %s\n", r.err().to_string().c_str());
-                return loco_cli::exit_failure;
+                // Clips with different skeletons cannot share a library: always an error (it names both clips).
+                if (strict || r.err().code == loco::error_code::mismatch) {
+                    progress(n, n, {});
+                    std::fprintf(stderr, "loco build: %s\n", r.err().to_string().c_str());
+                    return loco_cli::exit_failure;
+                }
+                std::fprintf(stderr, "%sloco build: warning: skipped %s: %s\n", tty ? "\r\033[K" : "", file.c_str(),
+                             r.err().message.c_str());
+                continue;
             }
+            ++used;
             for (auto& s : *r) {
                 reps.push_back(std::move(s));
                 files.push_back(file);
             }
         }
         progress(n, n, {});
-        lib = b.finish();
-    }
-    if (!lib) {
-        std::fprintf(stderr, "loco build: %s\n", lib.err().to_string().c_str());
-        return loco_cli::exit_failure;
-    }
-    print_rows(reps, files);
-    const std::string out = a.get("-o");
-    if (auto st = loco::save_library(*lib, out); !st) {
-        std::fprintf(stderr, "loco build: %s\n", st.err().to_string().c_str());
-        return loco_cli::exit_failure;
-    }
-    if (a.has("--emit-header")) {
-        const std::string ns = a.get("--namespace", "loco_library");
-        if (auto st = loco::save_library_header(*lib, a.get("--emit-header"), ns); !st) {
-            std::fprintf(stderr, "loco build: %s\n", st.err().to_string().c_str());
+        for (const std::string& w : b.warnings()) std::fprintf(stderr, "loco build: warning: %s\n", w.c_str());
+        if (used == 0) {
+            std::fprintf(stderr, "loco build: none of the %zu clip(s) could be used (see the warnings above)\n", n);
             return loco_cli::exit_failure;
         }
+        lib = b.finish();
+    }
+    print_rows(reps, files);
+    // Written under temporary names, renamed once everything is written: a failed build leaves no file behind.
+    const std::string out = a.get("-o");
+    const std::string suffix = ".tmp" + std::to_string(static_cast<long>(getpid()));
+    const std::string header = a.get("--emit-header");
+    auto fail = [&](const std::string& msg) {
+        std::remove((out + suffix).c_str());
+        if (!header.empty()) std::remove((header + suffix).c_str());
+        std::fprintf(stderr, "loco build: %s\n", msg.c_str());
+        return loco_cli::exit_failure;
+    };
+    if (auto st = loco::save_library(*lib, out + suffix); !st) return fail(st.err().to_string());
+    if (!header.empty()) {
+        const std::string ns = a.get("--namespace", "loco_library");
+        if (auto st = loco::save_library_header(*lib, header + suffix, ns); !st) return fail(st.err().to_string());
+    }
+    if (std::rename((out + suffix).c_str(), out.c_str()) != 0) return fail("cannot write " + out);
+    if (!header.empty() && std::rename((header + suffix).c_str(), header.c_str()) != 0) {
+        std::remove(out.c_str());
+        return fail("cannot write " + header);
     }
     std::fprintf(stderr, "loco build: wrote %s: %zu samples, %zu channels, K = %d, %s%s\n", out.c_str(), lib->sample_count(),
                  lib->channel_count(), lib->harmonics(), sizeof(Scalar) == 4 ? "float" : "double",
@@ -274,9 +302,9 @@ int build_and_save(loco_cli::args& a, const off::builder_options& bo, bool synth
 
 int run_build(int argc, char** argv) {
     loco_cli::args a = loco_cli::parse_args(argc, argv,
-                                            {"-o", "--harmonics", "--cycle", "--scalar", "--emit-header", "--namespace",
-                                             "--units", "--tpose"},
-                                            {"--synthetic", "--all-cycles"});
+                                            {"-o", "--harmonics", "--cycle", "--cycles", "--scalar", "--emit-header",
+                                             "--namespace", "--units", "--tpose"},
+                                            {"--synthetic", "--strict"});
     if (!a.error.empty()) return loco_cli::usage_error("build", a.error);
     if (!a.has("-o")) return loco_cli::usage_error("build", "-o LIB is required");
     const bool synthetic = a.has("--synthetic");
@@ -288,7 +316,9 @@ int run_build(int argc, char** argv) {
     if (k != std::floor(k) || k < 0 || k > loco::max_harmonics)
         return loco_cli::usage_error("build", "--harmonics must be an integer in [0, " + std::to_string(loco::max_harmonics) + "]");
     bo.harmonics = static_cast<int>(k);
-    bo.all_cycles = a.has("--all-cycles");
+    const std::string cycles = a.get("--cycles", synthetic ? "one" : "all");
+    if (cycles != "all" && cycles != "one") return loco_cli::usage_error("build", "--cycles must be all or one");
+    bo.all_cycles = cycles == "all";
     std::string err;
     loco::bvh_read_options ropt;
     if (!cycle_choice(a, bo.choice, err) || !read_options(a, "build", ropt, err)) return loco_cli::usage_error("build", err);
@@ -476,5 +506,6 @@ int run_info(int argc, char** argv) {
 }  // namespace
 
 LOCO_CLI_COMMAND("analyze", "analyze FILE... [--all-cycles]", k_analyze_help, run_analyze);
-LOCO_CLI_COMMAND("build", "build -o LIB (FILE... | --synthetic) [--harmonics K]", k_build_help, run_build);
+LOCO_CLI_COMMAND("build", "build -o LIB (FILE... | --synthetic) [--cycles all|one] [--strict] [--harmonics K]", k_build_help,
+                 run_build);
 LOCO_CLI_COMMAND("info", "info LIB [--svg OUT.svg]", k_info_help, run_info);

@@ -4,10 +4,15 @@
 // Per clip (all clips must share one skeleton: same joint names, parents and channels; offsets may differ by at most
 // `offset_tolerance` metres, as between Bandai takes):
 //   1. analysis (offline/cycle.hpp): forward kinematics, gait events, one cycle (the most regular, or the fastest
-//      turning) or every complete cycle, or a given [t0, t1]; velocities at the mid-shoulder point (DESIGN.md 3);
+//      turning) or every complete cycle but the irregular ones (builder_options; dropped cycles are listed in
+//      warnings()), or a given [t0, t1]; velocities at the mid-shoulder point (DESIGN.md 3);
 //   2. every rotation channel is unwrapped over the clip; each cycle is resampled at N = samples_per_cycle points
 //      t_n = t0 + n T / N (n = 0..N-1, sub-frame start, exact period) by Catmull-Rom interpolation of the frames;
-//   3. root residual: the pelvis in the moving frame of eq. (2) integrated with the cycle's own constant
+//   3. the motion root is the semantic map's pelvis (skeleton/semantic.hpp); the joints above it are carriers, not
+//      blended (motion_library.hpp). The pelvis world transform comes from forward kinematics through the carriers at
+//      every frame and is interpolated between frames as a rigid transform (position and rotation vector), so that
+//      turning or moving the clip on the ground, or writing it with other Euler orders, changes nothing;
+//      root residual: the pelvis in the moving frame of eq. (2) integrated with the cycle's own constant
 //      (v_forward, omega, v_lateral), started where the mean offset of the mid-shoulder point and the mean of
 //      theta_S - theta vanish (loco::residual_from_root, runtime/root_motion.hpp). B (base_rotation) is the mean
 //      pelvis orientation in the moving frame over the first clip's cycle, so residual angles stay near 0;
@@ -50,6 +55,7 @@
 #include <array>
 #include <cmath>
 #include <cstddef>
+#include <cstdio>
 #include <functional>
 #include <limits>
 #include <string>
@@ -61,7 +67,12 @@ namespace loco::offline {
 struct builder_options {
     int harmonics = 8;                // K
     int samples_per_cycle = 0;        // N; 0 = max(64, 4 K + 4)
-    bool all_cycles = false;          // one sample per complete cycle of each clip
+    bool all_cycles = false;          // one sample per complete cycle of each clip (but the irregular ones, below)
+    // With all_cycles, a cycle is dropped (with the reason in warnings()) when its period is more than
+    // max_period_deviation off the median period of the clip's complete cycles, or its right toe-off phase is more
+    // than max_toe_off_deviation off 0.5. The clip's most regular cycle is always kept.
+    double max_period_deviation = 0.2;
+    double max_toe_off_deviation = 0.15;
     cycle_choice choice = cycle_choice::most_regular;
     double offset_tolerance = 0.02;   // m, largest offset difference between the clips' skeletons
     std::string description;          // stored in the library
@@ -92,8 +103,38 @@ class library_builder {
 public:
     explicit library_builder(builder_options options = {}) : m_opt(std::move(options)) {}
 
-    // Analyses one clip and appends its sample(s). Returns the reports of the samples added.
+    // Analyses one clip and appends its sample(s). Returns the reports of the samples added. On an error the
+    // builder is left as it was before the call (so that a caller may skip a bad clip and go on).
     result<std::vector<sample_report>> add(const builder_clip& in) {
+        const state saved{m_data, m_started, m_reference, m_reference_name, m_base, m_ref_mean, m_warnings};
+        auto r = add_clip(in);
+        if (!r) {
+            m_data = saved.data;
+            m_started = saved.started;
+            m_reference = saved.reference;
+            m_reference_name = saved.reference_name;
+            m_base = saved.base;
+            m_ref_mean = saved.ref_mean;
+            m_warnings = saved.warnings;
+        }
+        return r;
+    }
+
+    // What the builder dropped so far (irregular cycles), one message per cycle naming the clip and the reason.
+    const std::vector<std::string>& warnings() const noexcept { return m_warnings; }
+
+private:
+    struct state {
+        motion_library_data<Scalar> data;
+        bool started;
+        skeleton reference;
+        std::string reference_name;
+        Eigen::Quaterniond base;
+        std::vector<double> ref_mean;
+        std::vector<std::string> warnings;
+    };
+
+    result<std::vector<sample_report>> add_clip(const builder_clip& in) {
         if (!in.clip) return make_error(error_code::invalid_argument, "library builder: null clip", in.name);
         const motion_clip& clip = *in.clip;
         if (m_opt.harmonics < 0 || m_opt.harmonics > max_harmonics)
@@ -103,6 +144,7 @@ public:
         if (N < 2 * m_opt.harmonics + 1)
             return make_error(error_code::invalid_argument, "samples per cycle must be at least 2K + 1", in.name);
         if (auto st = check_skeleton(clip.skeleton, in.name); !st) return st.err();
+        if (auto mr = find_motion_root(clip.skeleton, in.name); !mr) return mr.err();
 
         analysis_options ao = m_opt.analysis;
         ao.all_cycles = m_opt.all_cycles;
@@ -128,9 +170,31 @@ public:
         for (std::size_t d = 0; d < dofs; ++d)
             if (is_rot[d]) unwrap(span<double>(chan[d]));
 
+        std::vector<double> periods;
+        for (const cycle_result& cr : analysis->cycles) periods.push_back(cr.cycle.period());
+        std::sort(periods.begin(), periods.end());
+        const double median_period =
+            periods.empty() ? 0 : 0.5 * (periods[(periods.size() - 1) / 2] + periods[periods.size() / 2]);
         std::vector<sample_report> reports;
         for (std::size_t ci = 0; ci < analysis->cycles.size(); ++ci) {
             const cycle_result& cr = analysis->cycles[ci];
+            if (m_opt.all_cycles && !in.has_cycle && ci != analysis->selected && analysis->cycles.size() > 1) {
+                const double dev = cr.cycle.period() / median_period - 1;
+                const double rto = cr.cycle.right_toe_off >= 0 ? (cr.cycle.right_toe_off - cr.cycle.t0) / cr.cycle.period() : 0.5;
+                char b[200];
+                b[0] = 0;
+                if (std::abs(dev) > m_opt.max_period_deviation)
+                    std::snprintf(b, sizeof b, "period %.3f s is %.0f %% off the clip's median %.3f s", cr.cycle.period(),
+                                  100 * std::abs(dev), median_period);
+                else if (std::abs(rto - 0.5) > m_opt.max_toe_off_deviation)
+                    std::snprintf(b, sizeof b, "right toe-off at phase %.2f (0.5 +- %.2f expected)", rto, m_opt.max_toe_off_deviation);
+                if (b[0]) {
+                    m_warnings.push_back(in.name + ": cycle " + std::to_string(cr.cycle.index + 1) + " of " +
+                                         std::to_string(analysis->cycles.size()) + " [" + fmt3(cr.cycle.t0) + ", " +
+                                         fmt3(cr.cycle.t1) + "] s dropped: " + b);
+                    continue;
+                }
+            }
             std::string name = in.name;
             if (analysis->cycles.size() > 1) name += "#" + std::to_string(cr.cycle.index + 1);
             auto rep = add_cycle(name, clip, *tracks, analysis->gait, cr, chan, is_rot, N);
@@ -140,6 +204,7 @@ public:
         return reports;
     }
 
+public:
     std::size_t sample_count() const noexcept { return m_data.samples.size(); }
 
     // Validates and returns the library (the builder is left empty).
@@ -595,8 +660,15 @@ private:
         return out;
     }
 
+    static std::string fmt3(double x) {
+        char b[32];
+        std::snprintf(b, sizeof b, "%.3f", x);
+        return b;
+    }
+
     static constexpr double two_pi = 6.28318530717958647692528676655900577;
     builder_options m_opt;
+    std::vector<std::string> m_warnings;
     motion_library_data<Scalar> m_data;
     bool m_started = false;
     skeleton m_reference;

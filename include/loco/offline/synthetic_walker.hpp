@@ -24,6 +24,9 @@
 //   Upper body: the spine counter-rotates the pelvis twist (shoulders keep the heading), leans into turns and
 //   forward with speed; arms swing opposite the legs; the head stays level.
 //   Standing (all velocities 0): both feet planted, a gentle sway with the nominal period, no gait events.
+// write_in_convention() rewrites a clip in other skeleton conventions (carrier joints above the pelvis, a pelvis rest
+// roll, position channels on every joint, Z-up axes, any rotation order) with the same world motion: the fixtures of
+// the builder's root handling.
 #ifndef LOCO_OFFLINE_SYNTHETIC_WALKER_HPP
 #define LOCO_OFFLINE_SYNTHETIC_WALKER_HPP
 
