@@ -345,8 +345,10 @@ TEST_CASE("Bandai clips: a left curve stays upright and both feet lift") {
     std::vector<loco::motion_clip> clips;
     std::vector<double> first;
     for (const auto& f : files) {
+        loco::bvh_read_options ro;
+        ro.leading_tpose = loco::bvh_tpose::detect;  // the tool's default
         loco::bvh_read_report rep;
-        auto c = loco::read_bvh_file(f, {}, &rep);
+        auto c = loco::read_bvh_file(f, ro, &rep);
         REQUIRE_MESSAGE(c.ok(), c.err().to_string());
         first.push_back(rep.tpose_dropped ? c->frame_time : 0.0);
         clips.push_back(std::move(*c));
@@ -368,33 +370,41 @@ TEST_CASE("Bandai clips: a left curve stays upright and both feet lift") {
     CHECK(lib->data().carrier_dofs.size() == 6);
     const std::vector<std::string> names{"UpperLeg_L", "UpperLeg_R", "UpperArm_L", "UpperArm_R", "Toes_L", "Toes_R"};
     const walk w = synthesise(*lib, {{0, 1.0, 0.5, 0}}, 20, names);
-    double tilt = 0;
-    std::vector<double> toe_z[2];
-    double ground = 1e9;
+    double tilt = 0, ground = 1e9;
     for (std::size_t f = 0; f < w.frames; ++f) {
         const Eigen::Vector3d hip = 0.5 * (w.at(f, 0) + w.at(f, 1)), sh = 0.5 * (w.at(f, 2) + w.at(f, 3));
         const Eigen::Vector3d u = (sh - hip).normalized();
         tilt = std::max(tilt, std::acos(std::min(1.0, u.z())) * 180 / off::k_pi);
-        for (int s = 0; s < 2; ++s) {
-            toe_z[s].push_back(w.at(f, static_cast<std::size_t>(4 + s)).z());
-            ground = std::min(ground, toe_z[s].back());
-        }
+        ground = std::min({ground, w.at(f, 4).z(), w.at(f, 5).z()});
     }
-    // Toe-offs: the toe rising through ground + 3 cm after resting below ground + 1.5 cm.
+    // Toe-off: the toe joint's horizontal speed rising above 0.6 m/s after it was planted (below 0.2 m/s); each
+    // swing must lift the toe by 2 cm over the lowest toe height of the walk.
     int toe_offs[2] = {0, 0};
+    double smallest_lift = 1e9;
     for (int s = 0; s < 2; ++s) {
-        bool down = false;
-        for (double z : toe_z[s]) {
-            if (z < ground + 0.015) down = true;
-            if (down && z > ground + 0.03) {
+        bool planted = false, swing = false;
+        double lift = 0;
+        for (std::size_t f = 1; f < w.frames; ++f) {
+            const Eigen::Vector3d d = w.at(f, static_cast<std::size_t>(4 + s)) - w.at(f - 1, static_cast<std::size_t>(4 + s));
+            const double speed = std::hypot(d.x(), d.y()) * 60;
+            if (speed < 0.2) {
+                if (swing) smallest_lift = std::min(smallest_lift, lift);
+                planted = true;
+                swing = false;
+            }
+            if (swing) lift = std::max(lift, w.at(f, static_cast<std::size_t>(4 + s)).z() - ground);
+            if (planted && speed > 0.6) {
                 ++toe_offs[s];
-                down = false;
+                planted = false;
+                swing = true;
+                lift = 0;
             }
         }
     }
     MESSAGE("Bandai left curve (v 1.0, omega 0.5), 20 s: torso tilt max " << tilt << " deg, toe-offs left " << toe_offs[0]
-                                                                         << ", right " << toe_offs[1]);
+                                                                         << ", right " << toe_offs[1] << ", smallest swing lift " << smallest_lift << " m");
     CHECK(tilt < 10);
+    CHECK(smallest_lift > 0.02);
     CHECK(toe_offs[0] >= 10);
     CHECK(toe_offs[1] >= 10);
 }
