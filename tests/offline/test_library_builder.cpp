@@ -271,9 +271,9 @@ TEST_CASE("harmonics K is a setting; all cycles give one sample each") {
 
 TEST_CASE("all cycles: every regular cycle is a sample, an irregular one is dropped with the reason; a failed add changes nothing") {
     // A 5-cycle walk whose third cycle (left toe-off to left toe-off) is played 40 % slower: sampled at 60 fps from
-    // the same walk at 1200 fps through a time warp of slope 1 / 1.4 over that cycle.
+    // the same walk at 1000 fps through a time warp of slope 1 / 1.4 over that cycle.
     off::walker_options fine;
-    fine.fps = 1200;
+    fine.fps = 1000;
     fine.cycles = 5.4;
     auto src = off::synthesize_walk({1.0, 0, 0}, "warped", fine);
     REQUIRE(src.ok());
