@@ -218,7 +218,9 @@ std::string motion_svg(const std::vector<const motion_recording<Scalar>*>& recs,
                 next_stick += opt.stick_interval;
                 for (std::size_t j = 0; j < joints.size(); ++j) {
                     const int p = h.parent(static_cast<int>(j));
-                    if (p < 0) continue;
+                    // No bone into the pelvis from the carriers above it (joints before the pelvis), which stay at
+                    // their rest place (motion_library.hpp).
+                    if (p < 0 || static_cast<int>(j) <= lib.data().root_joint) continue;
                     const auto& a = joints[static_cast<std::size_t>(p)];
                     const auto& b = joints[j];
                     top.line(a.x(), a.y(), b.x(), b.y(), stick);

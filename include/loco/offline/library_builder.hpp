@@ -123,6 +123,18 @@ public:
     // What the builder dropped so far (irregular cycles), one message per cycle naming the clip and the reason.
     const std::vector<std::string>& warnings() const noexcept { return m_warnings; }
 
+    std::size_t sample_count() const noexcept { return m_data.samples.size(); }
+
+    // Validates and returns the library (the builder is left empty).
+    result<motion_library<Scalar>> finish() {
+        if (m_data.samples.empty()) return make_error(error_code::invalid_argument, "library builder: no clip was added");
+        m_data.description = m_opt.description;
+        auto lib = motion_library<Scalar>::create(std::move(m_data));
+        m_data = {};
+        m_started = false;
+        return lib;
+    }
+
 private:
     struct state {
         motion_library_data<Scalar> data;
@@ -204,20 +216,6 @@ private:
         return reports;
     }
 
-public:
-    std::size_t sample_count() const noexcept { return m_data.samples.size(); }
-
-    // Validates and returns the library (the builder is left empty).
-    result<motion_library<Scalar>> finish() {
-        if (m_data.samples.empty()) return make_error(error_code::invalid_argument, "library builder: no clip was added");
-        m_data.description = m_opt.description;
-        auto lib = motion_library<Scalar>::create(std::move(m_data));
-        m_data = {};
-        m_started = false;
-        return lib;
-    }
-
-private:
     status_result check_skeleton(const skeleton& s, const std::string& name) {
         if (!m_started) return {};
         const skeleton& r = m_reference;
