@@ -27,6 +27,10 @@ bool bit_identical(const loco::motion_library<Scalar>& a, const loco::motion_lib
         return false;
     if (std::memcmp(x.file_to_world.data(), y.file_to_world.data(), sizeof(x.file_to_world)) != 0) return false;
     if (std::memcmp(x.base_rotation.data(), y.base_rotation.data(), sizeof(x.base_rotation)) != 0) return false;
+    if (x.root_joint != y.root_joint || x.carrier_dofs != y.carrier_dofs || !same(x.carrier_values, y.carrier_values) ||
+        std::memcmp(x.carrier_rotation.data(), y.carrier_rotation.data(), sizeof(x.carrier_rotation)) != 0 ||
+        std::memcmp(x.carrier_position.data(), y.carrier_position.data(), sizeof(x.carrier_position)) != 0)
+        return false;
     for (std::size_t j = 0; j < x.channels.size(); ++j)
         if (x.channels[j].name != y.channels[j].name || x.channels[j].kind != y.channels[j].kind ||
             x.channels[j].skeleton_dof != y.channels[j].skeleton_dof)
@@ -77,7 +81,7 @@ TEST_CASE_TEMPLATE("save -> load is bit-identical", Scalar, float, double) {
     std::remove(path.c_str());
     // Header fields at their documented offsets.
     CHECK(bytes.compare(0, 8, std::string("LOCOLIB\0", 8)) == 0);
-    CHECK(static_cast<unsigned char>(bytes[8]) == 1);
+    CHECK(static_cast<unsigned char>(bytes[8]) == 2);
     CHECK(static_cast<unsigned char>(bytes[12]) == 0x04);
     CHECK(static_cast<unsigned char>(bytes[15]) == 0x01);
     CHECK(static_cast<unsigned char>(bytes[16]) == sizeof(Scalar));
@@ -120,12 +124,19 @@ TEST_CASE("every flipped byte is rejected") {
 
 TEST_CASE("wrong version and wrong scalar type give clear messages") {
     std::string bytes = loco::serialize_library(loco_test::tiny_library<double>());
-    std::string v2 = bytes;
-    v2[8] = 2;
-    auto r = loco::deserialize_library<double>(v2, "v2.lib");
+    // A version 1 file (the file's root joint as the motion root) is refused, naming both versions.
+    std::string v1 = bytes;
+    v1[8] = 1;
+    auto r = loco::deserialize_library<double>(v1, "v1.lib");
     REQUIRE(!r.ok());
     CHECK(r.err().code == loco::error_code::version_mismatch);
-    CHECK(r.err().message.find("version 2") != std::string::npos);
+    CHECK(r.err().message.find("version 1") != std::string::npos);
+    CHECK(r.err().message.find("reads version " + std::to_string(loco::library_format_version)) != std::string::npos);
+    std::string v3 = bytes;
+    v3[8] = 3;
+    r = loco::deserialize_library<double>(v3, "v3.lib");
+    REQUIRE(!r.ok());
+    CHECK(r.err().message.find("version 3") != std::string::npos);
     auto f = loco::deserialize_library<float>(bytes, "d.lib");
     REQUIRE(!f.ok());
     CHECK(f.err().code == loco::error_code::version_mismatch);

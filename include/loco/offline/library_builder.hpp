@@ -4,10 +4,15 @@
 // Per clip (all clips must share one skeleton: same joint names, parents and channels; offsets may differ by at most
 // `offset_tolerance` metres, as between Bandai takes):
 //   1. analysis (offline/cycle.hpp): forward kinematics, gait events, one cycle (the most regular, or the fastest
-//      turning) or every complete cycle, or a given [t0, t1]; velocities at the mid-shoulder point (DESIGN.md 3);
+//      turning) or every complete cycle but the irregular ones (builder_options; dropped cycles are listed in
+//      warnings()), or a given [t0, t1]; velocities at the mid-shoulder point (DESIGN.md 3);
 //   2. every rotation channel is unwrapped over the clip; each cycle is resampled at N = samples_per_cycle points
 //      t_n = t0 + n T / N (n = 0..N-1, sub-frame start, exact period) by Catmull-Rom interpolation of the frames;
-//   3. root residual: the pelvis in the moving frame of eq. (2) integrated with the cycle's own constant
+//   3. the motion root is the semantic map's pelvis (skeleton/semantic.hpp); the joints above it are carriers, not
+//      blended (motion_library.hpp). The pelvis world transform comes from forward kinematics through the carriers at
+//      every frame and is interpolated between frames as a rigid transform (position and rotation vector), so that
+//      turning or moving the clip on the ground, or writing it with other Euler orders, changes nothing;
+//      root residual: the pelvis in the moving frame of eq. (2) integrated with the cycle's own constant
 //      (v_forward, omega, v_lateral), started where the mean offset of the mid-shoulder point and the mean of
 //      theta_S - theta vanish (loco::residual_from_root, runtime/root_motion.hpp). B (base_rotation) is the mean
 //      pelvis orientation in the moving frame over the first clip's cycle, so residual angles stay near 0;
@@ -50,6 +55,7 @@
 #include <array>
 #include <cmath>
 #include <cstddef>
+#include <cstdio>
 #include <functional>
 #include <limits>
 #include <string>
@@ -61,7 +67,12 @@ namespace loco::offline {
 struct builder_options {
     int harmonics = 8;                // K
     int samples_per_cycle = 0;        // N; 0 = max(64, 4 K + 4)
-    bool all_cycles = false;          // one sample per complete cycle of each clip
+    bool all_cycles = false;          // one sample per complete cycle of each clip (but the irregular ones, below)
+    // With all_cycles, a cycle is dropped (with the reason in warnings()) when its period is more than
+    // max_period_deviation off the median period of the clip's complete cycles, or its right toe-off phase is more
+    // than max_toe_off_deviation off 0.5. The clip's most regular cycle is always kept.
+    double max_period_deviation = 0.2;
+    double max_toe_off_deviation = 0.15;
     cycle_choice choice = cycle_choice::most_regular;
     double offset_tolerance = 0.02;   // m, largest offset difference between the clips' skeletons
     std::string description;          // stored in the library
@@ -92,8 +103,50 @@ class library_builder {
 public:
     explicit library_builder(builder_options options = {}) : m_opt(std::move(options)) {}
 
-    // Analyses one clip and appends its sample(s). Returns the reports of the samples added.
+    // Analyses one clip and appends its sample(s). Returns the reports of the samples added. On an error the
+    // builder is left as it was before the call (so that a caller may skip a bad clip and go on).
     result<std::vector<sample_report>> add(const builder_clip& in) {
+        const state saved{m_data, m_started, m_reference, m_reference_name, m_base, m_ref_mean, m_warnings};
+        auto r = add_clip(in);
+        if (!r) {
+            m_data = saved.data;
+            m_started = saved.started;
+            m_reference = saved.reference;
+            m_reference_name = saved.reference_name;
+            m_base = saved.base;
+            m_ref_mean = saved.ref_mean;
+            m_warnings = saved.warnings;
+        }
+        return r;
+    }
+
+    // What the builder dropped so far (irregular cycles), one message per cycle naming the clip and the reason.
+    const std::vector<std::string>& warnings() const noexcept { return m_warnings; }
+
+    std::size_t sample_count() const noexcept { return m_data.samples.size(); }
+
+    // Validates and returns the library (the builder is left empty).
+    result<motion_library<Scalar>> finish() {
+        if (m_data.samples.empty()) return make_error(error_code::invalid_argument, "library builder: no clip was added");
+        m_data.description = m_opt.description;
+        auto lib = motion_library<Scalar>::create(std::move(m_data));
+        m_data = {};
+        m_started = false;
+        return lib;
+    }
+
+private:
+    struct state {
+        motion_library_data<Scalar> data;
+        bool started;
+        skeleton reference;
+        std::string reference_name;
+        Eigen::Quaterniond base;
+        std::vector<double> ref_mean;
+        std::vector<std::string> warnings;
+    };
+
+    result<std::vector<sample_report>> add_clip(const builder_clip& in) {
         if (!in.clip) return make_error(error_code::invalid_argument, "library builder: null clip", in.name);
         const motion_clip& clip = *in.clip;
         if (m_opt.harmonics < 0 || m_opt.harmonics > max_harmonics)
@@ -103,6 +156,7 @@ public:
         if (N < 2 * m_opt.harmonics + 1)
             return make_error(error_code::invalid_argument, "samples per cycle must be at least 2K + 1", in.name);
         if (auto st = check_skeleton(clip.skeleton, in.name); !st) return st.err();
+        if (auto mr = find_motion_root(clip.skeleton, in.name); !mr) return mr.err();
 
         analysis_options ao = m_opt.analysis;
         ao.all_cycles = m_opt.all_cycles;
@@ -128,9 +182,31 @@ public:
         for (std::size_t d = 0; d < dofs; ++d)
             if (is_rot[d]) unwrap(span<double>(chan[d]));
 
+        std::vector<double> periods;
+        for (const cycle_result& cr : analysis->cycles) periods.push_back(cr.cycle.period());
+        std::sort(periods.begin(), periods.end());
+        const double median_period =
+            periods.empty() ? 0 : 0.5 * (periods[(periods.size() - 1) / 2] + periods[periods.size() / 2]);
         std::vector<sample_report> reports;
         for (std::size_t ci = 0; ci < analysis->cycles.size(); ++ci) {
             const cycle_result& cr = analysis->cycles[ci];
+            if (m_opt.all_cycles && !in.has_cycle && ci != analysis->selected && analysis->cycles.size() > 1) {
+                const double dev = cr.cycle.period() / median_period - 1;
+                const double rto = cr.cycle.right_toe_off >= 0 ? (cr.cycle.right_toe_off - cr.cycle.t0) / cr.cycle.period() : 0.5;
+                char b[200];
+                b[0] = 0;
+                if (std::abs(dev) > m_opt.max_period_deviation)
+                    std::snprintf(b, sizeof b, "period %.3f s is %.0f %% off the clip's median %.3f s", cr.cycle.period(),
+                                  100 * std::abs(dev), median_period);
+                else if (std::abs(rto - 0.5) > m_opt.max_toe_off_deviation)
+                    std::snprintf(b, sizeof b, "right toe-off at phase %.2f (0.5 +- %.2f expected)", rto, m_opt.max_toe_off_deviation);
+                if (b[0]) {
+                    m_warnings.push_back(in.name + ": cycle " + std::to_string(cr.cycle.index + 1) + " of " +
+                                         std::to_string(analysis->cycles.size()) + " [" + fmt3(cr.cycle.t0) + ", " +
+                                         fmt3(cr.cycle.t1) + "] s dropped: " + b);
+                    continue;
+                }
+            }
             std::string name = in.name;
             if (analysis->cycles.size() > 1) name += "#" + std::to_string(cr.cycle.index + 1);
             auto rep = add_cycle(name, clip, *tracks, analysis->gait, cr, chan, is_rot, N);
@@ -140,19 +216,6 @@ public:
         return reports;
     }
 
-    std::size_t sample_count() const noexcept { return m_data.samples.size(); }
-
-    // Validates and returns the library (the builder is left empty).
-    result<motion_library<Scalar>> finish() {
-        if (m_data.samples.empty()) return make_error(error_code::invalid_argument, "library builder: no clip was added");
-        m_data.description = m_opt.description;
-        auto lib = motion_library<Scalar>::create(std::move(m_data));
-        m_data = {};
-        m_started = false;
-        return lib;
-    }
-
-private:
     status_result check_skeleton(const skeleton& s, const std::string& name) {
         if (!m_started) return {};
         const skeleton& r = m_reference;
@@ -180,6 +243,97 @@ private:
         return {};
     }
 
+    // The motion root (runtime/motion_library.hpp): the semantic map's pelvis, the joints above it (carriers) and
+    // their rest transform.
+    struct motion_root_info {
+        int pelvis = -1;
+        std::vector<int> chain;  // the file's root down to the pelvis (pelvis last)
+        std::array<int, 3> position_dofs{}, rotation_dofs{};
+        std::vector<int> carrier_dofs;
+        std::vector<double> carrier_values;  // rest values: 0 for rotations, the offset component for positions
+        Eigen::Matrix3d carrier_rotation = Eigen::Matrix3d::Identity();  // pelvis's parent, file axes
+        Eigen::Vector3d carrier_position = Eigen::Vector3d::Zero();
+    };
+    static result<motion_root_info> find_motion_root(const skeleton& sk, const std::string& name) {
+        motion_root_info m;
+        const semantic_map map = auto_semantic_map(sk);
+        m.pelvis = map.joint(semantic_role::pelvis);
+        if (m.pelvis < 0)
+            return make_error(error_code::not_found,
+                              "no pelvis joint (looked for Hips, pelvis, hip, root; set the semantic map's pelvis role)", name);
+        const int root = m.pelvis;
+        for (int a = 0; a < 3; ++a) m.position_dofs[static_cast<std::size_t>(a)] = sk.position_dof(root, a);
+        if (sk.rotation_count(root) != 3 || m.position_dofs[0] < 0 || m.position_dofs[1] < 0 || m.position_dofs[2] < 0)
+            return make_error(error_code::unsupported,
+                              "the pelvis joint '" + sk.name(root) + "' needs 3 position and 3 rotation channels", name);
+        for (int i = 0; i < 3; ++i) m.rotation_dofs[static_cast<std::size_t>(i)] = sk.rotation_dof(root, i);
+        for (int j = root; j >= 0; j = sk.parent(j)) m.chain.insert(m.chain.begin(), j);
+        std::vector<double> rest(static_cast<std::size_t>(sk.dof_count()), 0.0);
+        for (std::size_t k = 0; k + 1 < m.chain.size(); ++k) {
+            const int j = m.chain[k];
+            for (int i = 0; i < sk.channel_count(j); ++i) {
+                const int d = sk.first_dof(j) + i;
+                const channel_type c = sk.channels(j)[static_cast<std::size_t>(i)];
+                const double v = is_position(c) ? sk.offset(j)[channel_axis(c)] : 0.0;
+                m.carrier_dofs.push_back(d);
+                m.carrier_values.push_back(v);
+                rest[static_cast<std::size_t>(d)] = v;
+            }
+        }
+        // A joint hanging from a carrier but not from the pelvis would lose its carrier's motion: not supported.
+        for (int j = 0; j < sk.joint_count(); ++j) {
+            int a = j;
+            while (a >= 0 && a != root) a = sk.parent(a);
+            const bool under_pelvis = a == root;
+            const bool carrier = std::find(m.chain.begin(), m.chain.end(), j) != m.chain.end();
+            if (!under_pelvis && !carrier)
+                return make_error(error_code::unsupported,
+                                  "joint '" + sk.name(j) + "' is neither below the pelvis '" + sk.name(root) +
+                                      "' nor above it",
+                                  name);
+        }
+        const span<const double> r(rest);
+        for (std::size_t k = 0; k + 1 < m.chain.size(); ++k) {
+            const int j = m.chain[k];
+            m.carrier_position += m.carrier_rotation * joint_local_translation<double>(sk, j, r);
+            m.carrier_rotation = m.carrier_rotation * joint_local_rotation<double>(sk, j, r);
+        }
+        return m;
+    }
+
+    // The Catmull-Rom interpolation of catmull_rom() below as weights w[k] of the samples i - 1 + k (k = 0..3) at
+    // position u, with the same end rules (before the first sample and after the last: that sample; in the first and
+    // last interval the missing neighbour extrapolated linearly, 2 p1 - p2). Samples outside [0, n) get weight 0.
+    static void catmull_rom_weights(std::size_t n, double u, std::size_t& i, std::array<double, 4>& w) {
+        w = {{0, 0, 0, 0}};
+        if (n == 1 || u <= 0) {
+            i = 0;
+            w[1] = 1;
+            return;
+        }
+        if (u >= static_cast<double>(n - 1)) {
+            i = n - 1;
+            w[1] = 1;
+            return;
+        }
+        i = static_cast<std::size_t>(std::floor(u));
+        const double t = u - static_cast<double>(i), t2 = t * t, t3 = t2 * t;
+        w[0] = 0.5 * (-t + 2 * t2 - t3);
+        w[1] = 1 - 2.5 * t2 + 1.5 * t3;
+        w[2] = 0.5 * (t + 4 * t2 - 3 * t3);
+        w[3] = 0.5 * (-t2 + t3);
+        if (i == 0) {  // p0 = 2 p1 - p2
+            w[1] += 2 * w[0];
+            w[2] -= w[0];
+            w[0] = 0;
+        }
+        if (i + 2 >= n) {  // p3 = 2 p2 - p1
+            w[2] += 2 * w[3];
+            w[1] -= w[3];
+            w[3] = 0;
+        }
+    }
+
     static double catmull_rom(const std::vector<double>& v, double u) {
         const std::size_t n = v.size();
         if (n == 1) return v[0];
@@ -200,18 +354,12 @@ private:
         const std::size_t dofs = clip.dof_count();
         const cycle_velocities<double>& vel = cr.velocities;
         const double t0 = cr.cycle.t0, T = cr.cycle.period();
-        const int root = [&] {
-            for (int j = 0; j < sk.joint_count(); ++j)
-                if (sk.parent(j) < 0) return j;
-            return -1;
-        }();
-        if (root < 0) return make_error(error_code::invalid_argument, "skeleton has no root joint", name);
-        std::array<int, 3> pos_dofs{}, rot_dofs{};
-        for (int a = 0; a < 3; ++a) pos_dofs[static_cast<std::size_t>(a)] = sk.position_dof(root, a);
-        if (sk.rotation_count(root) != 3 || pos_dofs[0] < 0 || pos_dofs[1] < 0 || pos_dofs[2] < 0)
-            return make_error(error_code::unsupported,
-                              "the root joint '" + sk.name(root) + "' needs 3 position and 3 rotation channels", name);
-        for (int i = 0; i < 3; ++i) rot_dofs[static_cast<std::size_t>(i)] = sk.rotation_dof(root, i);
+        auto motion_root = find_motion_root(sk, name);
+        if (!motion_root) return motion_root.err();
+        const motion_root_info& mr = *motion_root;
+        const int root = mr.pelvis;
+        const std::array<int, 3>& pos_dofs = mr.position_dofs;
+        const std::array<int, 3>& rot_dofs = mr.rotation_dofs;
         const std::size_t Nu = static_cast<std::size_t>(N);
 
         // Resampled DOF rows at t_n.
@@ -267,10 +415,42 @@ private:
             return g;
         };
         const Eigen::Matrix3d F = sk.file_to_world();
-        auto pelvis_world = [&](const std::vector<double>& row, Eigen::Vector3d& p, Eigen::Quaterniond& q) {
-            const span<const double> r(row);
-            p = F * joint_local_translation<double>(sk, root, r);
-            q = Eigen::Quaterniond(F * joint_local_rotation<double>(sk, root, r));
+        // The pelvis world transform at every frame: forward kinematics through its ancestors (the carriers as
+        // recorded). Between frames it is interpolated as a rigid transform, which no rigid motion of the whole clip
+        // changes (interpolating its Euler channels would): the position by Catmull-Rom per component, the rotation
+        // by Catmull-Rom of the rotation vectors log(R_i^T R_k) of the four frames around t, relative to frame i.
+        const std::size_t frames = clip.frame_count();
+        std::vector<Eigen::Vector3d> frame_p(frames);
+        std::vector<Eigen::Matrix3d> frame_r(frames);
+        for (std::size_t f = 0; f < frames; ++f) {
+            const span<const double> r = clip.frame(f);
+            Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
+            Eigen::Vector3d t = Eigen::Vector3d::Zero();
+            for (int j : mr.chain) {  // the file's root first, the pelvis last
+                t += R * joint_local_translation<double>(sk, j, r);
+                R = R * joint_local_rotation<double>(sk, j, r);
+            }
+            frame_p[f] = F * t;
+            frame_r[f] = F * R;
+        }
+        auto pelvis_at = [&](double t, Eigen::Vector3d& p, Eigen::Quaterniond& q) {
+            std::size_t i = 0;
+            std::array<double, 4> w{};
+            catmull_rom_weights(frames, (t - tr.first_time) / tr.frame_time, i, w);
+            // Frames i - 1 .. i + 2 (clamped to the clip; the weights already fold the end extrapolation in).
+            p = Eigen::Vector3d::Zero();
+            Eigen::Vector3d rv = Eigen::Vector3d::Zero();
+            for (std::size_t k = 0; k < 4; ++k) {
+                if (w[k] == 0) continue;
+                const std::size_t f = std::min(frames - 1, i + k > 0 ? i + k - 1 : 0);
+                p += w[k] * frame_p[f];
+                const Eigen::AngleAxisd d(frame_r[i].transpose() * frame_r[f]);
+                rv += w[k] * d.angle() * d.axis();
+            }
+            const double a = rv.norm();
+            const Eigen::Matrix3d R =
+                a > 0 ? Eigen::Matrix3d(frame_r[i] * Eigen::AngleAxisd(a, rv / a).toRotationMatrix()) : frame_r[i];
+            q = Eigen::Quaterniond(R);
         };
         if (!m_started) {
             // B = mean pelvis orientation in the moving frame over this (the first) cycle.
@@ -279,7 +459,7 @@ private:
             for (std::size_t n = 0; n < Nu; ++n) {
                 Eigen::Vector3d p;
                 Eigen::Quaterniond q;
-                pelvis_world(rows[n], p, q);
+                pelvis_at(times[n], p, q);
                 const ground_pose<double> g = frame_at_t(times[n]);
                 Eigen::Quaterniond e = Eigen::Quaterniond(Eigen::AngleAxisd(-g.theta, Eigen::Vector3d::UnitZ())) * q;
                 if (n == 0) first = e;
@@ -291,10 +471,10 @@ private:
             m_base = b;
         }
         // Residual rows (6 values per sample) at t_n and at t1.
-        auto residual = [&](const std::vector<double>& row, double t) {
+        auto residual = [&](double t) {
             Eigen::Vector3d p;
             Eigen::Quaterniond q;
-            pelvis_world(row, p, q);
+            pelvis_at(t, p, q);
             ground_pose<double> g = frame_at_t(t);
             g.theta = wrap_angle(g.theta);
             return residual_from_root<double>(g, p, q, m_base);
@@ -305,6 +485,7 @@ private:
             const int di = static_cast<int>(d);
             if (std::find(pos_dofs.begin(), pos_dofs.end(), di) != pos_dofs.end()) continue;
             if (std::find(rot_dofs.begin(), rot_dofs.end(), di) != rot_dofs.end()) continue;
+            if (std::find(mr.carrier_dofs.begin(), mr.carrier_dofs.end(), di) != mr.carrier_dofs.end()) continue;
             joint_dofs.push_back(di);
         }
         const std::size_t C = root_residual_channels + joint_dofs.size();
@@ -312,11 +493,11 @@ private:
         std::vector<double> col_end(C);
         std::vector<char> col_rot(C, 0);
         for (std::size_t n = 0; n < Nu; ++n) {
-            const auto r = residual(rows[n], times[n]);
+            const auto r = residual(times[n]);
             for (std::size_t k = 0; k < 6; ++k) col[k][n] = r[k];
         }
         {
-            const auto r = residual(end_row, t0 + T);
+            const auto r = residual(t0 + T);
             for (std::size_t k = 0; k < 6; ++k) col_end[k] = r[k];
         }
         for (std::size_t k = 3; k < 6; ++k) col_rot[k] = 1;
@@ -337,9 +518,18 @@ private:
             m_reference = sk;
             m_reference_name = name;
             m_data.skeleton = library_skeleton::from(sk);
+            m_data.root_joint = root;
             m_data.root_position_dofs = pos_dofs;
             m_data.root_rotation_dofs = rot_dofs;
             m_data.root_rotation_order = sk.rotation_order(root);
+            m_data.carrier_dofs = mr.carrier_dofs;
+            m_data.carrier_values.clear();
+            for (double v : mr.carrier_values) m_data.carrier_values.push_back(static_cast<Scalar>(v));
+            const Eigen::Quaterniond cq(mr.carrier_rotation);
+            m_data.carrier_rotation = {{static_cast<Scalar>(cq.w()), static_cast<Scalar>(cq.x()), static_cast<Scalar>(cq.y()),
+                                        static_cast<Scalar>(cq.z())}};
+            for (std::size_t a = 0; a < 3; ++a)
+                m_data.carrier_position[a] = static_cast<Scalar>(mr.carrier_position[static_cast<Eigen::Index>(a)]);
             const Eigen::Quaterniond f(F);
             m_data.file_to_world = {{static_cast<Scalar>(f.w()), static_cast<Scalar>(f.x()), static_cast<Scalar>(f.y()),
                                      static_cast<Scalar>(f.z())}};
@@ -468,8 +658,15 @@ private:
         return out;
     }
 
+    static std::string fmt3(double x) {
+        char b[32];
+        std::snprintf(b, sizeof b, "%.3f", x);
+        return b;
+    }
+
     static constexpr double two_pi = 6.28318530717958647692528676655900577;
     builder_options m_opt;
+    std::vector<std::string> m_warnings;
     motion_library_data<Scalar> m_data;
     bool m_started = false;
     skeleton m_reference;
