@@ -34,7 +34,7 @@ TEST_CASE("loco build --synthetic, loco info (with the SVG), --emit-header") {
         MESSAGE("SKIPPED: the loco tool is not built");
         return;
     }
-    const loco_test::tool_run b = loco_test::run_tool("build -o test_cmd_offline.lib --synthetic --emit-header test_cmd_offline_lib.hpp --namespace my_lib");
+    const loco_test::tool_run b = loco_test::run_tool("build -o test_cmd_offline.lib --synthetic --mirror off --emit-header test_cmd_offline_lib.hpp --namespace my_lib");
     REQUIRE(b.status == 0);
     REQUIRE(b.lines.size() == 68);
     for (const char* k : {"sample", "name", "file", "t0", "t1", "period", "v", "omega", "v_lateral", "v_forward", "backward",

@@ -6,6 +6,7 @@
 #include <loco/io/svg.hpp>
 #include <loco/offline/cycle.hpp>
 #include <loco/offline/library_builder.hpp>
+#include <loco/offline/mirror.hpp>
 #include <loco/offline/synthetic_library.hpp>
 #include <loco/runtime/control_space.hpp>
 #include <loco/runtime/motion_library.hpp>
@@ -14,6 +15,7 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <set>
 #include <string>
 #include <unistd.h>
@@ -51,6 +53,10 @@ const char* const k_build_help =
     "  --synthetic      use the SYNTHETIC walker's 68 clips (procedural motion, not motion capture)\n"
     "  --harmonics K    Fourier harmonics per channel (default 8)\n"
     "  --all-cycles     one sample per complete cycle of each clip; --cycle regular|turning as for analyze\n"
+    "  --mirror M       on (default): each clip's left/right mirror is also a sample, named \"<clip> (mirror)\"\n"
+    "                   (omega and v_lateral change sign); off: the clips only\n"
+    "  --mirror-map F   left/right joint pairs, \"left right\" names per line ('#' comments), where names do not\n"
+    "                   say it (Left/Right, _L/_R, L/R prefixes and the semantic map are recognised)\n"
     "  --scalar S       double (default) or float coefficients\n"
     "  --emit-header H  also write a C++ header with the library as constexpr data (namespace --namespace NS,\n"
     "                   default loco_library); include it and call NS::make_library(), no file I/O needed\n"
@@ -200,9 +206,60 @@ void print_rows(const std::vector<off::sample_report>& reps, const std::vector<s
     }
 }
 
+// The left/right mirror of a clip (offline/mirror.hpp), added as the sample(s) "<name> (mirror)".
+struct mirror_setting {
+    bool on = true;
+    std::vector<off::mirror_pair> pairs;  // from --mirror-map
+    std::string pairs_file;
+};
+
+template <class Scalar>
+loco::result<std::vector<off::sample_report>> add_mirror(off::library_builder<Scalar>& b, const off::builder_clip& in,
+                                                        const mirror_setting& ms) {
+    auto map = off::make_mirror_map(in.clip->skeleton, ms.pairs, ms.pairs_file.empty() ? in.name : ms.pairs_file);
+    if (!map) return map.err();
+    auto mirrored = off::mirror_clip(*in.clip, *map, in.name);
+    if (!mirrored) return mirrored.err();
+    off::builder_clip m = in;
+    m.name = in.name + " (mirror)";
+    m.clip = &mirrored.value();
+    return b.add(m);
+}
+
+// The synthetic walker's default set, each clip followed by its mirror (build_synthetic_library without mirrors).
+template <class Scalar>
+loco::result<loco::motion_library<Scalar>> build_synthetic_mirrored(
+    off::builder_options bo, const mirror_setting& ms, std::vector<off::sample_report>& reps,
+    const std::function<void(std::size_t, std::size_t, const std::string&)>& progress) {
+    if (bo.description.empty())
+        bo.description = std::string(off::synthetic_library_description()) + "; each with its left/right mirror";
+    off::library_builder<Scalar> b(bo);
+    const std::vector<off::synthetic_spec> specs = off::default_synthetic_set();
+    for (std::size_t i = 0; i < specs.size(); ++i) {
+        progress(i, specs.size(), specs[i].name);
+        auto c = off::synthesize_walk(specs[i].command, specs[i].name);
+        if (!c) return c.err();
+        off::builder_clip in;
+        in.name = specs[i].name;
+        in.clip = &c->clip;
+        if (c->standing) {  // no gait events: one nominal period from t = 0
+            in.has_cycle = true;
+            in.t0 = 0;
+            in.t1 = c->period;
+        }
+        for (int pass = 0; pass < 2; ++pass) {
+            auto r = pass == 0 ? b.add(in) : add_mirror(b, in, ms);
+            if (!r) return r.err();
+            reps.insert(reps.end(), r->begin(), r->end());
+        }
+    }
+    progress(specs.size(), specs.size(), {});
+    return b.finish();
+}
+
 template <class Scalar>
 int build_and_save(loco_cli::args& a, const off::builder_options& bo, bool synthetic,
-                   const loco::bvh_read_options& ropt) {
+                   const loco::bvh_read_options& ropt, const mirror_setting& ms) {
     const bool tty = isatty(fileno(stderr)) != 0;
     auto progress = [&](std::size_t done, std::size_t total, const std::string& name) {
         if (!tty) return;
@@ -216,7 +273,8 @@ int build_and_save(loco_cli::args& a, const off::builder_options& bo, bool synth
     std::vector<std::string> files;
     loco::result<loco::motion_library<Scalar>> lib = loco::make_error(loco::error_code::invalid_argument, "nothing built");
     if (synthetic) {
-        lib = off::build_synthetic_library<Scalar>(bo, &reps, progress);
+        lib = ms.on ? build_synthetic_mirrored<Scalar>(bo, ms, reps, progress)
+                    : off::build_synthetic_library<Scalar>(bo, &reps, progress);
         files.assign(reps.size(), "(synthetic)");
     } else {
         off::library_builder<Scalar> b(bo);
@@ -244,6 +302,18 @@ int build_and_save(loco_cli::args& a, const off::builder_options& bo, bool synth
             for (auto& s : *r) {
                 reps.push_back(std::move(s));
                 files.push_back(file);
+            }
+            if (ms.on) {
+                auto m = add_mirror(b, in, ms);
+                if (!m) {
+                    progress(n, n, {});
+                    std::fprintf(stderr, "loco build: %s (or --mirror off)\n", m.err().to_string().c_str());
+                    return loco_cli::exit_failure;
+                }
+                for (auto& s : *m) {
+                    reps.push_back(std::move(s));
+                    files.push_back(file);
+                }
             }
         }
         progress(n, n, {});
@@ -275,7 +345,7 @@ int build_and_save(loco_cli::args& a, const off::builder_options& bo, bool synth
 int run_build(int argc, char** argv) {
     loco_cli::args a = loco_cli::parse_args(argc, argv,
                                             {"-o", "--harmonics", "--cycle", "--scalar", "--emit-header", "--namespace",
-                                             "--units", "--tpose"},
+                                             "--units", "--tpose", "--mirror", "--mirror-map"},
                                             {"--synthetic", "--all-cycles"});
     if (!a.error.empty()) return loco_cli::usage_error("build", a.error);
     if (!a.has("-o")) return loco_cli::usage_error("build", "-o LIB is required");
@@ -293,9 +363,19 @@ int run_build(int argc, char** argv) {
     loco::bvh_read_options ropt;
     if (!cycle_choice(a, bo.choice, err) || !read_options(a, "build", ropt, err)) return loco_cli::usage_error("build", err);
     if (!synthetic) bo.description = "built by loco build from " + std::to_string(a.positional.size()) + " BVH clip(s)";
+    mirror_setting ms;
+    const std::string mirror = a.get("--mirror", "on");
+    if (mirror != "on" && mirror != "off") return loco_cli::usage_error("build", "--mirror must be on or off");
+    ms.on = mirror == "on";
+    if (a.has("--mirror-map")) {
+        ms.pairs_file = a.get("--mirror-map");
+        auto pairs = off::read_mirror_pairs(ms.pairs_file);
+        if (!pairs) return loco_cli::usage_error("build", pairs.err().to_string());
+        ms.pairs = std::move(*pairs);
+    }
     const std::string scalar = a.get("--scalar", "double");
-    if (scalar == "double") return build_and_save<double>(a, bo, synthetic, ropt);
-    if (scalar == "float") return build_and_save<float>(a, bo, synthetic, ropt);
+    if (scalar == "double") return build_and_save<double>(a, bo, synthetic, ropt, ms);
+    if (scalar == "float") return build_and_save<float>(a, bo, synthetic, ropt, ms);
     return loco_cli::usage_error("build", "--scalar must be float or double");
 }
 
