@@ -26,20 +26,31 @@
 // Rest of a left/right symmetric pose facing +x. Such a pose is not in the file (Bandai's rest pose is not a T-pose:
 // its joint orientations are in the channels), so L_j is found as follows:
 //   - joints above the pelvis (carrier roots on the ground) and roots: L_j = F^T M F, the world reflection;
-//   - an estimate L0_j from the clip's mean pose seen from the body (mean of H_f^T W_j(f) over the frames, H_f the
-//     heading frame of the hips at frame f), which is nearly symmetric;
+//   - an estimate L0_j from the clip's mean pose seen from the body: the mean over the frames of H_f^T W_j(f), with
+//     H_f the heading frame (x forward, y left, z up) of the hips for the pelvis and legs, of the shoulders for the
+//     chest and everything above it, and of their bisector for the spine between (so that a torso twisted on the
+//     pelvis, as in diagonal steps, still looks symmetric);
 //   - made exact with the offsets: a joint on the sagittal plane reflects across a plane with normal n, parallel to
 //     o_c - o_pi(c) for a pair of children, else perpendicular to its children on the plane (n from L0 otherwise);
 //     a paired joint maps its children's offsets onto its partner's children's (orthogonal Procrustes with det -1;
 //     with one child, the shortest rotation applied to L0; with none, L0);
 //   - snapped to the nearest signed permutation matrix (or axis normal) that satisfies the same offsets, when one is
 //     within k_mirror_snap_deg: exporters' local axes are axis-aligned (CMU, Bandai's Maya-style mirrored frames),
-//     so the reflection is then exact and the same for every clip of the skeleton.
-// Offsets that do not mirror (|L_p o_j - o_pi(j)| > tolerance on axes without position channels) are an error
-// naming the joint: the skeleton is not left/right symmetric, or a pair is wrong.
+//     so the reflection is then exact and the same for every clip of the skeleton. With local frames that are not
+//     axis-aligned, what the offsets leave free (the twist of a joint about its only bone, the plane of the spine)
+//     comes from the mean pose: within a degree on a straight walk, about 10 degrees on a curve with drift.
+// Offsets that do not mirror (|L_p^T o_pi(j) - o_j| > tolerance on an axis without a position channel) are an error
+// naming the joint: the skeleton is not left/right symmetric, or a pair is wrong. (When no reflection fits a joint's
+// offsets, the nearest axis-aligned one is kept so that the message names the pair that does not mirror.)
 // Angles: R'_j is decomposed in j's own rotation order, on the Euler solution and 2 pi branch nearest the previous
 // mirrored frame (the first frame: nearest j's own values), so the mirrored channels are continuous. A joint with
 // fewer than three rotation channels must be able to hold its mirrored rotation (else an error naming it).
+//
+// In a library (loco build), the mirrored clip is analysed as a clip of its own: its cycles start at its own left
+// toe-offs, which are the original's right toe-offs, so a mirrored cycle is the mirror of the original's window from
+// a right toe-off to the next, half a cycle after the original's cycle. Over one window the mirror measures exactly
+// the opposite omega and v_lateral; on a clip whose velocities change (veers, 90-degree turns), the mirrored
+// samples are therefore not the mirror images of the original samples' velocity points.
 #ifndef LOCO_OFFLINE_MIRROR_HPP
 #define LOCO_OFFLINE_MIRROR_HPP
 
