@@ -449,15 +449,22 @@ TEST_CASE("mirror: errors name the joint (asymmetric skeleton, channels that can
     }
 }
 
-TEST_CASE("mirror: the shared real clips (CMU-16 veer left, Bandai turns and diagonals)") {
+TEST_CASE("mirror: the shared real clips (CMU-16 veer left in both skeletons, Bandai turns and diagonals)") {
     LOCO_REQUIRE_MOCAP(dir);
+    // The cgspeed skeleton is the CMU subject's own: its offsets miss their mirror images by up to 1.7 cm (the
+    // retargeted CMU-16 skeleton is symmetric; Bandai's position channels are mirrored as they are), which moves
+    // the mirror's joints by up to 3 cm from the mirror images and turns its shoulder line by about a degree
+    // (v_lateral 0.02 m/s off at 0.9 m/s).
     struct real_clip {
         const char* path;
         double min_abs_omega;  // of the most turning cycle (rad/s): the clip turns
+        double position_tol;   // m
+        double lateral_tol;    // m/s, beside 2 %
     };
-    const real_clip clips[] = {{"cmu16_retarget30/16_11_walk_veer_left.bvh", 0.2},
-                               {"bandai/dataset-2_walk-turn-left_normal_003.bvh", 0.3},
-                               {"bandai/dataset-1_walk-left_normal_001.bvh", 0.0}};
+    const real_clip clips[] = {{"cmu16_retarget30/16_11_walk_veer_left.bvh", 0.2, 0.005, 0.005},
+                               {"cmu_cgspeed/16_11.bvh", 0.2, 0.03, 0.025},
+                               {"bandai/dataset-2_walk-turn-left_normal_003.bvh", 0.3, 0.005, 0.005},
+                               {"bandai/dataset-1_walk-left_normal_001.bvh", 0.0, 0.005, 0.005}};
     const Eigen::Matrix3d M = Eigen::Vector3d(1, -1, 1).asDiagonal();
     for (const real_clip& rc : clips) {
         const std::string path = dir + "/" + rc.path;
@@ -484,7 +491,18 @@ TEST_CASE("mirror: the shared real clips (CMU-16 veer left, Bandai turns and dia
                                              M * w[static_cast<std::size_t>(map->partner[static_cast<std::size_t>(j)])].translation())
                                                 .norm());
         }
-        CHECK(pos_err < 0.005);
+        double asymmetry = 0;  // largest |L_p^T o_pi(j) - o_j| (the mirror's own check)
+        auto refl = off::find_mirror_reflections(*clip, *map);
+        REQUIRE(refl.ok());
+        for (int j = 0; j < clip->skeleton.joint_count(); ++j) {
+            if (clip->skeleton.has_position_channels(j)) continue;
+            const int k = map->partner[static_cast<std::size_t>(j)];
+            asymmetry = std::max(asymmetry, (refl->parent_of(clip->skeleton, j).transpose() * clip->skeleton.offset(k) -
+                                             clip->skeleton.offset(j)).norm());
+        }
+        MESSAGE("skeleton asymmetry: " << asymmetry * 1000 << " mm");
+        CHECK(pos_err < rc.position_tol);
+        MESSAGE("positions vs the mirror images of the partners': max " << pos_err * 1000 << " mm");
         off::analysis_options all;
         all.all_cycles = true;
         auto a = off::analyze_clip(*clip, "original", 0, all);
@@ -499,7 +517,7 @@ TEST_CASE("mirror: the shared real clips (CMU-16 veer left, Bandai turns and dia
             REQUIRE(o.ok());
             // Same window: omega and v_lateral change sign, |omega| within 2 % (exact up to the asymmetry).
             CHECK(mir_close(c.velocities.omega, -o->omega, 0.02, 0.005));
-            CHECK(mir_close(c.velocities.v_lateral, -o->v_lateral, 0.02, 0.005));
+            CHECK(mir_close(c.velocities.v_lateral, -o->v_lateral, 0.02, rc.lateral_tol));
             CHECK(mir_close(c.velocities.v, o->v, 0.02, 0.0));
             MESSAGE("cycle [" << c.cycle.t0 << ", " << c.cycle.t1 << "]: original (v, omega, v_l) = (" << o->v << ", "
                               << o->omega << ", " << o->v_lateral << "), mirror (" << c.velocities.v << ", "
