@@ -451,10 +451,10 @@ TEST_CASE("mirror: errors name the joint (asymmetric skeleton, channels that can
 
 TEST_CASE("mirror: the shared real clips (CMU-16 veer left in both skeletons, Bandai turns and diagonals)") {
     LOCO_REQUIRE_MOCAP(dir);
-    // The cgspeed skeleton is the CMU subject's own: its offsets miss their mirror images by up to 1.7 cm (the
+    // The cgspeed skeleton is the CMU subject's own: its offsets miss their mirror images by up to 1.6 cm (the
     // retargeted CMU-16 skeleton is symmetric; Bandai's position channels are mirrored as they are), which moves
-    // the mirror's joints by up to 3 cm from the mirror images and turns its shoulder line by about a degree
-    // (v_lateral 0.02 m/s off at 0.9 m/s).
+    // the mirror's joints by up to 2.5 cm from the mirror images (the spine's joints lie off the plane) and its
+    // measured v_lateral by up to 0.006 m/s.
     struct real_clip {
         const char* path;
         double min_abs_omega;  // of the most turning cycle (rad/s): the clip turns
@@ -462,14 +462,14 @@ TEST_CASE("mirror: the shared real clips (CMU-16 veer left in both skeletons, Ba
         double lateral_tol;    // m/s, beside 2 %
     };
     const real_clip clips[] = {{"cmu16_retarget30/16_11_walk_veer_left.bvh", 0.2, 0.005, 0.005},
-                               {"cmu_cgspeed/16_11.bvh", 0.2, 0.03, 0.025},
+                               {"cmu_cgspeed/16_11.bvh", 0.2, 0.03, 0.01},
                                {"bandai/dataset-2_walk-turn-left_normal_003.bvh", 0.3, 0.005, 0.005},
                                {"bandai/dataset-1_walk-left_normal_001.bvh", 0.0, 0.005, 0.005}};
     const Eigen::Matrix3d M = Eigen::Vector3d(1, -1, 1).asDiagonal();
     for (const real_clip& rc : clips) {
         const std::string path = dir + "/" + rc.path;
         CAPTURE(path);
-        if (!loco_test::is_directory(path.substr(0, path.rfind('/')))) {
+        if (!std::ifstream(path).good()) {
             MESSAGE("SKIPPED: " << path << " not found");
             continue;
         }

@@ -36,7 +36,9 @@
 //     with one child, the shortest rotation applied to L0; with none, L0);
 //   - snapped to the nearest signed permutation matrix (or axis normal) that satisfies the same offsets, when one is
 //     within k_mirror_snap_deg: exporters' local axes are axis-aligned (CMU, Bandai's Maya-style mirrored frames),
-//     so the reflection is then exact and the same for every clip of the skeleton. With local frames that are not
+//     so the reflection is then exact and the same for every clip of the skeleton. (A paired joint with one bone
+//     keeps that bone exactly on its partner's: on a slightly asymmetric skeleton the snapped reflection is turned
+//     by the small angle between the two bones.) With local frames that are not
 //     axis-aligned, what the offsets leave free (the twist of a joint about its only bone, the plane of the spine)
 //     comes from the mean pose: within a degree on a straight walk, about 10 degrees on a curve with drift.
 // Offsets that do not mirror (|L_p^T o_pi(j) - o_j| > tolerance on an axis without a position channel) are an error
@@ -542,28 +544,33 @@ inline result<mirror_reflections> find_mirror_reflections(const motion_clip& cli
             }
         } else {
             const int rank = detail::mirror_rank(a);
-            if (rank >= 2) {
-                l = detail::mirror_procrustes(a, b);
-            } else if (rank == 1) {
-                Eigen::Vector3d u = Eigen::Vector3d::Zero(), v = Eigen::Vector3d::Zero();
-                for (std::size_t i = 0; i < a.size(); ++i) {
-                    const double sg = u.dot(a[i]) < 0 ? -1.0 : 1.0;
-                    u += sg * a[i];
-                    v += sg * b[i];
-                }
-                l = rotation_between<double>(l0 * u, v).toRotationMatrix() * l0;
-            } else {
-                l = l0;
+            Eigen::Vector3d u = Eigen::Vector3d::Zero(), v = Eigen::Vector3d::Zero();  // the bone and its partner
+            for (std::size_t i = 0; i < a.size(); ++i) {
+                const double sg = u.dot(a[i]) < 0 ? -1.0 : 1.0;
+                u += sg * a[i];
+                v += sg * b[i];
             }
+            if (rank >= 2) l = detail::mirror_procrustes(a, b);
+            else if (rank == 1) l = rotation_between<double>(l0 * u, v).toRotationMatrix() * l0;
+            else l = l0;
+            // What the offsets leave free (the twist about a single bone; everything without children) is snapped
+            // to the nearest signed permutation that fits the offsets. A single bone is then turned onto its
+            // partner exactly (a no-op on a symmetric skeleton), so that the mirror's joints land on the mirror
+            // images also where the left and right bones differ slightly (the CMU subjects' own skeletons).
             double best = snap;
             const Eigen::Matrix3d cont = l;
             const bool fits = detail::mirror_max_residual(cont, a, b) <= tol;
+            const Eigen::Matrix3d* snapped = nullptr;
             for (const auto& p : perms) {
                 const double ang = detail::mirror_angle_between(p, cont);
                 if (ang < best && (!fits || detail::mirror_max_residual(p, a, b) <= tol)) {
                     best = ang;
-                    l = p;
+                    snapped = &p;
                 }
+            }
+            if (snapped) {
+                if (rank == 1) l = rotation_between<double>(*snapped * u, v).toRotationMatrix() * *snapped;
+                else if (rank == 0 || !fits || detail::mirror_max_residual(*snapped, a, b) <= 1e-9) l = *snapped;
             }
         }
         out.local[static_cast<std::size_t>(j)] = l;
