@@ -1,9 +1,11 @@
 #!/usr/bin/env bash
-# glTF output checked by real readers. Installs what it needs (Debian: libtinygltf-dev, nodejs and npm when missing;
-# npm: the Khronos glTF-Validator pinned by tests/gltf/package-lock.json), builds the glTF tests and the tool, runs the
-# tests (the tinygltf read-back compares joint positions with loco's forward kinematics), has the tool write glTF
-# from synth (including a 10-minute recording at 60 fps), follow, goal and demo, then runs the validator on every
-# .glb / .gltf written: 0 errors and 0 warnings required (the validator's report is printed for a file that fails).
+# glTF output checked by real readers. Installs what it needs (Debian: libtinygltf-dev, chromium, nodejs and npm when
+# missing; npm, pinned by tests/gltf/package-lock.json: the Khronos glTF-Validator, playwright-core and pngjs), builds
+# the glTF tests and the tool, runs the tests (the tinygltf read-back compares joint positions with loco's forward
+# kinematics), has the tool write glTF from synth (including a 10-minute recording at 60 fps), follow, goal and demo,
+# runs the validator on every .glb / .gltf written (0 errors and 0 warnings required; the validator's report is
+# printed for a file that fails), then loads the viewer pages (demo's corridor.html, `loco view` of a .gltf) in
+# headless Chromium: no console error, and two screenshots 2 s apart differ where the walkers are.
 set -eu
 cd "$(dirname "$0")/../.."
 ROOT=$(pwd)
@@ -13,6 +15,7 @@ OUT="$B/out"
 missing=()
 dpkg-query -W -f='${Status}' libtinygltf-dev 2>/dev/null | grep -q "install ok installed" || missing+=(libtinygltf-dev)
 command -v node >/dev/null || missing+=(nodejs)
+[ -x /usr/lib/chromium/chromium ] || command -v chromium >/dev/null || missing+=(chromium)
 command -v npm >/dev/null || missing+=(npm)
 if [ ${#missing[@]} -gt 0 ]; then
     echo "installing: ${missing[*]}"
@@ -25,11 +28,12 @@ fi
 cmake -S . -B "$B" -DCMAKE_BUILD_TYPE=Release -DLOCO_WERROR=ON -DLOCO_BUILD_BENCHMARKS=OFF -DLOCO_BUILD_EXAMPLES=OFF \
     -DLOCO_BUILD_TESTS=ON -DLOCO_BUILD_TOOLS=ON -DLOCO_HEADER_CHECK=OFF -DLOCO_TEST_UNITY_BUILD=OFF >/dev/null
 grep -q '^TinyGLTF_DIR:PATH=.*-NOTFOUND' "$B/CMakeCache.txt" && { echo "gltf.sh: CMake did not find tinygltf"; exit 1; }
-cmake --build "$B" -j "${JOBS:-2}" --target loco_tool loco_test_io_gltf loco_test_io_gltf_tinygltf loco_test_tool_gltf
+cmake --build "$B" -j "${JOBS:-2}" --target loco_tool loco_test_io_gltf loco_test_io_gltf_tinygltf loco_test_io_gltf_viewer \
+    loco_test_tool_gltf
 
 rm -rf "$OUT"
 mkdir -p "$OUT"
-LOCO_GLTF_OUT_DIR="$OUT" ctest --test-dir "$B" -R '^(io\.gltf|io\.gltf_tinygltf|tool\.gltf)$' --output-on-failure --no-tests=error
+LOCO_GLTF_OUT_DIR="$OUT" ctest --test-dir "$B" -R '^(io\.gltf|io\.gltf_tinygltf|io\.gltf_viewer|tool\.gltf)$' --output-on-failure --no-tests=error
 
 # The tool's own outputs.
 LOCO="$B/tools/loco"
@@ -43,8 +47,13 @@ printf 'straight 2 1.0\narc 1.5 90d 1.0\nside 0.5 0.3\nstraight 1 1.2\n' > "$T/p
 "$LOCO" follow "$T/synthetic.loco" --path "$T/path.txt" -o "$T/follow.glb" >/dev/null
 "$LOCO" goal "$T/synthetic.loco" 0 0 0 4 -2 -0.4636476090008061 -o "$T/goal.gltf" >/dev/null
 "$LOCO" demo --out "$T/demo" >/dev/null
-for f in synth_10min_60fps.glb synth.gltf synth.bin follow.glb goal.gltf goal.bin demo/corridor.glb; do
+"$LOCO" view "$T/goal.gltf" -o "$T/goal.html" >/dev/null
+for f in synth_10min_60fps.glb synth.gltf synth.bin follow.glb goal.gltf goal.html goal.bin demo/corridor.glb demo/corridor.html; do
     [ -s "$T/$f" ] || { echo "gltf.sh: the tool did not write $T/$f"; exit 1; }
 done
 
 node tests/gltf/validate.js "$OUT"
+
+# The viewer pages in headless Chromium (screenshots kept in $OUT/screens).
+node tests/gltf/view_test.js "$T/demo/corridor.html" "$OUT/screens/corridor"
+node tests/gltf/view_test.js "$T/goal.html" "$OUT/screens/goal"

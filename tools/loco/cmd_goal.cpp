@@ -6,6 +6,7 @@
 #include "cli.hpp"
 
 #include <loco/core/angle.hpp>
+#include <loco/io/gltf.hpp>
 #include <loco/io/library_io.hpp>
 #include <loco/io/motion_output.hpp>
 #include <loco/io/svg.hpp>
@@ -269,7 +270,11 @@ int run_goal(const goal_args& a) {
     const bool reached = err_pos <= k_position_goal && err_heading <= k_heading_goal;
 
     // Outputs.
-    if (auto w = loco::write_recording_bvh(a.out, rec, lib); !w) {
+    loco::gltf_options go;  // OUT.glb / OUT.gltf: glTF 2.0 on a floor; anything else: BVH
+    go.boxes = loco::gltf_stage<Scalar>({&rec});
+    if (auto w = loco::is_gltf_path(a.out) ? loco::write_recording_gltf(a.out, {&rec}, lib, go)
+                                           : loco::write_recording_bvh(a.out, rec, lib);
+        !w) {
         std::fprintf(stderr, "loco goal: %s\n", w.err().to_string().c_str());
         return loco_cli::exit_failure;
     }
@@ -361,14 +366,14 @@ int cmd_goal(int argc, char** argv) {
 
 }  // namespace
 
-LOCO_CLI_COMMAND("goal", "goal LIB x0 y0 theta0 x1 y1 theta1 -o OUT.bvh [--svg S.svg] [--trace T.csv] [--fps F] [--nodes N] [--filter]",
+LOCO_CLI_COMMAND("goal", "goal LIB x0 y0 theta0 x1 y1 theta1 -o OUT.bvh|OUT.glb|OUT.gltf [--svg S.svg] [--trace T.csv] [--fps F] [--nodes N] [--filter]",
                  "plan a human-like walk to a goal pose (Mombaur-Truong-Laumond model) and walk it with the controller\n"
                  "Plans from (x0, y0, theta0) to (x1, y1, theta1) (metres, radians, loco's frame: z up, theta counter-\n"
                  "clockwise from +x) with the optimal-control model of Mombaur, Truong and Laumond (2010) inside the\n"
                  "library's velocity hull, then walks it with the reactive controller following the plan, plus a final\n"
                  "feedback phase so that the executed walk ends at the goal (2 cm, 2 deg).\n"
                  "  LIB            motion library file (loco's library format, float or double)\n"
-                 "  -o OUT.bvh     the animation on the library's skeleton\n"
+                 "  -o OUT         the animation on the library's skeleton: BVH, or glTF 2.0 by extension (.glb; .gltf + .bin)\n"
                  "  --trace T.csv  per-frame trace, same columns as `loco synth` (t,phase,x,y,theta,v,omega,v_lateral,\n"
                  "                 clamped,v_forward,period,status,cell,sample0,weight0,...)\n"
                  "  --svg S.svg    top view: planned path (dashed blue) and executed path (red), headings every 0.5 s\n"

@@ -1,6 +1,8 @@
 // `loco synth`, `loco follow`, `loco demo`, `loco bench-step`: the reactive controller driven from the command line.
 #include "cli.hpp"
 
+#include <loco/io/gltf.hpp>
+#include <loco/io/gltf_viewer.hpp>
 #include <loco/io/library_io.hpp>
 #include <loco/io/motion_output.hpp>
 #include <loco/planning/path.hpp>
@@ -114,8 +116,13 @@ bool write_outputs(const char* cmd, const loco::motion_library<double>& lib, con
                    const std::vector<std::string>& bvh, const std::vector<std::string>& trace, const std::string& svg,
                    const loco::motion_svg_options& svg_opt) {
     for (std::size_t i = 0; i < recs.size(); ++i) {
+        // OUT.glb / OUT.gltf: glTF 2.0 (io/gltf.hpp) on a floor; anything else: BVH.
+        loco::gltf_options go;
+        go.boxes = loco::gltf_stage<double>({recs[i]});
         if (i < bvh.size() && !bvh[i].empty())
-            if (auto r = loco::write_recording_bvh(bvh[i], *recs[i], lib); !r) {
+            if (auto r = loco::is_gltf_path(bvh[i]) ? loco::write_recording_gltf(bvh[i], {recs[i]}, lib, go)
+                                                    : loco::write_recording_bvh(bvh[i], *recs[i], lib);
+                !r) {
                 std::fprintf(stderr, "loco %s: %s\n", cmd, r.err().to_string().c_str());
                 return false;
             }
@@ -382,10 +389,19 @@ int run_demo(int argc, char** argv) {
     if (!write_outputs("demo", lib, {&recs[0], &recs[1]}, {p + "A.bvh", p + "B.bvh"}, {p + "A_trace.csv", p + "B_trace.csv"},
                        p + "corridor.svg", so))
         return loco_cli::exit_failure;
+    loco::gltf_options go;  // both walkers, the corridor's walls and a floor
+    go.boxes = loco::gltf_stage<double>({&recs[0], &recs[1]}, sc.walls);
+    auto walkers = loco::gltf_walkers_of<double>({&recs[0], &recs[1]}, lib);
+    loco::status_result wr = walkers ? loco::write_gltf_file(p + "corridor.glb", walkers.value(), go) : walkers.err();
+    if (wr) wr = loco::write_gltf_viewer(p + "corridor.html", walkers.value(), go, "loco demo: corridor");
+    if (!wr) {
+        std::fprintf(stderr, "loco demo: %s\n", wr.err().to_string().c_str());
+        return loco_cli::exit_failure;
+    }
     std::printf("loco demo: corridor scenario (paper Fig. 12), %zu frames at %g fps per walker\n", recs[0].frame_count(), fps);
     std::printf("library: %s\n", a.has("--library") ? a.get("--library").c_str()
                                                      : "built-in synthetic walker library (procedural motion, NOT motion capture)");
-    for (const char* f : {"A.bvh", "B.bvh", "A_trace.csv", "B_trace.csv", "corridor.svg"}) std::printf("wrote %s%s\n", p.c_str(), f);
+    for (const char* f : {"A.bvh", "B.bvh", "A_trace.csv", "B_trace.csv", "corridor.svg", "corridor.glb", "corridor.html"}) std::printf("wrote %s%s\n", p.c_str(), f);
     return loco_cli::exit_ok;
 }
 
@@ -467,11 +483,12 @@ int run_bench_step(int argc, char** argv) {
 
 }  // namespace
 
-LOCO_CLI_COMMAND("synth", "synth LIB --commands CMD.csv -o OUT.bvh [--fps F] [--duration S] [--trace T.csv] [--svg S.svg]",
+LOCO_CLI_COMMAND("synth", "synth LIB --commands CMD.csv -o OUT.bvh|OUT.glb|OUT.gltf [--fps F] [--duration S] [--trace T.csv] [--svg S.svg]",
                  "synthesize motion from velocity commands with the reactive controller\n"
                  "  CMD.csv: a header row, then rows t,v,omega,v_lateral (s, m/s, rad/s, m/s), each held from its t on;\n"
                  "           v is the tangential speed (v < 0 walks backwards in a library with backward clips)\n"
-                 "  --fps F        frame rate of the controller and of OUT.bvh (default 60)\n"
+                 "  -o OUT         the animation: BVH, or glTF 2.0 by extension (.glb binary; .gltf + .bin) on a floor\n"
+                 "  --fps F        frame rate of the controller and of OUT (default 60)\n"
                  "  --duration S   length in seconds (default: the last row's t + 5)\n"
                  "  --trace T.csv  per-frame trace: t,phase,x,y,theta,v,omega,v_lateral,clamped,v_forward,period,status,cell,\n"
                  "                 sample0,weight0,...,sample3,weight3 (v, omega, v_lateral after the input filter;\n"
@@ -482,7 +499,7 @@ LOCO_CLI_COMMAND("synth", "synth LIB --commands CMD.csv -o OUT.bvh [--fps F] [--
                  "  prints one JSON line: output, frames, fps, final x, y, theta",
                  run_synth);
 
-LOCO_CLI_COMMAND("follow", "follow LIB --path PATH.txt -o OUT.bvh [--fps F] [--trace T.csv] [--svg S.svg] [--start x,y,theta]",
+LOCO_CLI_COMMAND("follow", "follow LIB --path PATH.txt -o OUT.bvh|OUT.glb|OUT.gltf [--fps F] [--trace T.csv] [--svg S.svg] [--start x,y,theta]",
                  "walk a predefined path with feedback (planning/path.hpp)\n"
                  "  PATH.txt: one segment per line ('#' comments; angles in rad, or degrees with a d suffix):\n"
                  "    straight DISTANCE SPEED | arc RADIUS ANGLE SPEED (ANGLE > 0 left) | turn ANGLE RATE |\n"
@@ -497,6 +514,8 @@ LOCO_CLI_COMMAND("demo", "demo [--out DIR] [--library LIB] [--fps F] [--foot-loc
                  "the corridor scenario (paper Fig. 12): A side-steps around B, who turns right out of a side corridor,\n"
                  "  stops to let A pass, and goes on; both synthesized by the controller from their commands\n"
                  "  writes DIR/A.bvh, DIR/B.bvh, DIR/A_trace.csv, DIR/B_trace.csv, DIR/corridor.svg (DIR default loco-demo)\n"
+                 "  and DIR/corridor.glb (glTF 2.0: both walkers, the walls, a floor) with DIR/corridor.html, a viewer page\n"
+                 "  that plays it from the file system (no network)\n"
                  "  --library LIB  use LIB instead of the built-in synthetic walker library\n"
                  "  --foot-lock on|off  hold stance feet with two-bone IK; default on",
                  run_demo);

@@ -549,8 +549,9 @@ inline status_result gltf_write_atomic(const std::string& path, const void* data
     if (!f)
         return make_error(error_code::io_error, std::string("cannot create a file in that folder (") + std::strerror(errno) + ")",
                           path);
-    const bool ok = (size == 0 || std::fwrite(data, 1, size, f) == size) & (std::fclose(f) == 0);
-    if (!ok) {
+    const bool written = size == 0 || std::fwrite(data, 1, size, f) == size;
+    const bool closed = std::fclose(f) == 0;  // always closed, also after a failed write
+    if (!written || !closed) {
         std::remove(tmp.c_str());
         return make_error(error_code::io_error, "write error (disk full?)", path);
     }
