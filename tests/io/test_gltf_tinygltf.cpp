@@ -4,7 +4,7 @@
 // position, mapped back to loco's world (gltf_from_world()^T), must match loco's forward kinematics of the same channel
 // row within 1 mm; each bone's tip must sit on its child joint; key times strictly increasing and equal to the
 // frames' times; rotation keys unit and on the short arc from the previous key. Skeletons: the synthetic walker
-// (recorded by the controller, float and double), and the shared clips' three (CMU cgspeed 31 joints, CMU-16
+// (recorded by the controller, float and double; also with file axes that are not glTF's), and the shared clips' three (CMU cgspeed 31 joints, CMU-16
 // retargeted 19, Bandai 22) straight from their BVH files when the mocap folder is there.
 #include <loco/io/bvh.hpp>
 #include <loco/io/gltf.hpp>
@@ -256,6 +256,18 @@ TEST_CASE("gltf read back by tinygltf: the synthetic walker matches forward kine
             tg_compare(m, tg_walker(b, lib.skeleton().hierarchy));
             CHECK(m.meshes.size() == 4);  // two bodies, the walls, the floor
         }
+    }
+    {
+        // A skeleton whose file axes are not glTF's (file = loco world, z up): the walker's node carries the rotation.
+        const auto a = loco_test::gltf_walk<double>(3.0, 30, "z_up");
+        loco::skeleton z_up = loco_test::gltf_synthetic_library<double>().lib.skeleton().hierarchy;
+        z_up.set_file_to_world(Eigen::Matrix3d::Identity());
+        loco::gltf_walker<double> w = tg_walker(a, z_up);
+        const auto r = loco::write_gltf_file(dir + "/tinygltf_z_up_file_axes.glb", std::vector<loco::gltf_walker<double>>{w});
+        REQUIRE_MESSAGE(r.ok(), r.err().to_string());
+        const tinygltf::Model m = tg_load(dir + "/tinygltf_z_up_file_axes.glb");
+        tg_compare(m, w);
+        CHECK(m.nodes.at(static_cast<std::size_t>(m.scenes.at(0).nodes.at(0))).rotation.size() == 4);
     }
     {
         const auto f = loco_test::gltf_walk<float>(4.0, 50, "float_walker");

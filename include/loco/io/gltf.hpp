@@ -20,10 +20,11 @@
 // carries the constant value (which is the offset, or the position channels where they replace it, as in the Bandai
 // files). A joint's rotation is animated where it varies, static otherwise.
 //
-// Animation. One animation with LINEAR samplers. Key f of a walker is at float(f * frame_time) s, made strictly
-// increasing in float32 (a key that would round onto its predecessor is moved to the next float). Rotations are unit
-// quaternions (x, y, z, w) with the sign of each key chosen so that it is on the short arc from the previous key
-// (q and -q are the same rotation; LINEAR interpolates component-wise, so a sign flip would spin the joint).
+// Animation. One animation with LINEAR samplers. Key f of a walker (its row f; row 0 is the first recorded frame) is
+// at float(f * frame_time) s, made strictly increasing in float32 (a key that would round onto its predecessor is moved
+// to the next float). Rotations are unit quaternions (x, y, z, w) with the sign of each key chosen so that it is on
+// the short arc from the previous key (q and -q are the same rotation, but a reader that interpolates the stored
+// values as they are would turn the joint the long way round between two keys of opposite signs).
 //
 // Body. One bone per parent-child pair (and per end site): an octahedron from the joint to its child, in a child node
 // of the joint (rotation and non-uniform scale place a unit octahedron along the bone), so the body moves with the
