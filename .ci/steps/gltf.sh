@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # glTF output checked by real readers. Installs what it needs (Debian: libtinygltf-dev, chromium, nodejs and npm when
-# missing; npm, pinned by tests/gltf/package-lock.json: the Khronos glTF-Validator, playwright-core and pngjs), builds
-# the glTF tests and the tool, runs the tests (the tinygltf read-back compares joint positions with loco's forward
+# missing; npm, pinned by tests/gltf/package-lock.json: the Khronos glTF-Validator, playwright-core and pngjs), runs
+# the glTF tests of the test build again with their outputs kept (the tinygltf read-back compares joint positions with loco's forward
 # kinematics), has the tool write glTF from synth (including a 10-minute recording at 60 fps), follow, goal and demo,
 # runs the validator on every .glb / .gltf written (0 errors and 0 warnings required; the validator's report is
 # printed for a file that fails), then loads the viewer pages (demo's corridor.html, `loco view` of a .gltf) in
@@ -9,8 +9,6 @@
 set -eu
 cd "$(dirname "$0")/../.."
 ROOT=$(pwd)
-B="$ROOT/build/ci-gltf"
-OUT="$B/out"
 
 missing=()
 dpkg-query -W -f='${Status}' libtinygltf-dev 2>/dev/null | grep -q "install ok installed" || missing+=(libtinygltf-dev)
@@ -24,12 +22,12 @@ if [ ${#missing[@]} -gt 0 ]; then
 fi
 (cd tests/gltf && npm ci --no-audit --no-fund --loglevel=error)
 
-# Each test its own executable (no unity build), so that only the glTF tests are compiled here.
-cmake -S . -B "$B" -DCMAKE_BUILD_TYPE=Release -DLOCO_WERROR=ON -DLOCO_BUILD_BENCHMARKS=OFF -DLOCO_BUILD_EXAMPLES=OFF \
-    -DLOCO_BUILD_TESTS=ON -DLOCO_BUILD_TOOLS=ON -DLOCO_HEADER_CHECK=OFF -DLOCO_TEST_UNITY_BUILD=OFF >/dev/null
+# The tests and the tool of the README's test build (the test preset, which .ci/run builds first; the packages step
+# installs libtinygltf-dev before it is configured, so the tinygltf read-back is part of it).
+B="$ROOT/build/test"
+[ -x "$B/tools/loco" ] || { echo "gltf.sh: build the test preset first (cmake --workflow --preset test)"; exit 1; }
 grep -q '^TinyGLTF_DIR:PATH=.*-NOTFOUND' "$B/CMakeCache.txt" && { echo "gltf.sh: CMake did not find tinygltf"; exit 1; }
-cmake --build "$B" -j "${JOBS:-2}" --target loco_tool loco_test_io_gltf loco_test_io_gltf_tinygltf loco_test_io_gltf_viewer \
-    loco_test_tool_gltf
+OUT="$ROOT/build/ci-gltf/out"
 
 rm -rf "$OUT"
 mkdir -p "$OUT"
