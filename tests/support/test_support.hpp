@@ -56,10 +56,12 @@ struct tool_run {
     std::vector<std::string> lines;
 };
 
-// Runs the loco tool with `args`, a shell fragment (quote paths in it). Requires the tool (see tool_path()).
-inline tool_run run_tool(const std::string& args) {
+// Runs the loco tool with `args`, a shell fragment (quote paths in it), in the folder `dir` when given (else the
+// test's own). Requires the tool (see tool_path()).
+inline tool_run run_tool(const std::string& args, const std::string& dir = {}) {
     tool_run r;
-    const std::string cmd = "'" + tool_path() + "' " + args + " 2>/dev/null";
+    const std::string cmd = (dir.empty() ? std::string() : "cd '" + dir + "' && ") + "'" + tool_path() + "' " + args +
+                            " 2>/dev/null";
     std::FILE* p = ::popen(cmd.c_str(), "r");
     REQUIRE(p != nullptr);
     char buf[4096];

@@ -31,19 +31,7 @@ std::string quality_tmp() {
 
 // Runs the tool inside `dir` (the current folder of the run); stdout captured, stderr discarded.
 loco_test::tool_run quality_run_in(const std::string& dir, const std::string& args) {
-    loco_test::tool_run r;
-    const std::string cmd = "cd '" + dir + "' && '" + loco_test::tool_path() + "' " + args + " 2>/dev/null";
-    std::FILE* p = ::popen(cmd.c_str(), "r");
-    REQUIRE(p != nullptr);
-    char buf[4096];
-    std::size_t n;
-    while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
-    const int st = ::pclose(p);
-    r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-    std::stringstream ss(r.out);
-    std::string line;
-    while (std::getline(ss, line)) r.lines.push_back(line);
-    return r;
+    return loco_test::run_tool(args, dir);
 }
 
 std::vector<std::string> quality_dir_entries(const std::string& dir) {

@@ -1,4 +1,5 @@
 // `loco bvh-info FILE...`: one JSON object per line per file describing a BVH clip (or its error).
+#include "bvh_flags.hpp"
 #include "cli.hpp"
 
 #include <loco/io/bvh.hpp>
@@ -32,19 +33,8 @@ int run_bvh_info(int argc, char** argv) {
     if (!a.error.empty()) return loco_cli::usage_error("bvh-info", a.error);
     if (a.positional.empty()) return loco_cli::usage_error("bvh-info", "needs at least one FILE");
     loco::bvh_read_options opt;
-    const std::string units = a.get("--units", "guess");
-    if (units == "guess") opt.units = loco::bvh_units::guess;
-    else if (units == "m") opt.units = loco::bvh_units::metres;
-    else if (units == "cm") opt.units = loco::bvh_units::centimetres;
-    else if (units == "mm") opt.units = loco::bvh_units::millimetres;
-    else if (units == "in") opt.units = loco::bvh_units::inches;
-    else if (units == "cmu") opt.units = loco::bvh_units::cmu;
-    else return loco_cli::usage_error("bvh-info", "--units must be guess, m, cm, mm, in or cmu");
-    const std::string tpose = a.get("--tpose", "keep");
-    if (tpose == "keep") opt.leading_tpose = loco::bvh_tpose::keep;
-    else if (tpose == "drop") opt.leading_tpose = loco::bvh_tpose::drop;
-    else if (tpose == "detect") opt.leading_tpose = loco::bvh_tpose::detect;
-    else return loco_cli::usage_error("bvh-info", "--tpose must be keep, drop or detect");
+    std::string err;
+    if (!loco_cli::read_bvh_flags(a, opt, err, "keep")) return loco_cli::usage_error("bvh-info", err);
 
     int status = loco_cli::exit_ok;
     for (const std::string& file : a.positional) {

@@ -1,4 +1,5 @@
 // `loco analyze`, `loco build`, `loco info`: the offline pipeline (issue 5) on the command line.
+#include "bvh_flags.hpp"
 #include "cli.hpp"
 
 #include <loco/io/bvh.hpp>
@@ -89,28 +90,8 @@ const char* const k_info_help =
     "sample keys:  sample, name, v, omega, v_lateral, v_forward, backward, period, contacts_left, contacts_right\n"
     "              (phase intervals [start, end), end < start wraps through 0)";
 
-bool read_options(loco_cli::args& a, const char* cmd, loco::bvh_read_options& opt, std::string& err) {
-    const std::string units = a.get("--units", "guess");
-    if (units == "guess") opt.units = loco::bvh_units::guess;
-    else if (units == "m") opt.units = loco::bvh_units::metres;
-    else if (units == "cm") opt.units = loco::bvh_units::centimetres;
-    else if (units == "mm") opt.units = loco::bvh_units::millimetres;
-    else if (units == "in") opt.units = loco::bvh_units::inches;
-    else if (units == "cmu") opt.units = loco::bvh_units::cmu;
-    else {
-        err = "--units must be guess, m, cm, mm, in or cmu";
-        return false;
-    }
-    const std::string tpose = a.get("--tpose", "detect");
-    if (tpose == "keep") opt.leading_tpose = loco::bvh_tpose::keep;
-    else if (tpose == "drop") opt.leading_tpose = loco::bvh_tpose::drop;
-    else if (tpose == "detect") opt.leading_tpose = loco::bvh_tpose::detect;
-    else {
-        err = "--tpose must be detect, keep or drop";
-        return false;
-    }
-    static_cast<void>(cmd);
-    return true;
+bool read_options(loco_cli::args& a, const char*, loco::bvh_read_options& opt, std::string& err) {
+    return loco_cli::read_bvh_flags(a, opt, err);
 }
 
 bool cycle_choice(loco_cli::args& a, off::cycle_choice& c, std::string& err) {
