@@ -11,6 +11,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <cstdlib>
 #include <iomanip>
 #include <map>
@@ -644,5 +645,129 @@ TEST_CASE("triangulation: non-finite queries are rejected; locate does not alloc
         const auto b = capped->locate(qs[i], 0);
         CHECK(a.status == b.status);
         for (std::size_t k = 0; k < 3; ++k) CHECK(a.point[k] == doctest::Approx(b.point[k]).epsilon(1e-12));
+    }
+}
+
+namespace {
+
+// FNV-1a over 32-bit values.
+struct cell_hash {
+    std::uint64_t h = 0xcbf29ce484222325ull;
+    void add(std::int64_t v) {
+        const auto u = static_cast<std::uint64_t>(v);
+        for (int b = 0; b < 64; b += 8) h = (h ^ ((u >> b) & 0xffu)) * 0x100000001b3ull;
+    }
+};
+
+// Hash of everything a build decides: dimension, counts, the finite cells in id order with their vertices in slot
+// order (so the insertion order, the cavity linking and the cell numbering all enter), the merged pairs; then of
+// the answers of a hinted query stream (cell, status, vertices and walk steps; not the weights, whose last bits may
+// depend on floating-point contraction).
+template <class Scalar>
+std::uint64_t pinned_hash(const std::vector<V3>& pts, const typename triangulation<Scalar>::options& opt,
+                          std::uint64_t query_seed) {
+    const auto ps = to_scalar<Scalar>(pts);
+    auto r = triangulation<Scalar>::build(loco::span<const std::array<Scalar, 3>>(ps.data(), ps.size()), opt);
+    REQUIRE(r.ok());
+    const auto& tri = *r;
+    REQUIRE(tri.verify().ok());
+    cell_hash h;
+    h.add(tri.dimension());
+    h.add(static_cast<std::int64_t>(tri.cell_count()));
+    h.add(static_cast<std::int64_t>(tri.hull_facet_count()));
+    for (std::size_t c = 0; c < tri.cell_count(); ++c)
+        for (int v : tri.cell_vertices(c)) h.add(v);
+    for (const auto& m : tri.merged()) h.add(m.first), h.add(m.second);
+    V3 lo = pts[0], hi = pts[0];
+    for (const auto& p : pts)
+        for (std::size_t k = 0; k < 3; ++k) lo[k] = std::min(lo[k], p[k]), hi[k] = std::max(hi[k], p[k]);
+    loco::splitmix64 rng(query_seed);
+    int hint = -1;
+    for (int t = 0; t < 400; ++t) {
+        std::array<Scalar, 3> q{};
+        for (std::size_t k = 0; k < 3; ++k)
+            q[k] = static_cast<Scalar>(lo[k] - 0.2 * (hi[k] - lo[k]) + 1.4 * (hi[k] - lo[k]) * rng.uniform01());
+        const auto loc = tri.locate(q, (t % 4) ? hint : -1);
+        hint = loc.cell;
+        h.add(loc.cell);
+        h.add(static_cast<int>(loc.status));
+        for (int v : loc.vertices) h.add(v);
+        h.add(loc.steps);
+    }
+    return h.h;
+}
+
+}  // namespace
+
+// Golden hashes of the cells and location answers for fixed seeded inputs covering every build path (random order
+// and BRIO + Hilbert rounds, sorting below and above the radix-sort size, the direct pair table and the hashed edge
+// table, symbolic perturbation on grids, 2D axis-aligned and tilted planes, 1D, duplicates merged, input order).
+// Any change to the insertion order, cavity linking, cell numbering or the walks changes them; a deliberate change
+// prints the new values with LOCO_PRINT_PINNED_HASHES=1 in the environment.
+TEST_CASE("triangulation: pinned cells and locations for fixed seeded inputs") {
+    using opts = triangulation<double>::options;
+    const bool print = std::getenv("LOCO_PRINT_PINNED_HASHES") != nullptr;
+    struct pinned {
+        const char* name;
+        std::uint64_t hash;
+        std::uint64_t expected;
+    };
+    std::vector<pinned> all;
+    auto grid = [](int n) {
+        std::vector<V3> p;
+        for (int i = 0; i < n; ++i)
+            for (int j = 0; j < n; ++j)
+                for (int k = 0; k < n; ++k) p.push_back({{double(i), double(j), double(k)}});
+        return p;
+    };
+    auto plane = [](std::size_t n, bool tilted, std::uint64_t seed) {
+        loco::splitmix64 rng(seed);
+        std::vector<V3> p;
+        for (std::size_t i = 0; i < n; ++i) {
+            // dyadic coordinates: the tilted points are exactly coplanar
+            const double y = double(rng.below(4096)) / 1024, z = double(rng.below(4096)) / 1024;
+            p.push_back(tilted ? V3{{3 + 0.5 * y - 0.25 * z, y + 0.125 * z, z}} : V3{{y, 0.5, z}});
+        }
+        return p;
+    };
+    auto line = [](std::size_t n, std::uint64_t seed) {
+        loco::splitmix64 rng(seed);
+        std::vector<V3> p;
+        for (std::size_t i = 0; i < n; ++i) {
+            const double t = double(rng.below(1000));
+            p.push_back({{1 + 2 * t, -3 + t, 5 - 4 * t}});
+        }
+        return p;
+    };
+    auto with_duplicates = [](std::vector<V3> p, std::uint64_t seed) {
+        loco::splitmix64 rng(seed);
+        const std::size_t n = p.size();
+        for (std::size_t i = 0; i < n / 5; ++i) p.push_back(p[rng.below(n)]);
+        return p;
+    };
+    opts input_order;
+    input_order.spatial_sort = false;
+    opts seeded;
+    seeded.seed = 12345;
+    all.push_back({"cube 100", pinned_hash<double>(random_cube(100, 7), opts{}, 1), 0xb0b81d3d52dbd15full});
+    all.push_back({"cube 1000", pinned_hash<double>(random_cube(1000, 8), opts{}, 2), 0x57dec8211975eeb8ull});
+    all.push_back({"cube 5000", pinned_hash<double>(random_cube(5000, 9), opts{}, 3), 0x5d3a7bad86e2dc7aull});
+    all.push_back({"cube 5000 seed", pinned_hash<double>(random_cube(5000, 9), seeded, 3), 0x267fbe91f0a2af10ull});
+    all.push_back({"cube 3000 float", pinned_hash<float>(random_cube(3000, 10), triangulation<float>::options{}, 4), 0xf7ed53df0c5d8153ull});
+    all.push_back({"cube 600 input order", pinned_hash<double>(random_cube(600, 11), input_order, 5), 0xae07f7152bc471f5ull});
+    all.push_back({"grid 5", pinned_hash<double>(grid(5), opts{}, 6), 0xb3690b6a0383e504ull});
+    all.push_back({"grid 12", pinned_hash<double>(grid(12), opts{}, 7), 0xbf62d09421b07fb8ull});
+    all.push_back({"library", pinned_hash<double>(library_shaped(0.0, 5), opts{}, 8), 0x6de12133fa0a017full});
+    all.push_back({"library noisy", pinned_hash<double>(library_shaped(0.01, 5), opts{}, 9), 0xa04856a0c0e0bd04ull});
+    all.push_back({"cube 2000 duplicates", pinned_hash<double>(with_duplicates(random_cube(2000, 12), 13), opts{}, 10), 0xc0eb1632161b1218ull});
+    all.push_back({"plane 500", pinned_hash<double>(plane(500, false, 14), opts{}, 11), 0x884c9723b073e617ull});
+    all.push_back({"tilted plane 3000", pinned_hash<double>(plane(3000, true, 15), opts{}, 12), 0x373fdb61284795acull});
+    all.push_back({"line 300", pinned_hash<double>(line(300, 16), opts{}, 13), 0xdd60605b80f0561dull});
+    for (const auto& p : all) {
+        char text[96];
+        std::snprintf(text, sizeof text, "%s: 0x%016llx", p.name, static_cast<unsigned long long>(p.hash));
+        if (print) MESSAGE(std::string(text));
+        INFO(std::string(text));
+        CHECK(p.hash == p.expected);
     }
 }
