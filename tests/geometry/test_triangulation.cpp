@@ -650,7 +650,14 @@ TEST_CASE("triangulation: non-finite queries are rejected; locate does not alloc
 
 namespace {
 
-// FNV-1a over 32-bit values.
+// x rounded to double: a product stored through it is never fused into a following sum (floating-point
+// contraction would otherwise change the pinned inputs and queries with the compiler's flags).
+double rounded(double x) {
+    volatile double r = x;
+    return r;
+}
+
+// FNV-1a over the bytes of 64-bit values.
 struct cell_hash {
     std::uint64_t h = 0xcbf29ce484222325ull;
     void add(std::int64_t v) {
@@ -659,19 +666,24 @@ struct cell_hash {
     }
 };
 
-// Hash of everything a build decides: dimension, counts, the finite cells in id order with their vertices in slot
-// order (so the insertion order, the cavity linking and the cell numbering all enter), the merged pairs; then of
-// the answers of a hinted query stream (cell, status, vertices and walk steps; not the weights, whose last bits may
-// depend on floating-point contraction).
+// Hashes of a build and of a hinted query stream's answers. `cells`: dimension, counts, the finite cells in id order
+// with their vertices in slot order (so the insertion order, the cavity linking and the cell numbering all enter),
+// the merged pairs, and each query's status; all decided by exact predicates, so independent of the compiler's
+// flags. `walk`: each query's cell, vertices and walk steps, which also depend on tie-breaks of floating-point
+// filters and distances (a query on a shared facet, a nearest hull point shared by several facets), so on whether
+// the compiler fuses multiply-adds. Not the weights, whose last bits depend on that too.
+struct pinned_hashes {
+    std::uint64_t cells, walk;
+};
 template <class Scalar>
-std::uint64_t pinned_hash(const std::vector<V3>& pts, const typename triangulation<Scalar>::options& opt,
+pinned_hashes pinned_hash(const std::vector<V3>& pts, const typename triangulation<Scalar>::options& opt,
                           std::uint64_t query_seed) {
     const auto ps = to_scalar<Scalar>(pts);
     auto r = triangulation<Scalar>::build(loco::span<const std::array<Scalar, 3>>(ps.data(), ps.size()), opt);
     REQUIRE(r.ok());
     const auto& tri = *r;
     REQUIRE(tri.verify().ok());
-    cell_hash h;
+    cell_hash h, w;
     h.add(tri.dimension());
     h.add(static_cast<std::int64_t>(tri.cell_count()));
     h.add(static_cast<std::int64_t>(tri.hull_facet_count()));
@@ -685,17 +697,27 @@ std::uint64_t pinned_hash(const std::vector<V3>& pts, const typename triangulati
     int hint = -1;
     for (int t = 0; t < 400; ++t) {
         std::array<Scalar, 3> q{};
-        for (std::size_t k = 0; k < 3; ++k)
-            q[k] = static_cast<Scalar>(lo[k] - 0.2 * (hi[k] - lo[k]) + 1.4 * (hi[k] - lo[k]) * rng.uniform01());
+        for (std::size_t k = 0; k < 3; ++k) {
+            const double span = hi[k] - lo[k];
+            q[k] = static_cast<Scalar>((lo[k] - rounded(0.2 * span)) + rounded(rounded(1.4 * span) * rng.uniform01()));
+        }
         const auto loc = tri.locate(q, (t % 4) ? hint : -1);
         hint = loc.cell;
-        h.add(loc.cell);
         h.add(static_cast<int>(loc.status));
-        for (int v : loc.vertices) h.add(v);
-        h.add(loc.steps);
+        w.add(loc.cell);
+        for (int v : loc.vertices) w.add(v);
+        w.add(loc.steps);
     }
-    return h.h;
+    return {h.h, w.h};
 }
+
+// Targets with FMA instructions, where the compiler may fuse a multiply and an add (as in predicates.hpp).
+#if defined(__FMA__) || defined(__FMA4__) || defined(__AVX2__) || \
+    !(defined(__x86_64__) || defined(__i386__) || defined(_M_X64) || defined(_M_IX86))
+constexpr bool k_may_fuse = true;
+#else
+constexpr bool k_may_fuse = false;
+#endif
 
 }  // namespace
 
@@ -703,14 +725,15 @@ std::uint64_t pinned_hash(const std::vector<V3>& pts, const typename triangulati
 // and BRIO + Hilbert rounds, sorting below and above the radix-sort size, the direct pair table and the hashed edge
 // table, symbolic perturbation on grids, 2D axis-aligned and tilted planes, 1D, duplicates merged, input order).
 // Any change to the insertion order, cavity linking, cell numbering or the walks changes them; a deliberate change
-// prints the new values with LOCO_PRINT_PINNED_HASHES=1 in the environment.
+// prints the new values with LOCO_PRINT_PINNED_HASHES=1 in the environment (from a build without FMA instructions).
 TEST_CASE("triangulation: pinned cells and locations for fixed seeded inputs") {
     using opts = triangulation<double>::options;
     const bool print = std::getenv("LOCO_PRINT_PINNED_HASHES") != nullptr;
     struct pinned {
         const char* name;
-        std::uint64_t hash;
-        std::uint64_t expected;
+        pinned_hashes hash;
+        pinned_hashes expected;
+        bool rounded_frame;  // tilted plane: in-plane coordinates rounded once, which fused multiply-adds change
     };
     std::vector<pinned> all;
     auto grid = [](int n) {
@@ -745,29 +768,54 @@ TEST_CASE("triangulation: pinned cells and locations for fixed seeded inputs") {
         for (std::size_t i = 0; i < n / 5; ++i) p.push_back(p[rng.below(n)]);
         return p;
     };
+    auto noisy = [](std::vector<V3> p, double noise, std::uint64_t seed) {
+        loco::splitmix64 rng(seed);
+        for (auto& x : p)
+            for (auto& c : x) c *= 1.0 + rounded(noise * rounded(2 * rng.uniform01() - 1));
+        return p;
+    };
     opts input_order;
     input_order.spatial_sort = false;
     opts seeded;
     seeded.seed = 12345;
-    all.push_back({"cube 100", pinned_hash<double>(random_cube(100, 7), opts{}, 1), 0xb0b81d3d52dbd15full});
-    all.push_back({"cube 1000", pinned_hash<double>(random_cube(1000, 8), opts{}, 2), 0x57dec8211975eeb8ull});
-    all.push_back({"cube 5000", pinned_hash<double>(random_cube(5000, 9), opts{}, 3), 0x5d3a7bad86e2dc7aull});
-    all.push_back({"cube 5000 seed", pinned_hash<double>(random_cube(5000, 9), seeded, 3), 0x267fbe91f0a2af10ull});
-    all.push_back({"cube 3000 float", pinned_hash<float>(random_cube(3000, 10), triangulation<float>::options{}, 4), 0xf7ed53df0c5d8153ull});
-    all.push_back({"cube 600 input order", pinned_hash<double>(random_cube(600, 11), input_order, 5), 0xae07f7152bc471f5ull});
-    all.push_back({"grid 5", pinned_hash<double>(grid(5), opts{}, 6), 0xb3690b6a0383e504ull});
-    all.push_back({"grid 12", pinned_hash<double>(grid(12), opts{}, 7), 0xbf62d09421b07fb8ull});
-    all.push_back({"library", pinned_hash<double>(library_shaped(0.0, 5), opts{}, 8), 0x6de12133fa0a017full});
-    all.push_back({"library noisy", pinned_hash<double>(library_shaped(0.01, 5), opts{}, 9), 0xa04856a0c0e0bd04ull});
-    all.push_back({"cube 2000 duplicates", pinned_hash<double>(with_duplicates(random_cube(2000, 12), 13), opts{}, 10), 0xc0eb1632161b1218ull});
-    all.push_back({"plane 500", pinned_hash<double>(plane(500, false, 14), opts{}, 11), 0x884c9723b073e617ull});
-    all.push_back({"tilted plane 3000", pinned_hash<double>(plane(3000, true, 15), opts{}, 12), 0x373fdb61284795acull});
-    all.push_back({"line 300", pinned_hash<double>(line(300, 16), opts{}, 13), 0xdd60605b80f0561dull});
+    const triangulation<float>::options float_opts;
+    all.push_back({"cube 100", pinned_hash<double>(random_cube(100, 7), opts{}, 1),
+                   {0x64e89f5f1ff0e9b4ull, 0x9df7767f91d0fe16ull}, false});
+    all.push_back({"cube 1000", pinned_hash<double>(random_cube(1000, 8), opts{}, 2),
+                   {0xdfcf5ab6eced7444ull, 0x2b19947a44859985ull}, false});
+    all.push_back({"cube 5000", pinned_hash<double>(random_cube(5000, 9), opts{}, 3),
+                   {0xcc3e63bc869ce909ull, 0x87b956655c52b9feull}, false});
+    all.push_back({"cube 5000 seed", pinned_hash<double>(random_cube(5000, 9), seeded, 3),
+                   {0xe58ded7202d30f4dull, 0xaeaba3f81f6a6f18ull}, false});
+    all.push_back({"cube 3000 float", pinned_hash<float>(random_cube(3000, 10), float_opts, 4),
+                   {0x0d3c4a2172318a6bull, 0x535821e552700e01ull}, false});
+    all.push_back({"cube 600 input order", pinned_hash<double>(random_cube(600, 11), input_order, 5),
+                   {0x86a224a3e235f2cfull, 0x8f5e6a8c1a50f5cbull}, false});
+    all.push_back({"grid 5", pinned_hash<double>(grid(5), opts{}, 6),
+                   {0x22292dfd1c0fc108ull, 0xdc39009b29c67c2dull}, false});
+    all.push_back({"grid 12", pinned_hash<double>(grid(12), opts{}, 7),
+                   {0x0f3a35559dac3064ull, 0x79f02b83444246e5ull}, false});
+    all.push_back({"library", pinned_hash<double>(library_shaped(0.0, 5), opts{}, 8),
+                   {0x35ace72d21cb8aa4ull, 0x4357582bf9cfad3eull}, false});
+    all.push_back({"library noisy", pinned_hash<double>(noisy(library_shaped(0.0, 5), 0.01, 5), opts{}, 9),
+                   {0x7f2ff22f9ad541d3ull, 0xcfe479cc08b1389eull}, false});
+    all.push_back({"cube 2000 duplicates", pinned_hash<double>(with_duplicates(random_cube(2000, 12), 13), opts{}, 10),
+                   {0x6c72359497f101a2ull, 0x6a24f123ca8db077ull}, false});
+    all.push_back({"plane 500", pinned_hash<double>(plane(500, false, 14), opts{}, 11),
+                   {0x5dac414dc2f13d0bull, 0xfb615eae7a6a0241ull}, false});
+    all.push_back({"tilted plane 3000", pinned_hash<double>(plane(3000, true, 15), opts{}, 12),
+                   {0x295529fccb09aa7cull, 0x8938a03bc8c2c919ull}, true});
+    all.push_back({"line 300", pinned_hash<double>(line(300, 16), opts{}, 13),
+                   {0xac486c82d6736eacull, 0xd5a534434f3a33e4ull}, false});
+    if (k_may_fuse)
+        MESSAGE("FMA target: walk answers (query cells, steps) and the tilted plane's cells are not pinned here");
     for (const auto& p : all) {
-        char text[96];
-        std::snprintf(text, sizeof text, "%s: 0x%016llx", p.name, static_cast<unsigned long long>(p.hash));
+        char text[128];
+        std::snprintf(text, sizeof text, "%s: {0x%016llxull, 0x%016llxull}", p.name,
+                      static_cast<unsigned long long>(p.hash.cells), static_cast<unsigned long long>(p.hash.walk));
         if (print) MESSAGE(std::string(text));
         INFO(std::string(text));
-        CHECK(p.hash == p.expected);
+        if (!k_may_fuse || !p.rounded_frame) CHECK(p.hash.cells == p.expected.cells);
+        if (!k_may_fuse) CHECK(p.hash.walk == p.expected.walk);
     }
 }
