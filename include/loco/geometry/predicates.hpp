@@ -105,18 +105,21 @@ inline void two_product(double a, double b, double& x, double& y) noexcept {
 
 // ---- expansions on raw buffers (components in increasing magnitude, non-overlapping, zeros eliminated) --------
 // h = e + f; h has room for elen + flen components; returns the length (>= 1; the zero expansion is {0}).
+// Unsigned indices: with int ones g++ 12 at -O3 infers negative index ranges on some inlined paths and reports a
+// false -Warray-bounds.
 inline int expansion_sum(int elen, const double* e, int flen, const double* f, double* h) noexcept {
-    int i = 0, j = 0, k = 0;
+    const std::size_t ne = static_cast<std::size_t>(elen), nf = static_cast<std::size_t>(flen);
+    std::size_t i = 0, j = 0, k = 0;
     auto next = [&]() noexcept -> double {
-        if (j >= flen || (i < elen && std::fabs(e[i]) < std::fabs(f[j]))) return e[i++];
+        if (j >= nf || (i < ne && std::fabs(e[i]) < std::fabs(f[j]))) return e[i++];
         return f[j++];
     };
-    if (elen + flen == 0) {
+    if (ne + nf == 0) {
         h[0] = 0.0;
         return 1;
     }
     double q = next();
-    while (i < elen || j < flen) {
+    while (i < ne || j < nf) {
         const double g = next();
         double s, t;
         two_sum(q, g, s, t);
@@ -124,7 +127,7 @@ inline int expansion_sum(int elen, const double* e, int flen, const double* f, d
         q = s;
     }
     if (q != 0.0 || k == 0) h[k++] = q;
-    return k;
+    return static_cast<int>(k);
 }
 // h = b * e; h has room for 2 * elen components.
 inline int expansion_scale(int elen, const double* e, double b, double* h) noexcept {
