@@ -32,7 +32,7 @@ inline status_result verify_failure(const std::string& what) {
 }
 
 template <int D>
-status_result verify_cells(const cell_complex& cx) {
+inline status_result verify_cells(const cell_complex& cx) {
     std::vector<char> used(cx.pts.size(), 0);
     const int nc = static_cast<int>(cx.cells.size());
     for (int c = 0; c < nc; ++c) {
@@ -89,7 +89,7 @@ status_result verify_cells(const cell_complex& cx) {
 }  // namespace detail
 
 template <class Scalar>
-status_result verify(const triangulation<Scalar>& t) {
+inline status_result verify(const triangulation<Scalar>& t) {
     if (t.dimension() == 0) return t.point_count() ? status_result{} : detail::verify_failure("empty triangulation");
     switch (t.dimension()) {
         case 1: return detail::verify_cells<1>(t.m_cx);

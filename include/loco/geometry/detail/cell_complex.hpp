@@ -37,7 +37,7 @@ inline void sort_small(int* a, int n) noexcept {  // n <= 3
 
 // Slot of the infinite vertex in c, -1 for a finite cell.
 template <int D>
-int inf_pos(const cell& c) noexcept {
+inline int inf_pos(const cell& c) noexcept {
     for (int i = 0; i <= D; ++i)
         if (c.v[i] == k_inf) return i;
     return -1;

@@ -16,7 +16,8 @@ namespace loco::geometry::detail {
 
 // loc.point = the input-space point of weights w / sum over the vertices of C.
 template <int D, class Scalar>
-void reconstruct(const cell_complex& cx, location<Scalar>& loc, const cell& C, const double* w, double sum) noexcept {
+inline void reconstruct(const cell_complex& cx, location<Scalar>& loc, const cell& C, const double* w,
+                        double sum) noexcept {
     for (std::size_t k = 0; k < 3; ++k) {
         double s = 0;
         for (int i = 0; i <= D; ++i)
@@ -28,7 +29,7 @@ void reconstruct(const cell_complex& cx, location<Scalar>& loc, const cell& C, c
 // Closest point of hull facet (the finite vertices of infinite cell h) to q, in subspace coordinates.
 // bary[i] is the weight of cell vertex i (0 for the infinite slot); returns the squared distance.
 template <int D>
-double facet_closest(const cell_complex& cx, const cell& h, const double* q, double* bary) noexcept {
+inline double facet_closest(const cell_complex& cx, const cell& h, const double* q, double* bary) noexcept {
     int f[3], fi[3], m = 0;
     for (int i = 0; i <= D; ++i) {
         bary[i] = 0;
@@ -104,7 +105,7 @@ double facet_closest(const cell_complex& cx, const cell& h, const double* q, dou
 
 // Is hull facet h visible from q (q on or beyond its plane)?
 template <int D>
-bool facet_visible(const cell_complex& cx, const cell& h, const double* q) noexcept {
+inline bool facet_visible(const cell_complex& cx, const cell& h, const double* q) noexcept {
     return cx.orient_with<D>(h, inf_pos<D>(h), q) >= 0;
 }
 
@@ -112,7 +113,7 @@ bool facet_visible(const cell_complex& cx, const cell& h, const double* q) noexc
 // facet visible from q), or scanning every hull facet when h < 0: the cell is the finite cell behind the nearest
 // facet, the weight of its vertex off that facet 0.
 template <int D, class Scalar>
-void clamp_to_hull(const cell_complex& cx, location<Scalar>& loc, int h, const double* q) noexcept {
+inline void clamp_to_hull(const cell_complex& cx, location<Scalar>& loc, int h, const double* q) noexcept {
     double bary[4] = {0, 0, 0, 0}, best_bary[4] = {0, 0, 0, 0};
     int cur = h;
     double d = 0;

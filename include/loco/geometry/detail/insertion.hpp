@@ -27,7 +27,7 @@ namespace loco::geometry::detail {
 
 // First D+1 affinely independent vertices in subspace coordinates (exact), or false.
 template <int D>
-bool find_simplex(const cell_complex& cx, int* s) {
+inline bool find_simplex(const cell_complex& cx, int* s) {
     const std::size_t nv = cx.pts.size();
     s[0] = 0;
     int found = 1;
@@ -170,7 +170,7 @@ inline bool link_star3(cell_complex& cx, workspace& ws) {
 // Is vertex p in conflict with cell c: strictly inside its circumsphere (symbolically perturbed), or, for an
 // infinite cell, beyond its hull facet?
 template <int D>
-bool in_conflict(const cell_complex& cx, int c, int p) {
+inline bool in_conflict(const cell_complex& cx, int c, int p) {
     const cell& C = cx.cells[idx(c)];
     if constexpr (D == 3) {  // finite cell (no vertex id < 0): the semi-static filter inline (insphere, called by
                              // in_sphere_sos below, starts with Shewchuk's filter)
@@ -208,7 +208,7 @@ inline int new_cell(cell_complex& cx, workspace& ws) {
 // Inserts vertex p: its conflict region is grown from the cell the walk from `start` ends in, then replaced by the
 // star of p over the region's boundary; `last` is set to one of the new cells (the next walk's start).
 template <int D>
-void insert(cell_complex& cx, int p, int start, workspace& ws, int& last) {
+inline void insert(cell_complex& cx, int p, int start, workspace& ws, int& last) {
     const int c0 = walk_exact<D>(cx, cx.P(p), start, ws.rng);
     constexpr std::uint8_t s_in = 1, s_out = 2;
     ws.stack.clear();
@@ -372,7 +372,7 @@ inline void compact3(cell_complex& cx) {
 
 // Drops the dead cells and numbers the finite cells first: cells [0, finite) finite, then the infinite ones.
 template <int D>
-void compact(cell_complex& cx) {
+inline void compact(cell_complex& cx) {
     if constexpr (D == 3) {
         compact3(cx);
         return;
@@ -398,7 +398,7 @@ void compact(cell_complex& cx) {
 // The initial simplex s (D + 1 affinely independent vertex ids) and its D + 1 infinite cells, linked by matching
 // facets.
 template <int D>
-void make_initial_cells(cell_complex& cx, const int* s) {
+inline void make_initial_cells(cell_complex& cx, const int* s) {
     cx.cells.clear();
     cell f{};
     for (int k = 0; k < 4; ++k) f.v[k] = -1, f.n[k] = -1;
@@ -437,7 +437,7 @@ void make_initial_cells(cell_complex& cx, const int* s) {
 // each located by an exact walk from the cell created last, then compacts the cells. `seed` seeds the walks' face
 // choices.
 template <int D>
-void insert_all(cell_complex& cx, const std::vector<int>& order, std::uint64_t seed) {
+inline void insert_all(cell_complex& cx, const std::vector<int>& order, std::uint64_t seed) {
     workspace ws;
     ws.rng = splitmix64(seed ^ 0x5bd1e995ull);
     ws.stack.reserve(256);  // small builds: no regrowth of the per-insertion buffers

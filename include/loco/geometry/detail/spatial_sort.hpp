@@ -44,7 +44,7 @@ inline void radix_sort(std::vector<std::pair<std::uint64_t, int>>& a, int key_bi
 // Hilbert index of a point quantized to `bits` <= 16 bits per axis (Skilling, "Programming the Hilbert curve",
 // 2004), the inverse-undo loop written without branches.
 template <int D>
-std::uint64_t hilbert_key(std::uint32_t (&x)[D], int bits) noexcept {
+inline std::uint64_t hilbert_key(std::uint32_t (&x)[D], int bits) noexcept {
     const std::uint32_t m = 1u << (bits - 1);
     for (std::uint32_t q = m; q > 1; q >>= 1) {
         const std::uint32_t p = q - 1;
@@ -73,7 +73,7 @@ constexpr int k_brio_log = 2;  // BRIO rounds grow by 2^k_brio_log
 // vertex order when `spatial_sort` is false; fewer than 256 points: one BRIO round, a random order (cheaper here than
 // a curve order, smaller cavities); else BRIO rounds in Hilbert order. Deterministic for a given seed.
 template <int D>
-std::vector<int> brio_order(const std::vector<std::array<double, 3>>& pts, const int* simplex, bool spatial_sort,
+inline std::vector<int> brio_order(const std::vector<std::array<double, 3>>& pts, const int* simplex, bool spatial_sort,
                             std::uint64_t seed) {
     const std::size_t nv = pts.size();
     std::vector<int> ord;

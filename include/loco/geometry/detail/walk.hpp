@@ -30,7 +30,7 @@ namespace loco::geometry::detail {
 // Visibility walk with exact predicates (build time); ends in a finite cell containing q or an infinite cell
 // whose hull facet q sees.
 template <int D>
-int walk_exact(const cell_complex& cx, const double* q, int c, splitmix64& rng) {
+inline int walk_exact(const cell_complex& cx, const double* q, int c, splitmix64& rng) {
     {
         const int k = inf_pos<D>(cx.cells[idx(c)]);
         if (k >= 0) {
@@ -89,7 +89,7 @@ int walk_exact(const cell_complex& cx, const double* q, int c, splitmix64& rng) 
 // filter only (D = 3; undecided facets count as not crossed, so it may stop one cell short: a start cell need not
 // contain q), or the exact walk (D < 3). Returns a finite cell.
 template <int D>
-int walk_near(const cell_complex& cx, const double* q, int c, splitmix64& rng, int max_steps) noexcept {
+inline int walk_near(const cell_complex& cx, const double* q, int c, splitmix64& rng, int max_steps) noexcept {
     if constexpr (D == 3) {
         double o[4];
         int prev = -1;
@@ -116,7 +116,7 @@ int walk_near(const cell_complex& cx, const double* q, int c, splitmix64& rng, i
 // Sets loc to cell c with barycentric weights o (the orientations of q against each facet, clamped at 0): status
 // inside with point q3 when the query lies on the affine hull, else clamped with the point the weights give.
 template <int D, class Scalar>
-void finish_inside(const cell_complex& cx, location<Scalar>& loc, int c, const double* o,
+inline void finish_inside(const cell_complex& cx, location<Scalar>& loc, int c, const double* o,
                    const std::array<double, 3>& q3, bool on_subspace) noexcept {
     const cell& C = cx.cells[idx(c)];
     double w[4] = {0, 0, 0, 0}, sum = 0;
@@ -160,7 +160,7 @@ inline bool hint_far3(const cell_complex& cx, const cell& C, const double* q) no
     return cx.orient_with<3>(C, i, q);
 }
 template <class Scalar>
-[[gnu::noinline]] void finish_accurate3(const cell_complex& cx, location<Scalar>& loc, int c, const double* q,
+[[gnu::noinline]] inline void finish_accurate3(const cell_complex& cx, location<Scalar>& loc, int c, const double* q,
                                         const std::array<double, 3>& q3) noexcept {
     double o[4];
     for (int i = 0; i < 4; ++i) o[i] = cx.orient_accurate<3>(cx.cells[idx(c)], i, q);
@@ -172,7 +172,7 @@ template <class Scalar>
 // max_steps steps before a brute-force scan of every cell; on_subspace false: the query was projected onto the
 // affine hull (status clamped even inside).
 template <int D, class Scalar>
-location<Scalar> locate_walk(const cell_complex& cx, const jump_grid& grid, std::uint64_t seed, int max_steps,
+inline location<Scalar> locate_walk(const cell_complex& cx, const jump_grid& grid, std::uint64_t seed, int max_steps,
                              const double* q, const std::array<double, 3>& q3, int hint, bool on_subspace) noexcept {
     location<Scalar> loc;
     const int ncells = static_cast<int>(cx.cells.size());
