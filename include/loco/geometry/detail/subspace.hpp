@@ -166,8 +166,9 @@ struct subspace_frame {
         }
     }
 
-    // Projects a query onto the frame (dim 1 or 2); returns true when the query lies on the affine hull.
-    bool project(const std::array<double, 3>& q, double* sub) const noexcept {
+    // Projects a query onto the frame (dim 1 or 2); returns true when the query lies on the affine hull. Out of
+    // line: inlined, it would enlarge the frame of triangulation::locate on the 3D path, which never calls it.
+    [[gnu::noinline]] bool project(const std::array<double, 3>& q, double* sub) const noexcept {
         if (axis_aligned) {
             bool on = true;
             if (dim == 2) {
