@@ -4,13 +4,14 @@
 #      fallback (LOCO_NO_LANE_VECTORS): the runtime tests and the tool;
 #   2. g++ -O2 -mavx2 -mfma (AVX2 without AVX-512), warnings as errors: the runtime tests (the foot lock's AVX2 lane
 #      paths, which neither the portable test build nor an AVX-512 machine's native build compiles);
-#   3. a plain Release configure with g++ -O3 -march=native (no LOCO_WERROR): the tool.
-# The -O3 g++ build of every test is the README's test command (the test preset); -O2 -march=native is native.sh.
+#   3. a plain Release configure with g++ -O3 -march=native (no LOCO_WERROR): the tool;
+#   4. a plain Release configure with g++ (-O3 -DNDEBUG): the geometry and io tests (where g++ 12's -O3 warnings were).
+# The README's test command builds every test at -O2; -O2 -march=native is native.sh.
 set -eu
 cd "$(dirname "$0")/../.."
 J=${JOBS:-2}
 common=(-DLOCO_BUILD_BENCHMARKS=OFF -DLOCO_BUILD_EXAMPLES=OFF -DLOCO_BUILD_TESTS=ON -DLOCO_HEADER_CHECK=OFF)
-runtime_targets=(loco_test_runtime loco_test_runtime_controller_alloc loco_test_runtime_foot_lock)
+runtime_targets=(loco_tests_runtime)
 
 echo "-- clang++ plain Release, LOCO_NO_LANE_VECTORS"
 B=build/ci-clang-portable
@@ -34,4 +35,9 @@ cmake -S . -B "$B" -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS=-march=native "$
 if ! cmake --build "$B" -j "$J" --target loco_tool >"$B/build.log" 2>&1; then tail -n 60 "$B/build.log"; exit 1; fi
 grep -c 'warning:' "$B/build.log" | sed 's/^/warnings (not errors) in the plain -march=native build: /' || true
 "$B/tools/loco" build --synthetic -o "$B/synthetic.loco" >/dev/null
+echo "-- g++ plain Release"
+B=build/ci-plain
+cmake -S . -B "$B" -DCMAKE_BUILD_TYPE=Release "${common[@]}" >/dev/null
+cmake --build "$B" -j "$J" --target loco_tests_geometry loco_tests_io
+ctest --test-dir "$B" -j "$J" -R '^(geometry|io)\.' --output-on-failure --no-tests=error
 echo "builds: all configurations built"

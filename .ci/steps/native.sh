@@ -9,6 +9,5 @@ B=build/ci-native
 # -Wno-maybe-uninitialized: g++ 12 warns inside its own AVX-512 intrinsics header as inlined into Eigen.
 cmake -S . -B "$B" -DCMAKE_BUILD_TYPE=Release "-DCMAKE_CXX_FLAGS_RELEASE=-O2 -march=native -Wno-maybe-uninitialized" \
     -DLOCO_WERROR=ON -DLOCO_BUILD_BENCHMARKS=OFF -DLOCO_BUILD_EXAMPLES=ON -DLOCO_BUILD_TESTS=ON -DLOCO_HEADER_CHECK=OFF >/dev/null
-cmake --build "$B" -j "${JOBS:-2}" --target loco_test_runtime loco_test_runtime_controller_alloc loco_test_runtime_foot_lock \
-    loco_tool
+cmake --build "$B" -j "${JOBS:-2}" --target loco_tests_runtime loco_tool
 ctest --test-dir "$B" -j "${JOBS:-2}" -R '^runtime\.' --output-on-failure --no-tests=error
