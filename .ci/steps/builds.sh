@@ -1,40 +1,30 @@
 #!/usr/bin/env bash
 # Builds as users make them, each only as far as its check needs:
 #   1. a plain Release configure (the user's flags: -O3 -DNDEBUG, no LOCO_WERROR) with clang, the foot lock's portable
-#      fallback (LOCO_NO_LANE_VECTORS): the runtime tests and the tool;
+#      fallback (LOCO_NO_LANE_VECTORS): the runtime tests;
 #   2. g++ -O2 -mavx2 -mfma (AVX2 without AVX-512), warnings as errors: the runtime tests (the foot lock's AVX2 lane
 #      paths, which neither the portable test build nor an AVX-512 machine's native build compiles);
-#   3. a plain Release configure with g++ -O3 -march=native (no LOCO_WERROR): the tool;
-#   4. a plain Release configure with g++ (-O3 -DNDEBUG): the geometry and io tests (where g++ 12's -O3 warnings were).
-# The README's test command builds every test at -O2; -O2 -march=native is native.sh.
+#   3. a plain Release configure with g++ (-O3 -DNDEBUG): the geometry and io tests (where g++ 12's -O3 warnings were).
+# The README's test command builds every test at -O2 with g++; a plain -O3 -march=native build is native.sh.
 set -eu
 cd "$(dirname "$0")/../.."
 J=${JOBS:-2}
 common=(-DLOCO_BUILD_BENCHMARKS=OFF -DLOCO_BUILD_EXAMPLES=OFF -DLOCO_BUILD_TESTS=ON -DLOCO_HEADER_CHECK=OFF)
-runtime_targets=(loco_tests_runtime)
 
 echo "-- clang++ plain Release, LOCO_NO_LANE_VECTORS"
 B=build/ci-clang-portable
 cmake -S . -B "$B" -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_CXX_FLAGS=-DLOCO_NO_LANE_VECTORS \
     "${common[@]}" >/dev/null
-cmake --build "$B" -j "$J" --target "${runtime_targets[@]}" loco_tool
+cmake --build "$B" -j "$J" --target loco_tests_runtime
 ctest --test-dir "$B" -j "$J" -R '^runtime\.' --output-on-failure --no-tests=error
 
 echo "-- g++ -O2 -mavx2 -mfma, LOCO_WERROR"
 B=build/ci-avx2
 cmake -S . -B "$B" -DCMAKE_BUILD_TYPE=Release "-DCMAKE_CXX_FLAGS_RELEASE=-O2 -mavx2 -mfma" -DLOCO_WERROR=ON \
     "${common[@]}" >/dev/null
-cmake --build "$B" -j "$J" --target "${runtime_targets[@]}" loco_tool
+cmake --build "$B" -j "$J" --target loco_tests_runtime
 ctest --test-dir "$B" -j "$J" -R '^runtime\.' --output-on-failure --no-tests=error
 
-echo "-- g++ plain Release -march=native"
-B=build/ci-native-plain
-cmake -S . -B "$B" -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS=-march=native "${common[@]}" -DLOCO_BUILD_TESTS=OFF \
-    >/dev/null
-# Without -Werror g++ 12 may print warnings from Eigen's AVX-512 paths here: kept in a log, shown on failure.
-if ! cmake --build "$B" -j "$J" --target loco_tool >"$B/build.log" 2>&1; then tail -n 60 "$B/build.log"; exit 1; fi
-grep -c 'warning:' "$B/build.log" | sed 's/^/warnings (not errors) in the plain -march=native build: /' || true
-"$B/tools/loco" build --synthetic -o "$B/synthetic.loco" >/dev/null
 echo "-- g++ plain Release"
 B=build/ci-plain
 cmake -S . -B "$B" -DCMAKE_BUILD_TYPE=Release "${common[@]}" >/dev/null
