@@ -44,7 +44,7 @@ limits_run run_limited(const std::string& args) {
     return r;
 }
 
-bool file_exists(const std::string& p) { return ::access(p.c_str(), F_OK) == 0; }
+bool limits_file_exists(const std::string& p) { return ::access(p.c_str(), F_OK) == 0; }
 
 const std::string& limits_library() {
     static const std::string path = [] {
@@ -72,8 +72,8 @@ void check_refused(const std::string& args, const std::string& reason, const std
     CHECK(r.status == 2);
     CHECK_MESSAGE(r.err.find(reason) != std::string::npos, r.err);
     CHECK(r.seconds < 5.0);  // refused up front (the unbounded run took seconds to reach gigabytes)
-    CHECK_FALSE(file_exists(out));
-    CHECK_FALSE(file_exists(out + ".partial0"));
+    CHECK_FALSE(limits_file_exists(out));
+    CHECK_FALSE(limits_file_exists(out + ".partial0"));
 }
 
 }  // namespace
@@ -100,7 +100,7 @@ TEST_CASE("loco synth: absurd --duration / --fps are usage errors, before any wo
     check_refused("synth " + lib + " --commands " + far + " -o '" + out + "'", "(0, 86400] s", out);
     // The largest accepted values pass the check (a short walk at the fps bound runs).
     REQUIRE(run_limited(base + " --duration 0.5 --fps 1000").status == 0);
-    CHECK(file_exists(out));
+    CHECK(limits_file_exists(out));
 }
 
 TEST_CASE("loco follow, demo, bench-step: the same bounds") {
@@ -142,6 +142,6 @@ TEST_CASE("loco synth: the streamed output equals the kept one (--svg), and a fa
                                      "/no/such/dir/t.csv' --duration 3");
     CHECK(r.status == 1);
     CHECK_MESSAGE(r.err.find("no/such/dir/t.csv") != std::string::npos, r.err);
-    CHECK_FALSE(file_exists(d + "/lost.bvh"));
-    CHECK_FALSE(file_exists(d + "/lost.bvh.partial0"));
+    CHECK_FALSE(limits_file_exists(d + "/lost.bvh"));
+    CHECK_FALSE(limits_file_exists(d + "/lost.bvh.partial0"));
 }
