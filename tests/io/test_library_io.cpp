@@ -48,6 +48,11 @@ bool bit_identical(const loco::motion_library<Scalar>& a, const loco::motion_lib
                 if (std::memcmp(&p[k].start, &q[k].start, sizeof(Scalar)) || std::memcmp(&p[k].end, &q[k].end, sizeof(Scalar)))
                     return false;
         }
+        if (s.warp.size() != t.warp.size()) return false;
+        for (std::size_t k = 0; k < s.warp.size(); ++k)
+            if (std::memcmp(&s.warp[k].time, &t.warp[k].time, sizeof(Scalar)) ||
+                std::memcmp(&s.warp[k].registered, &t.warp[k].registered, sizeof(Scalar)))
+                return false;
     }
     return true;
 }

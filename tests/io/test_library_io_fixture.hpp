@@ -51,6 +51,7 @@ loco::motion_library<Scalar> tiny_library(std::uint64_t seed = 5, int harmonics 
         s.contacts[0].push_back({Scalar(0.4), Scalar(0.95)});
         s.contacts[1].push_back({Scalar(0.9), Scalar(0.45)});
         if (i == 2) s.contacts[1].push_back({Scalar(0.5), Scalar(0.6)});
+        if (i == 1) s.warp = {{Scalar(0.3), Scalar(0.4)}, {Scalar(0.55), Scalar(0.5)}, {Scalar(0.85), Scalar(0.9)}};
         d.samples.push_back(s);
         for (std::size_t r = 0; r < rows; ++r)
             for (std::size_t j = 0; j < d.channels.size(); ++j) d.coefficients.push_back(static_cast<Scalar>(rng.uniform(-1.0, 1.0)));

@@ -95,17 +95,21 @@ inline constexpr channel_row channels[] = {
     {6, 11, "joint5"},
 };
 inline constexpr std::size_t channel_count = 12;
-struct sample_row { const char* name; float v, omega, v_lateral, v_forward; bool backward; float period; int contact_begin[2]; int contact_end[2]; };
+struct sample_row { const char* name; float v, omega, v_lateral, v_forward; bool backward; float period; int contact_begin[2]; int contact_end[2]; int warp_begin; int warp_end; };
 inline constexpr float contact_phases[] = {
     0x1.99999ap-2f,0x1.e66666p-1f,0x1.ccccccp-1f,0x1.ccccccp-2f,0x1.99999ap-2f,0x1.e66666p-1f,
     0x1.ccccccp-1f,0x1.ccccccp-2f,0x1.99999ap-2f,0x1.e66666p-1f,0x1.ccccccp-1f,0x1.ccccccp-2f,
     0x1p-1f,0x1.333334p-1f,
 };
 inline constexpr std::size_t contact_phases_count = 14;
+inline constexpr float warp_knots[] = {
+    0x1.333334p-2f,0x1.99999ap-2f,0x1.19999ap-1f,0x1p-1f,0x1.b33334p-1f,0x1.ccccccp-1f,
+};
+inline constexpr std::size_t warp_knots_count = 6;
 inline constexpr sample_row samples[] = {
-    {"sample0", 0x1.0606fcp+0f, 0x1.00b62ap-1f, -0x1.807ee8p-3f, 0x1.ccccccp-1f, false, 0x1.36c3d2p+0f, {0, 1}, {1, 2}},
-    {"sample1", 0x1.94a67p-2f, -0x1.f8cf3cp-1f, 0x1.7f04cp-2f, -0x1.666666p-1f, true, 0x1.2d853ap+0f, {2, 3}, {3, 4}},
-    {"sample2", 0x1.1f8d3ap+0f, -0x1.bab404p-1f, 0x1.471d76p-4f, 0x1.ccccccp-1f, false, 0x1.212c82p+0f, {4, 5}, {5, 7}},
+    {"sample0", 0x1.0606fcp+0f, 0x1.00b62ap-1f, -0x1.807ee8p-3f, 0x1.ccccccp-1f, false, 0x1.36c3d2p+0f, {0, 1}, {1, 2}, 0, 0},
+    {"sample1", 0x1.94a67p-2f, -0x1.f8cf3cp-1f, 0x1.7f04cp-2f, -0x1.666666p-1f, true, 0x1.2d853ap+0f, {2, 3}, {3, 4}, 0, 3},
+    {"sample2", 0x1.1f8d3ap+0f, -0x1.bab404p-1f, 0x1.471d76p-4f, 0x1.ccccccp-1f, false, 0x1.212c82p+0f, {4, 5}, {5, 7}, 3, 3},
 };
 inline constexpr std::size_t sample_count = 3;
 inline constexpr int harmonics = 2;
@@ -180,6 +184,7 @@ inline loco::result<loco::motion_library<float>> make_library() {
         for (std::size_t f = 0; f < 2; ++f)
             for (int k = r.contact_begin[f]; k < r.contact_end[f]; ++k)
                 s.contacts[f].push_back({contact_phases[2 * k], contact_phases[2 * k + 1]});
+        for (int k = r.warp_begin; k < r.warp_end; ++k) s.warp.push_back({warp_knots[2 * k], warp_knots[2 * k + 1]});
         d.samples.push_back(s);
     }
     d.coefficients.assign(coefficients, coefficients + coefficients_count);

@@ -26,6 +26,9 @@ struct analytic_options {
     // Coefficients vary smoothly (linearly plus 5 % noise) with the velocity point, like a real library; otherwise
     // every sample has independent random coefficients.
     bool smooth = false;
+    // Give every sample a time warp (motion_library.hpp): knots at time phases 0.4, 0.5, 0.9 each moved by up to
+    // +-0.04, registered at 0.4, 0.5, 0.9 (drawn from their own generator: the rest of the data is unchanged).
+    bool with_warp = false;
 };
 
 inline std::vector<std::array<double, 3>> default_points(loco::splitmix64& rng) {
@@ -100,6 +103,12 @@ loco::motion_library_data<Scalar> analytic_library_data(const analytic_options& 
         }
         for (std::size_t j = 0; j < c; ++j)
             d.trends.push_back(static_cast<Scalar>(opt.with_trend && j == 6 ? rng.uniform(-1.0, 1.0) : 0.0));
+    }
+    if (opt.with_warp) {
+        loco::splitmix64 wr(opt.seed + 1000);
+        const double ref[3] = {0.4, 0.5, 0.9};
+        for (auto& s : d.samples)
+            for (double r : ref) s.warp.push_back({static_cast<Scalar>(r + wr.uniform(-0.04, 0.04)), static_cast<Scalar>(r)});
     }
     return d;
 }

@@ -47,6 +47,13 @@ TEST_CASE("controller: 10 000 steps allocate nothing (counting operator new + EI
         loco_test::walker_fixture<float, loco::fixed_skeleton<60>> w(o);
         CHECK(steps_allocations(w) == 0);
     }
+    {  // Keytime registration: the blended warp and the registered trend advance allocate nothing either.
+        loco_test::analytic_options ow = o;
+        ow.with_warp = true;
+        loco_test::walker_fixture<float> w(ow);
+        REQUIRE(w.lib.registered());
+        CHECK(steps_allocations(w) == 0);
+    }
     // The counter works: an allocation is seen.
     const long before = loco_test::allocation_count();
     std::vector<int> probe(17, 3);

@@ -72,7 +72,7 @@ TEST_CASE_TEMPLATE("controller foot lock: step() with the option gives the bits 
         }
         const auto a = fx.ctrl->step(ca, dt, command<Scalar>(f), loco::span<Scalar>(cha), ra);
         const std::vector<Scalar> unlocked = cha;
-        const auto la = fx.lock->apply(fls, a.blend, a.phase, dt, ra, loco::span<Scalar>(cha));
+        const auto la = fx.lock->apply(fls, a.blend, a.registered_phase, dt, ra, loco::span<Scalar>(cha));
         const auto b = on->step(cb, dt, command<Scalar>(f), loco::span<Scalar>(chb), rb);
         CHECK_FALSE(a.foot_lock.applied);  // lock off: nothing reported
         mismatches += cha == chb ? 0 : 1;

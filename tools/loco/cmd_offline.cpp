@@ -55,6 +55,9 @@ const char* const k_build_help =
     "                   0.5; each dropped with a warning); one: one cycle per clip, chosen by --cycle\n"
     "                   regular|turning as for analyze (the default for --synthetic, whose clips repeat one cycle)\n"
     "  --strict         a clip that cannot be used is an error (default: skipped with a warning)\n"
+    "  --register R     on (default): keytime registration, each cycle's left heel strike, right toe-off and right\n"
+    "                   heel strike warped to the phases 0.4, 0.5, 0.9 before encoding (blends keep one stance per\n"
+    "                   foot); off: every sample encoded in time phase\n"
     "  --scalar S       double (default) or float coefficients\n"
     "  --emit-header H  also write a C++ header with the library as constexpr data (namespace --namespace NS,\n"
     "                   default loco_library); include it and call NS::make_library(), no file I/O needed\n"
@@ -81,7 +84,8 @@ const char* const k_info_help =
     "              parametrization (speed = (v, omega, v_l); signed_forward when a sample walks backwards),\n"
     "              dimension (affine dimension of the control space), cells, edges\n"
     "sample keys:  sample, name, v, omega, v_lateral, v_forward, backward, period, contacts_left, contacts_right\n"
-    "              (phase intervals [start, end), end < start wraps through 0)";
+    "              (registered phase intervals [start, end), end < start wraps through 0), warp (the time warp's\n"
+    "              knots [time phase, registered phase]; [] = identity)";
 
 bool read_options(loco_cli::args& a, const char* cmd, loco::bvh_read_options& opt, std::string& err) {
     const std::string units = a.get("--units", "guess");
@@ -303,7 +307,7 @@ int build_and_save(loco_cli::args& a, const off::builder_options& bo, bool synth
 int run_build(int argc, char** argv) {
     loco_cli::args a = loco_cli::parse_args(argc, argv,
                                             {"-o", "--harmonics", "--cycle", "--cycles", "--scalar", "--emit-header",
-                                             "--namespace", "--units", "--tpose"},
+                                             "--namespace", "--units", "--tpose", "--register"},
                                             {"--synthetic", "--strict"});
     if (!a.error.empty()) return loco_cli::usage_error("build", a.error);
     if (!a.has("-o")) return loco_cli::usage_error("build", "-o LIB is required");
@@ -319,6 +323,9 @@ int run_build(int argc, char** argv) {
     const std::string cycles = a.get("--cycles", synthetic ? "one" : "all");
     if (cycles != "all" && cycles != "one") return loco_cli::usage_error("build", "--cycles must be all or one");
     bo.all_cycles = cycles == "all";
+    const std::string reg = a.get("--register", "on");
+    if (reg != "on" && reg != "off") return loco_cli::usage_error("build", "--register must be on or off");
+    bo.register_events = reg == "on";
     std::string err;
     loco::bvh_read_options ropt;
     if (!cycle_choice(a, bo.choice, err) || !read_options(a, "build", ropt, err)) return loco_cli::usage_error("build", err);
@@ -467,6 +474,11 @@ int info_as(const std::string& file, const loco::library_file_info& fi, const st
             .add("period", static_cast<double>(s.period))
             .raw("contacts_left", intervals(s.contacts[0]))
             .raw("contacts_right", intervals(s.contacts[1]));
+        std::string w = "[";
+        for (std::size_t k = 0; k < s.warp.size(); ++k)
+            w += (k ? ",[" : "[") + loco_cli::fmt(static_cast<double>(s.warp[k].time)) + "," +
+                 loco_cli::fmt(static_cast<double>(s.warp[k].registered)) + "]";
+        r.raw("warp", w + "]");
         r.print();
     }
     if (!svg_out.empty()) {

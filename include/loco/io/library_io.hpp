@@ -28,7 +28,8 @@
 //     u32 channel count, per channel: u8 kind, i32 skeleton_dof, str name
 //     i32 harmonics K
 //     u32 sample count, per sample: str name, scalar v, omega, v_lateral, v_forward, u8 backward, scalar period,
-//         per foot (left, right): u32 interval count, per interval: scalar start, scalar end
+//         per foot (left, right): u32 interval count, per interval: scalar start, scalar end (registered phases);
+//         u32 warp knot count (0 = identity warp), per knot: scalar time phase, scalar registered phase
 //     u64 coefficient count, scalars (sample-major, then row, then channel: motion_library.hpp's layout)
 //     u64 trend count, scalars
 //   The payload must end exactly there. Counts are checked against the bytes left before anything is allocated.
@@ -304,6 +305,11 @@ std::string serialize_library(const motion_library<Scalar>& lib) {
                 w.scalar(iv.end);
             }
         }
+        w.u32(static_cast<std::uint32_t>(s.warp.size()));
+        for (const auto& k : s.warp) {
+            w.scalar(k.time);
+            w.scalar(k.registered);
+        }
     }
     w.u64(d.coefficients.size());
     for (Scalar x : d.coefficients) w.scalar(x);
@@ -419,7 +425,7 @@ result<motion_library<Scalar>> deserialize_library(const std::string& bytes, con
         d.channels.push_back(std::move(c));
     }
     d.harmonics = r.i32("harmonics");
-    const std::size_t samples = r.count(r.u32("sample count"), 4 + 5 * S + 1 + 8, "sample");
+    const std::size_t samples = r.count(r.u32("sample count"), 4 + 5 * S + 1 + 12, "sample");
     for (std::size_t i = 0; i < samples && r.ok(); ++i) {
         sample_info<Scalar> s;
         s.name = r.str("sample name");
@@ -437,6 +443,13 @@ result<motion_library<Scalar>> deserialize_library(const std::string& bytes, con
                 iv.end = r.scalar<Scalar>("contact end");
                 foot.push_back(iv);
             }
+        }
+        const std::size_t knots = r.count(r.u32("warp knot count"), 2 * S, "warp knot");
+        for (std::size_t k = 0; k < knots && r.ok(); ++k) {
+            warp_knot<Scalar> wk;
+            wk.time = r.scalar<Scalar>("warp time phase");
+            wk.registered = r.scalar<Scalar>("warp registered phase");
+            s.warp.push_back(wk);
         }
         d.samples.push_back(std::move(s));
     }
@@ -601,10 +614,16 @@ std::string emit_library_header(const motion_library<Scalar>& lib, const std::st
              detail::cpp_string(c.name) + "},\n";
     o += "};\ninline constexpr std::size_t channel_count = " + std::to_string(d.channels.size()) + ";\n";
     o += "struct sample_row { const char* name; " + T + " v, omega, v_lateral, v_forward; bool backward; " + T +
-         " period; int contact_begin[2]; int contact_end[2]; };\n";
-    std::vector<Scalar> contacts;
+         " period; int contact_begin[2]; int contact_end[2]; int warp_begin; int warp_end; };\n";
+    std::vector<Scalar> contacts, warps;
     std::string rows;
     for (const auto& s : d.samples) {
+        const int wb = static_cast<int>(warps.size() / 2);
+        for (const auto& k : s.warp) {
+            warps.push_back(k.time);
+            warps.push_back(k.registered);
+        }
+        const int we = static_cast<int>(warps.size() / 2);
         int b[2], e[2];
         for (int f = 0; f < 2; ++f) {
             b[f] = static_cast<int>(contacts.size() / 2);
@@ -617,9 +636,11 @@ std::string emit_library_header(const motion_library<Scalar>& lib, const std::st
         rows += "    {" + detail::cpp_string(s.name) + ", " + detail::hex_literal(s.v) + ", " + detail::hex_literal(s.omega) +
                 ", " + detail::hex_literal(s.v_lateral) + ", " + detail::hex_literal(s.v_forward) + ", " +
                 (s.backward ? "true" : "false") + ", " + detail::hex_literal(s.period) + ", {" + std::to_string(b[0]) +
-                ", " + std::to_string(b[1]) + "}, {" + std::to_string(e[0]) + ", " + std::to_string(e[1]) + "}},\n";
+                ", " + std::to_string(b[1]) + "}, {" + std::to_string(e[0]) + ", " + std::to_string(e[1]) + "}, " +
+                std::to_string(wb) + ", " + std::to_string(we) + "},\n";
     }
     scalars("contact_phases", contacts);
+    scalars("warp_knots", warps);
     o += "inline constexpr sample_row samples[] = {\n" + rows + "};\n";
     o += "inline constexpr std::size_t sample_count = " + std::to_string(d.samples.size()) + ";\n";
     o += "inline constexpr int harmonics = " + std::to_string(d.harmonics) + ";\n";
@@ -699,6 +720,7 @@ std::string emit_library_header(const motion_library<Scalar>& lib, const std::st
     o += "        for (std::size_t f = 0; f < 2; ++f)\n";
     o += "            for (int k = r.contact_begin[f]; k < r.contact_end[f]; ++k)\n";
     o += "                s.contacts[f].push_back({contact_phases[2 * k], contact_phases[2 * k + 1]});\n";
+    o += "        for (int k = r.warp_begin; k < r.warp_end; ++k) s.warp.push_back({warp_knots[2 * k], warp_knots[2 * k + 1]});\n";
     o += "        d.samples.push_back(s);\n    }\n";
     o += "    d.coefficients.assign(coefficients, coefficients + coefficients_count);\n";
     o += "    d.trends.assign(trends, trends + trends_count);\n";

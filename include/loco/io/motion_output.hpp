@@ -323,7 +323,7 @@ std::string motion_svg(const std::vector<const motion_recording<Scalar>*>& recs,
             if (dom >= 0)
                 for (int side_i = 0; side_i < 2; ++side_i)
                     for (const auto& iv : lib.sample(static_cast<std::size_t>(dom)).contacts[static_cast<std::size_t>(side_i)])
-                        now[static_cast<std::size_t>(side_i)] = now[static_cast<std::size_t>(side_i)] || iv.contains(f.report.phase);
+                        now[static_cast<std::size_t>(side_i)] = now[static_cast<std::size_t>(side_i)] || iv.contains(f.report.registered_phase);
             const bool new_contact = (now[0] && !was[0]) || (now[1] && !was[1]);
             if (!(want_stick || (feet && new_contact))) {
                 was = now;

@@ -26,7 +26,17 @@
 //   7. velocities: v, omega, v_lateral as measured; v_forward as measured for a backward cycle, else max(v_forward, 0)
 //      (a side step measured at -0.001 m/s is not a backward walk);
 //   8. foot contacts of the cycle as phase intervals [start, end) in [0, 1) (end < start wraps through 0; a foot in
-//      contact for the whole cycle is [0, 1 - ulp)).
+//      contact for the whole cycle is [0, 1 - ulp)), in registered phase (below).
+// Keytime registration (builder_options::register_events, on by default; motion_library.hpp documents the warp):
+//   the cycle's gait events after its left toe-off (phase 0) -- left heel strike, right toe-off, right heel strike,
+//   at time phases p_k = (t_k - t0) / T -- are mapped to the fixed registered phases builder_options::event_phases
+//   by the monotone piecewise-linear warp u = w(p) through (0, 0), (p_k, r_k), (1, 1). Step 2 then resamples at
+//   u_n = n / N instead of p_n = n / N, i.e. at t_n = t0 + T w^-1(n / N), so that every channel (residual included)
+//   and the contacts are encoded as functions of u, and the same u is the same gait event in every sample (blends
+//   of samples whose events sit at other time phases keep one stance per foot). An event the analysis did not find
+//   (a cycle given by time range, e.g. standing), or that is out of order or closer than min_event_gap to the
+//   previous knot or to the cycle end, gets no knot (the sample's warnings say which); no knot = the identity warp.
+//   The moving frame's placement and B use time means over uniform time samples as before.
 // Each sample's report gives, over the joint rotation channels and the clip's frames inside the cycle, in degrees:
 // the RMS and largest difference between the K-harmonic series (plus trend) and the closed cycle (the truncation
 // error), and the RMS of what closing the cycle changed (the clip's non-periodicity).
@@ -75,6 +85,13 @@ struct builder_options {
     double max_toe_off_deviation = 0.15;
     cycle_choice choice = cycle_choice::most_regular;
     double offset_tolerance = 0.02;   // m, largest offset difference between the clips' skeletons
+    // Keytime registration (header comment). event_phases: registered phases of the left heel strike, the right
+    // toe-off and the right heel strike (increasing, inside (0, 1)); fixed rather than taken from the library, so
+    // that adding a clip changes no other sample. Defaults: a symmetric walk with a stance of 60 % of the cycle and
+    // 10 % double support after each heel strike.
+    bool register_events = true;
+    std::array<double, 3> event_phases{{0.4, 0.5, 0.9}};
+    double min_event_gap = 0.02;      // time phase
     std::string description;          // stored in the library
     analysis_options analysis;        // gait / velocity settings (all_cycles, choice and user range are set per clip)
 };
@@ -362,11 +379,47 @@ private:
         const std::array<int, 3>& rot_dofs = mr.rotation_dofs;
         const std::size_t Nu = static_cast<std::size_t>(N);
 
-        // Resampled DOF rows at t_n.
-        std::vector<double> times(Nu);
+        // Keytime registration: the warp's interior knots (time phase, registered phase).
+        std::vector<std::pair<double, double>> knots;
+        std::vector<std::string> warp_warnings;
+        if (m_opt.register_events) {
+            const double ev[3] = {cr.cycle.left_heel_strike, cr.cycle.right_toe_off, cr.cycle.right_heel_strike};
+            const char* ev_name[3] = {"left heel strike", "right toe-off", "right heel strike"};
+            double last_p = 0, last_r = 0;
+            for (std::size_t k = 0; k < 3; ++k) {
+                if (ev[k] < 0) continue;
+                const double p = (ev[k] - t0) / T, r = m_opt.event_phases[k];
+                if (p > last_p + m_opt.min_event_gap && p < 1 - m_opt.min_event_gap && r > last_r && r < 1) {
+                    knots.emplace_back(p, r);
+                    last_p = p;
+                    last_r = r;
+                } else {
+                    warp_warnings.push_back(std::string(ev_name[k]) + " at phase " + fmt3(p) + " not registered (out of order or too close)");
+                }
+            }
+        }
+        // u = w(p) and p = w^-1(u), piecewise linear through (0, 0), the knots, (1, 1).
+        auto warp_map = [&knots](double x, bool inverse) {
+            double a0 = 0, b0 = 0;
+            for (std::size_t k = 0; k <= knots.size(); ++k) {
+                double a1 = 1, b1 = 1;
+                if (k < knots.size()) {
+                    a1 = inverse ? knots[k].second : knots[k].first;
+                    b1 = inverse ? knots[k].first : knots[k].second;
+                }
+                if (x < a1 || k == knots.size()) return b0 + (x - a0) * (b1 - b0) / (a1 - a0);
+                a0 = a1;
+                b0 = b1;
+            }
+            return x;
+        };
+        // Resampled DOF rows at t_n = t0 + T w^-1(n / N) (uniform in registered phase).
+        std::vector<double> times(Nu), uniform_times(Nu);
         std::vector<std::vector<double>> rows(Nu, std::vector<double>(dofs));
         for (std::size_t n = 0; n < Nu; ++n) {
-            times[n] = t0 + T * static_cast<double>(n) / static_cast<double>(N);
+            const double un = static_cast<double>(n) / static_cast<double>(N);
+            uniform_times[n] = t0 + T * un;
+            times[n] = knots.empty() ? uniform_times[n] : t0 + T * warp_map(un, true);
             const double u = (times[n] - tr.first_time) / tr.frame_time;
             for (std::size_t d = 0; d < dofs; ++d) rows[n][d] = catmull_rom(chan[d], u);
         }
@@ -405,7 +458,7 @@ private:
             if (std::abs(M.determinant()) > 1e-9 * static_cast<double>(ts.size() * ts.size())) xy = M.inverse() * rhs;
             return ground_pose<double>{xy.x(), xy.y(), theta0};
         };
-        const ground_pose<double> g0 = frame_start(times);
+        const ground_pose<double> g0 = frame_start(uniform_times);
         auto frame_at_t = [&](double t) {
             ground_pose<double> g = integrate_ground<double>(ground_pose<double>{0, 0, g0.theta}, vel.v_forward, vel.omega,
                                                              vel.v_lateral, t - t0);
@@ -459,8 +512,8 @@ private:
             for (std::size_t n = 0; n < Nu; ++n) {
                 Eigen::Vector3d p;
                 Eigen::Quaterniond q;
-                pelvis_at(times[n], p, q);
-                const ground_pose<double> g = frame_at_t(times[n]);
+                pelvis_at(uniform_times[n], p, q);
+                const ground_pose<double> g = frame_at_t(uniform_times[n]);
                 Eigen::Quaterniond e = Eigen::Quaterniond(Eigen::AngleAxisd(-g.theta, Eigen::Vector3d::UnitZ())) * q;
                 if (n == 0) first = e;
                 if (e.coeffs().dot(first.coeffs()) < 0) e.coeffs() *= -1;
@@ -582,6 +635,7 @@ private:
         rep.name = name;
         rep.cycle = cr;
         rep.warnings = cr.warnings;
+        rep.warnings.insert(rep.warnings.end(), warp_warnings.begin(), warp_warnings.end());
         {
             double ss = 0, mx = 0, css = 0;
             std::size_t count = 0;
@@ -589,7 +643,7 @@ private:
             for (std::size_t f = 0; f < tr.frames(); ++f) {
                 const double t = tr.time(f);
                 if (t < t0 || t >= t0 + T) continue;
-                const double ph = (t - t0) / T;
+                const double ph = knots.empty() ? (t - t0) / T : warp_map((t - t0) / T, false);
                 for (std::size_t c = 6; c < C; ++c) {
                     if (!col_rot[c]) continue;
                     ak[0] = 2 * coef[c];
@@ -626,7 +680,13 @@ private:
         si.backward = si.v_forward < 0;
         si.period = static_cast<Scalar>(T);
         const foot_events<double>* feet[2] = {&gait.left, &gait.right};
-        for (std::size_t f = 0; f < 2; ++f) si.contacts[f] = to_phase_intervals(contact_phases(*feet[f], t0, t0 + T));
+        for (std::size_t f = 0; f < 2; ++f) {
+            auto iv = contact_phases(*feet[f], t0, t0 + T);
+            if (!knots.empty())
+                for (auto& e : iv) e = {warp_map(e.first, false), warp_map(e.second, false)};
+            si.contacts[f] = to_phase_intervals(std::move(iv));
+        }
+        for (const auto& k : knots) si.warp.push_back({static_cast<Scalar>(k.first), static_cast<Scalar>(k.second)});
         m_data.samples.push_back(std::move(si));
         for (double x : coef) m_data.coefficients.push_back(static_cast<Scalar>(x));
         for (double x : trend) m_data.trends.push_back(static_cast<Scalar>(x));

@@ -367,7 +367,7 @@ foot_lock_state<Scalar> apply_foot_lock(const foot_lock<Scalar>& fl, motion_reco
     double release_sum = 0;
     for (std::size_t f = 0; f < rec.frame_count(); ++f) {
         const auto& fr = rec.frames[f];
-        const auto r = fl.apply(st, fr.report.blend, fr.report.phase, static_cast<Scalar>(rec.frame_time), fr.root,
+        const auto r = fl.apply(st, fr.report.blend, fr.report.registered_phase, static_cast<Scalar>(rec.frame_time), fr.root,
                                 span<Scalar>(rec.channels.data() + f * rec.dofs, rec.dofs));
         for (std::size_t k = 0; k < 2; ++k) {
             const double c = static_cast<double>(r.correction[k]);

@@ -38,6 +38,20 @@ Scalar blended_period(const motion_library<Scalar>& lib, const blend_weights<Sca
     return t;
 }
 
+// Registered phase u = sum_i w_i warp_i(phi) of the blend at time phase phi in [0, 1) (motion_library.hpp, keytime
+// registration), in [0, 1). Returns phi itself when the library has no warp (motion_library::registered() false).
+// At most 4 scans of max_warp_knots + 1 segments; noexcept, no allocation.
+template <class Scalar>
+Scalar blended_registered_phase(const motion_library<Scalar>& lib, const blend_weights<Scalar>& b, Scalar phi) noexcept {
+    if (!lib.registered()) return phi;
+    Scalar u = 0;
+    for (int i = 0; i < b.count && i < 4; ++i)
+        u += b.weights[static_cast<std::size_t>(i)] * lib.warp(static_cast<std::size_t>(b.samples[static_cast<std::size_t>(i)]), phi);
+    if (!(u >= Scalar(0))) u = Scalar(0);  // also NaN
+    if (!(u < Scalar(1))) u = std::nextafter(Scalar(1), Scalar(0));
+    return u;
+}
+
 // Blocks lane blocks of evaluate_blend's main loop from column j0: out[j] = sum over m of g[m] rowp[m][j], one
 // chain per column in the order of m.
 template <class Scalar, int Blocks>
@@ -56,7 +70,8 @@ EIGEN_ALWAYS_INLINE void blend_group(const Scalar* g, const Scalar* const* rowp,
     for (int q = 0; q < Blocks; ++q) Eigen::Map<block>(out + j0 + static_cast<std::size_t>(q) * lane) = a[q];
 }
 
-// out[j] = sum_i w_i sum_r C_i[r][j] basis_r(phi) for j < lib.stride(). `out` holds lib.stride() scalars.
+// out[j] = sum_i w_i sum_r C_i[r][j] basis_r(phi) for j < lib.stride(); phi is the phase the series are written in
+// (the registered phase of a registered library: blended_registered_phase). `out` holds lib.stride() scalars.
 // `columns` (rounded up to whole lanes, at most stride) limits the evaluation to the first columns, e.g. 6 for the
 // root residual only; those come out bit-identical to a full evaluation's.
 template <class Scalar>
@@ -111,7 +126,8 @@ void evaluate_blend(const motion_library<Scalar>& lib, const blend_weights<Scala
     }
 }
 
-// sum_i w_i trend_i[j] for the drifting channels only (lib.drifting_channels()), added times dphi into acc[j].
+// sum_i w_i trend_i[j] for the drifting channels only (lib.drifting_channels()), added times dphi into acc[j]
+// (dphi: the step's advance of the phase the series are written in, whole cycles included).
 template <class Scalar>
 void accumulate_trend(const motion_library<Scalar>& lib, const blend_weights<Scalar>& b, Scalar dphi, Scalar* acc) noexcept {
     for (int j : lib.drifting_channels()) {

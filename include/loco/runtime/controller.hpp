@@ -59,7 +59,9 @@ struct step_report {
     std::array<Scalar, 3> applied{{0, 0, 0}};      // the point blended (= filtered when inside; hull point if clamped)
     Scalar v_forward = 0;                          // forward speed integrated by eq. (2), m/s
     Scalar period = 0;                             // T_d, s
-    Scalar phase = 0;                              // phi after the step, [0, 1)
+    Scalar phase = 0;                              // phi after the step, [0, 1) (time phase)
+    Scalar registered_phase = 0;                   // u = sum_i w_i warp_i(phi), [0, 1): the phase the pose and
+                                                   // the contacts are evaluated at (= phase without registration)
     bool wrapped = false;                          // phi passed 1 (a new cycle started) during the step
     foot_lock_report<Scalar> foot_lock;            // what the foot lock did (applied false when it is off or
                                                    // the step wrote no channels)
@@ -289,18 +291,23 @@ private:
         rep.cell = ctx.m_cell;
         rep.applied = ctx.m_applied;
 
-        // Phase: phi += dt / T_d (DESIGN.md §3), kept in [0, 1).
+        // Phase: phi += dt / T_d (DESIGN.md §3), kept in [0, 1). The pose and the contacts are evaluated at the
+        // registered phase u = sum_i w_i warp_i(phi) (motion_library.hpp; u = phi without registration).
         const Scalar period = blended_period(*m_lib, b);
         const Scalar dphi = period > Scalar(0) ? dt / period : Scalar(0);
-        Scalar phi = ctx.m_phase + dphi;
+        const Scalar phi_before = ctx.m_phase;
+        Scalar phi = phi_before + dphi, turns = 0;
         if (phi >= Scalar(1)) {
-            phi -= std::floor(phi);
+            turns = std::floor(phi);
+            phi -= turns;
             rep.wrapped = true;
         }
         if (!(phi < Scalar(1))) phi = Scalar(0);  // round-off guard: floor may leave exactly 1 in float
         ctx.m_phase = phi;
         rep.period = period;
         rep.phase = phi;
+        const Scalar u = blended_registered_phase(*m_lib, b, phi);
+        rep.registered_phase = u;
 
         // Root: eq. (2) integrated exactly for the constant applied input over the step.
         const Scalar vl = ctx.m_applied[2], om = ctx.m_applied[1];
@@ -314,10 +321,13 @@ private:
 
         // Pose: fused blend of the Fourier tables at the new phase, plus the accumulated trends.
         Scalar* out = ctx.eval();
-        evaluate_blend(*m_lib, b, phi, out, channels ? m_lib->stride() : root_residual_channels);
+        evaluate_blend(*m_lib, b, u, out, channels ? m_lib->stride() : root_residual_channels);
         if (!m_lib->drifting_channels().empty()) {
             Scalar* acc = ctx.trend();
-            accumulate_trend(*m_lib, b, dphi, acc);
+            // The trends are per registered cycle: advance by du = turns + u - u(phi before), both under this
+            // step's blend (a change of weights moves u but is no progress along the cycle).
+            const Scalar du = m_lib->registered() ? turns + u - blended_registered_phase(*m_lib, b, phi_before) : dphi;
+            accumulate_trend(*m_lib, b, du, acc);
             for (int j : m_lib->drifting_channels()) out[static_cast<std::size_t>(j)] += acc[static_cast<std::size_t>(j)];
         }
         root = compose_root(ctx.m_ground, out, m_base);
@@ -326,10 +336,10 @@ private:
             for (std::size_t j = 0; j < map.size(); ++j)
                 channels[static_cast<std::size_t>(map[j])] = out[root_residual_channels + j];
             if (m_foot_lock_on)  // the report written in place (foot_lock::apply(rep, ...): a copy would stall)
-                m_foot_lock.apply(rep.foot_lock, ctx.m_foot_lock, b, phi, dt, root, span<Scalar>(channels, m_lib->dof_count()));
+                m_foot_lock.apply(rep.foot_lock, ctx.m_foot_lock, b, u, dt, root, span<Scalar>(channels, m_lib->dof_count()));
             if (m_options.fill_root_channels) write_root_channels(root, span<Scalar>(channels, m_lib->dof_count()));
         } else if (m_foot_lock_on) {
-            m_foot_lock.skip(ctx.m_foot_lock, b, phi, dt);
+            m_foot_lock.skip(ctx.m_foot_lock, b, u, dt);
         }
         return rep;
     }

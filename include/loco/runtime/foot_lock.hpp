@@ -12,7 +12,7 @@
 //     loco::foot_lock_state<Scalar> fls;                             // per agent, next to its controller_context
 //     ...
 //     const auto rep = ctrl.step(ctx, dt, input, channels, root);    // every frame
-//     if (foot_lock_on) fl->apply(fls, rep.blend, rep.phase, dt, root, channels);  // fl: result<foot_lock>
+//     if (foot_lock_on) fl->apply(fls, rep.blend, rep.registered_phase, dt, root, channels);  // fl: result<foot_lock>
 //     ...
 //     fls.reset();                                                   // whenever ctx.reset() teleports the walker
 //

@@ -44,17 +44,28 @@
 //   R_w = Rz(theta) * E(yaw, pitch, roll) * B, with (x, y, theta) integrated from the commanded input. Use
 //   loco::residual_from_root() from runtime/root_motion.hpp to compute the six values from p_w and R_w offline.
 //
-// Fourier coefficients (DESIGN.md §3): m(phi) = a0/2 + sum_k a_k cos(2 pi k phi) + b_k sin(2 pi k phi) +
-//   trend * phi, phi = t / T in [0, 1), t = 0 at the sample's left toe-off. Stored as
+// Keytime registration (time warp): every series below is a function of the REGISTERED phase u, not of the time
+//   phase phi = t / T in [0, 1) (t = 0 at the sample's left toe-off). Per sample, u = warp(phi) is the monotone
+//   piecewise-linear map through (0, 0), the interior knots sample_info::warp (phi_k, u_k), strictly increasing in
+//   both, inside (0, 1), at most max_warp_knots), and (1, 1). The builder puts the knots at the sample's gait events
+//   (left heel strike, right toe-off, right heel strike) and maps them to common registered phases, so that the same
+//   u is the same moment of the gait in every sample. No knots = the identity (u = phi), e.g. a standing cycle.
+//   At runtime (controller.hpp) the time phase advances by dt / T_d as before, the registered phase is
+//   u = sum_i w_i warp_i(phi) (a convex combination of increasing maps with the same end points: increasing, 0 at 0,
+//   1 at 1), and pose and contacts are evaluated at u. A library whose warps are all the identity plays exactly as
+//   one without registration (registered() is false; u = phi bit for bit).
+// Fourier coefficients (DESIGN.md §3): m(u) = a0/2 + sum_k a_k cos(2 pi k u) + b_k sin(2 pi k u) +
+//   trend * u, u the registered phase above (= phi for the identity warp). Stored as
 //     coefficients[(sample * rows + row) * channel_count + channel],  rows = 2K + 1,
 //     row 0 = a0 / 2 (ALREADY HALVED), row 2k - 1 = a_k, row 2k = b_k (k = 1..K).
 //   trends[sample * channel_count + channel] = the linear drift of that channel over ONE cycle (value at phi = 1
 //   minus value at phi = 0, before the periodic part was fitted), 0 for periodic channels. The residual channels are
-//   periodic by construction (trend 0 or near it). The runtime accumulates sum_i w_i trend_i * dphi so that a
-//   drifting channel stays continuous across cycle wraps.
+//   periodic by construction (trend 0 or near it). The runtime accumulates sum_i w_i trend_i * du (du the step's
+//   advance of the registered phase under the step's blend, counting whole cycles) so that a drifting channel stays
+//   continuous across cycle wraps.
 //
-// Foot contacts: per sample and foot (0 = left, 1 = right) the stance intervals as phases [start, end), start and
-//   end in [0, 1); end < start means the interval wraps through phi = 0 (e.g. [0.8, 0.3)).
+// Foot contacts: per sample and foot (0 = left, 1 = right) the stance intervals as REGISTERED phases [start, end),
+//   start and end in [0, 1); end < start means the interval wraps through u = 0 (e.g. [0.8, 0.3)).
 #ifndef LOCO_RUNTIME_MOTION_LIBRARY_HPP
 #define LOCO_RUNTIME_MOTION_LIBRARY_HPP
 
@@ -103,6 +114,15 @@ struct phase_interval {
     bool contains(Scalar phi) const noexcept { return start <= end ? (phi >= start && phi < end) : (phi >= start || phi < end); }
 };
 
+// Interior knot of a sample's time warp (header comment): time phase `time` maps to registered phase `registered`.
+template <class Scalar>
+struct warp_knot {
+    Scalar time = 0;        // phi_k in (0, 1)
+    Scalar registered = 0;  // u_k in (0, 1)
+};
+// Most interior knots one sample's warp may have (the builder uses 3: one per gait event after the left toe-off).
+constexpr std::size_t max_warp_knots = 4;
+
 // One sample of the library = one gait cycle of one clip, with the velocities of DESIGN.md §3.
 template <class Scalar>
 struct sample_info {
@@ -113,7 +133,8 @@ struct sample_info {
     Scalar v_forward = 0;  // signed forward velocity, m/s, < 0 walking backwards
     bool backward = false; // v_forward < 0
     Scalar period = 1;     // T, seconds, > 0
-    std::array<std::vector<phase_interval<Scalar>>, 2> contacts;  // [0] left foot, [1] right foot
+    std::array<std::vector<phase_interval<Scalar>>, 2> contacts;  // [0] left foot, [1] right foot (registered phase)
+    std::vector<warp_knot<Scalar>> warp;  // interior knots of the time warp (header comment); empty = identity
 };
 
 // The library's skeleton. joint_names, parents and dof_count are what the runtime needs; `hierarchy` is the full
@@ -270,6 +291,15 @@ public:
                 for (const auto& iv : foot)
                     if (!(iv.start >= 0 && iv.start < 1 && iv.end >= 0 && iv.end < 1))
                         return bad(who + "contact phases must be in [0, 1)");
+            if (sm.warp.size() > max_warp_knots)
+                return bad(who + "more than " + std::to_string(max_warp_knots) + " warp knots");
+            Scalar pt = 0, pu = 0;
+            for (const auto& k : sm.warp) {
+                if (!(k.time > pt && k.time < 1 && k.registered > pu && k.registered < 1))
+                    return bad(who + "warp knots must be strictly increasing inside (0, 1) in both phases");
+                pt = k.time;
+                pu = k.registered;
+            }
         }
         Scalar n2 = 0;
         for (Scalar q : d.base_rotation) n2 += q * q;
@@ -308,6 +338,19 @@ public:
     span<const int> drifting_channels() const noexcept { return span<const int>(m_drifting.data(), m_drifting.size()); }
     // For each joint column j >= 6, the skeleton DOF it fills (index j - 6).
     span<const int> joint_dof_map() const noexcept { return span<const int>(m_dof_map.data(), m_dof_map.size()); }
+    // Whether some sample has a non-identity time warp (header comment). False: the runtime takes u = phi.
+    bool registered() const noexcept { return m_registered; }
+    // Registered phase u = warp(phi) of one sample, phi in [0, 1): the segment found by a scan over at most
+    // max_warp_knots + 1 segments, then one multiply-add. noexcept, no allocation.
+    Scalar warp(std::size_t sample, Scalar phi) const noexcept {
+        const std::size_t base = sample * k_warp_row;
+        const std::size_t n = m_warp_count[sample];
+        const Scalar* t = m_warp_time.data() + base;
+        std::size_t k = 0;
+        while (k < n && phi >= t[k + 1]) ++k;
+        return m_warp_registered[base + k] + (phi - t[k]) * m_warp_slope[base + k];
+    }
+
     // Largest |value| a channel reaches in any sample (sum of |coefficients|): a bound used by tests and checks.
     Scalar channel_bound(std::size_t sample, std::size_t channel) const noexcept {
         Scalar b = 0;
@@ -337,7 +380,30 @@ private:
         }
         m_dof_map.clear();
         for (std::size_t j = root_residual_channels; j < c; ++j) m_dof_map.push_back(m_data.channels[j].skeleton_dof);
+        // Warp tables: per sample k_warp_row knots (0, 0), the interior knots, (1, 1), padding; slope of each segment.
+        m_registered = false;
+        m_warp_count.assign(s, 0);
+        m_warp_time.assign(s * k_warp_row, Scalar(1));
+        m_warp_registered.assign(s * k_warp_row, Scalar(1));
+        m_warp_slope.assign(s * k_warp_row, Scalar(1));
+        for (std::size_t i = 0; i < s; ++i) {
+            const auto& w = m_data.samples[i].warp;
+            const std::size_t base = i * k_warp_row;
+            m_warp_count[i] = w.size();
+            m_registered = m_registered || !w.empty();
+            m_warp_time[base] = Scalar(0);
+            m_warp_registered[base] = Scalar(0);
+            for (std::size_t k = 0; k < w.size(); ++k) {
+                m_warp_time[base + 1 + k] = w[k].time;
+                m_warp_registered[base + 1 + k] = w[k].registered;
+            }
+            for (std::size_t k = 0; k <= w.size(); ++k)
+                m_warp_slope[base + k] = (m_warp_registered[base + k + 1] - m_warp_registered[base + k]) /
+                                         (m_warp_time[base + k + 1] - m_warp_time[base + k]);
+        }
     }
+
+    static constexpr std::size_t k_warp_row = max_warp_knots + 2;
 
     motion_library_data<Scalar> m_data;
     std::size_t m_stride = 0;
@@ -346,6 +412,11 @@ private:
     std::vector<Scalar> m_periods;
     std::vector<int> m_drifting;
     std::vector<int> m_dof_map;
+    bool m_registered = false;
+    std::vector<std::size_t> m_warp_count;     // interior knots per sample
+    std::vector<Scalar> m_warp_time;           // [sample][k_warp_row] knot time phases
+    std::vector<Scalar> m_warp_registered;     // [sample][k_warp_row] knot registered phases
+    std::vector<Scalar> m_warp_slope;          // [sample][k_warp_row] slope of the segment starting at each knot
 };
 
 }  // namespace loco
