@@ -21,19 +21,48 @@ namespace {
 
 namespace kt = loco::offline;
 
-// The synthetic walker (events at phases 0.4, 0.5, 0.9 after each left toe-off) re-timed so that its left heel
-// strike, right toe-off and right heel strike fall at `events` instead: frame t of the result shows the walker at
-// phase k + g(x), x = the result's phase in cycle k, g the piecewise-linear map events -> (0.4, 0.5, 0.9). The pose
-// comes from the nearest frame of a 960 fps rendering. Cycle period and mean velocities are the walker's.
+// The gait events (left heel strike, right toe-off, right heel strike) the analysis finds in a clip's cycle, as time
+// phases after its left toe-off, and the cycle's contacts in time phase (a library built without registration).
+struct keytime_events {
+    std::array<double, 3> phase{};
+    std::array<std::vector<loco::phase_interval<double>>, 2> contacts;
+};
+keytime_events keytime_analysed(const loco::motion_clip& clip) {
+    kt::builder_options bo;
+    bo.register_events = false;
+    kt::library_builder<double> b(bo);
+    kt::builder_clip in;
+    in.name = "probe";
+    in.clip = &clip;
+    auto r = b.add(in);
+    REQUIRE_MESSAGE(r.ok(), r.err().to_string());
+    const auto& c = (*r)[0].cycle.cycle;
+    auto lib = b.finish();
+    REQUIRE(lib.ok());
+    keytime_events e;
+    e.phase = {{(c.left_heel_strike - c.t0) / c.period(), (c.right_toe_off - c.t0) / c.period(),
+                (c.right_heel_strike - c.t0) / c.period()}};
+    e.contacts = lib->sample(0).contacts;
+    return e;
+}
+
+// The synthetic walker re-timed so that its gait events (as the analysis finds them) fall at the time phases
+// `events` instead: frame t of the result shows the walker at phase k + g(x), x = the result's phase in cycle k, g the
+// piecewise-linear map from `events` to the plain walker's event phases. The pose comes from the nearest frame of a
+// 960 fps rendering. Cycle period and mean velocities are the walker's.
 kt::synthetic_clip keytime_shifted_walker(const kt::walker_command& cmd, std::array<double, 3> events, const std::string& name) {
     kt::walker_options fine;
     fine.fps = 960;
     fine.cycles = 6;
     auto c = kt::synthesize_walk(cmd, name, fine);
     REQUIRE(c.ok());
+    auto plain = kt::synthesize_walk(cmd, name);
+    REQUIRE(plain.ok());
+    const keytime_events model = keytime_analysed(plain->clip);
     kt::synthetic_clip out = *c;
     const double T = c->period, ph0 = fine.start_phase;
-    const double from[5] = {0, events[0], events[1], events[2], 1}, to[5] = {0, 0.4, 0.5, 0.9, 1};
+    const double from[5] = {0, events[0], events[1], events[2], 1};
+    const double to[5] = {0, model.phase[0], model.phase[1], model.phase[2], 1};
     const std::size_t dofs = static_cast<std::size_t>(c->clip.dof_count());
     const std::size_t fine_frames = c->clip.frame_count();
     out.clip.frame_time = 1.0 / 60;
@@ -60,10 +89,22 @@ struct keytime_walk {
     double first_time = 0, frame_time = 1.0 / 60;
 };
 
-keytime_walk keytime_blend_walk(bool register_events) {
-    const auto a = keytime_shifted_walker({0.9, 0, 0}, {{0.25, 0.32, 0.62}}, "early");
-    const auto b = keytime_shifted_walker({1.1, 0, 0}, {{0.42, 0.55, 0.92}}, "late");
+// Registration to the plain walker's own event phases (its gait analysis finds them in the order left heel
+// strike, right toe-off, right heel strike, unlike the real clips the builder's defaults are set for).
+kt::builder_options keytime_walker_options() {
+    auto plain = kt::synthesize_walk({1.0, 0, 0}, "plain");
+    REQUIRE(plain.ok());
     kt::builder_options bo;
+    bo.event_phases = keytime_analysed(plain->clip).phase;
+    bo.max_warp_slope = 20;  // the fixture's shifts squeeze the walker's short last segment (after 0.97) hard
+    return bo;
+}
+
+// A 50/50 blend of the walker at 0.9 m/s with its events moved to `ea` and at 1.1 m/s with them at `eb`, 10 s.
+keytime_walk keytime_blend_walk(bool register_events, std::array<double, 3> ea, std::array<double, 3> eb) {
+    const auto a = keytime_shifted_walker({0.9, 0, 0}, ea, "early");
+    const auto b = keytime_shifted_walker({1.1, 0, 0}, eb, "late");
+    kt::builder_options bo = keytime_walker_options();
     bo.register_events = register_events;
     kt::library_builder<double> builder(bo);
     for (const auto* c : {&a, &b}) {
@@ -78,6 +119,10 @@ keytime_walk keytime_blend_walk(bool register_events) {
     REQUIRE_MESSAGE(lib.ok(), lib.err().to_string());
     keytime_walk w;
     w.lib = std::move(lib).value();
+    // The command half-way between the two samples: a 50/50 blend.
+    const auto& sa = w.lib.sample(0);
+    const auto& sb = w.lib.sample(1);
+    const std::array<double, 3> command{{0.5 * (sa.v + sb.v), 0.5 * (sa.omega + sb.omega), 0.5 * (sa.v_lateral + sb.v_lateral)}};
     auto space = loco::control_space<double>::build(w.lib);
     REQUIRE_MESSAGE(space.ok(), space.err().to_string());
     loco::controller_options<double> co;
@@ -88,7 +133,7 @@ keytime_walk keytime_blend_walk(bool register_events) {
     loco::motion_recording<double> rec;
     rec.frame_time = w.frame_time;
     for (int f = 0; f < 600; ++f) {
-        loco::record_step(ctrl, ctx, w.frame_time, {{1.0, 0.0, 0.0}}, rec, w.frame_time * (f + 1));
+        loco::record_step(ctrl, ctx, w.frame_time, command, rec, w.frame_time * (f + 1));
         w.phase.push_back(rec.frames.back().report.phase);
         w.registered.push_back(rec.frames.back().report.registered_phase);
     }
@@ -123,7 +168,8 @@ double keytime_circular(double a, double b) { return std::abs(std::remainder(a -
 
 TEST_CASE("keytime: the builder's warp puts each cycle's gait events at the registered phases") {
     const auto a = keytime_shifted_walker({0.9, 0, 0}, {{0.25, 0.32, 0.62}}, "early");
-    kt::library_builder<double> builder;
+    const kt::builder_options opt = keytime_walker_options();
+    kt::library_builder<double> builder(opt);
     kt::builder_clip in;
     in.name = "early";
     in.clip = &a.clip;
@@ -136,50 +182,78 @@ TEST_CASE("keytime: the builder's warp puts each cycle's gait events at the regi
     const auto& knots = lib->sample(0).warp;
     REQUIRE(knots.size() == 3);
     const double ev[3] = {cyc.left_heel_strike, cyc.right_toe_off, cyc.right_heel_strike};
-    const double target[3] = {0.25, 0.32, 0.62}, reg[3] = {0.4, 0.5, 0.9};
+    const double target[3] = {0.25, 0.32, 0.62};
     for (std::size_t k = 0; k < 3; ++k) {
         CHECK(knots[k].time == (ev[k] - cyc.t0) / cyc.period());  // the analysis' events
-        CHECK(knots[k].time == doctest::Approx(target[k]).epsilon(0.04 / target[k]));
-        CHECK(knots[k].registered == reg[k]);
-        CHECK(lib->warp(0, knots[k].time) == reg[k]);  // exactly
+        CHECK(std::abs(knots[k].time - target[k]) < 0.02);        // where the fixture put them
+        CHECK(knots[k].registered == opt.event_phases[k]);
+        CHECK(lib->warp(0, knots[k].time) == opt.event_phases[k]);  // exactly
     }
-    // The contacts are stored in registered phase: left stance from the left heel strike to the cycle end, right
-    // stance around the right heel strike .. right toe-off.
-    const auto& left = lib->sample(0).contacts[0];
-    const auto& right = lib->sample(0).contacts[1];
-    REQUIRE(left.size() == 1);
-    REQUIRE(right.size() == 1);
-    CHECK(left[0].start == doctest::Approx(0.4).epsilon(1e-9));
-    CHECK(right[0].start == doctest::Approx(0.9).epsilon(1e-9));
-    CHECK(right[0].end == doctest::Approx(0.5).epsilon(1e-9));
+    // The contacts are stored in registered phase: the time-phase contacts of the unregistered build, each end
+    // mapped through the warp.
+    const keytime_events plain = keytime_analysed(a.clip);
+    for (std::size_t f = 0; f < 2; ++f) {
+        const auto& got = lib->sample(0).contacts[f];
+        REQUIRE(got.size() == plain.contacts[f].size());
+        for (std::size_t i = 0; i < got.size(); ++i) {
+            CHECK(got[i].start == doctest::Approx(lib->warp(0, plain.contacts[f][i].start)).epsilon(1e-9));
+            CHECK(got[i].end == doctest::Approx(lib->warp(0, plain.contacts[f][i].end)).epsilon(1e-9));
+        }
+    }
 }
 
-TEST_CASE("keytime: two cycles with different event phases blend into one stance per foot where the blend says") {
-    const keytime_walk w = keytime_blend_walk(true);
+// Far apart: the right foot swings over 0.32 .. 0.62 in one cycle and 0.55 .. 0.92 in the other.
+const std::array<double, 3> keytime_far_a{{0.25, 0.32, 0.62}}, keytime_far_b{{0.42, 0.55, 0.92}};
+// Both moved the same way, by similar amounts (warps of similar slopes: the blended stance foot stays put).
+const std::array<double, 3> keytime_near_a{{0.38, 0.43, 0.945}}, keytime_near_b{{0.42, 0.47, 0.955}};
+
+TEST_CASE("keytime: two cycles with far apart event phases blend into one stance per foot, unlike without registration") {
+    for (int reg = 1; reg >= 0; --reg) {
+        const keytime_walk w = keytime_blend_walk(reg == 1, keytime_far_a, keytime_far_b);
+        REQUIRE(w.blend.count == 2);
+        for (int i = 0; i < 2; ++i) CHECK(w.blend.weights[static_cast<std::size_t>(i)] == doctest::Approx(0.5).epsilon(0.05));
+        MESSAGE((reg ? "registered" : "unregistered") << " 50/50 blend: " << w.measure.cycles << " cycles, stances left "
+                                                      << w.measure.foot[0].stances << ", right " << w.measure.foot[1].stances);
+        REQUIRE(w.measure.cycles >= 6);
+        if (reg) {  // the gait of the output pose: exactly one stance per foot in every cycle
+            CHECK(w.lib.registered());
+            CHECK(w.measure.foot[0].stances == w.measure.cycles);
+            CHECK(w.measure.foot[1].stances == w.measure.cycles);
+        } else {  // the fixture shows the failure: extra stances of the foot whose half-swings do not overlap
+            CHECK(!w.lib.registered());
+            for (std::size_t i = 0; i < w.phase.size(); ++i) CHECK(w.registered[i] == w.phase[i]);
+            CHECK(w.measure.foot[0].stances + w.measure.foot[1].stances > 2 * w.measure.cycles);
+        }
+    }
+}
+
+TEST_CASE("keytime: a registered blend's gait events fall where the blended warp puts them") {
+    const keytime_walk w = keytime_blend_walk(true, keytime_near_a, keytime_near_b);
     REQUIRE(w.blend.count == 2);
-    for (int i = 0; i < 2; ++i) CHECK(w.blend.weights[static_cast<std::size_t>(i)] == doctest::Approx(0.5).epsilon(0.25));
-    // The gait of the output pose: exactly one stance per foot in every cycle.
+    for (int i = 0; i < 2; ++i) CHECK(w.blend.weights[static_cast<std::size_t>(i)] == doctest::Approx(0.5).epsilon(0.05));
     REQUIRE(w.measure.cycles >= 6);
     CHECK(w.measure.foot[0].stances == w.measure.cycles);
     CHECK(w.measure.foot[1].stances == w.measure.cycles);
-    // Where the blended warp puts the events: u^-1 of the registered phases 0 (left toe-off), 0.4, 0.5, 0.9.
-    const double lto = 0, lhs = keytime_inverse(w.lib, w.blend, 0.4), rto = keytime_inverse(w.lib, w.blend, 0.5),
-                 rhs = keytime_inverse(w.lib, w.blend, 0.9);
+    // Where the blended warp puts the events: u^-1 of the registered phases (0 for the left toe-off).
+    const auto reg = keytime_walker_options().event_phases;
+    const double lto = 0, lhs = keytime_inverse(w.lib, w.blend, reg[0]), rto = keytime_inverse(w.lib, w.blend, reg[1]),
+                 rhs = keytime_inverse(w.lib, w.blend, reg[2]);
     MESSAGE("blended events (time phase): left heel strike " << lhs << ", right toe-off " << rto << ", right heel strike "
                                                              << rhs);
     // ... which are not the registered phases themselves (the test would pass without the runtime warp otherwise).
-    CHECK(std::abs(lhs - 0.4) > 0.05);
-    CHECK(std::abs(rhs - 0.9) > 0.1);
+    CHECK(std::abs(lhs - reg[0]) > 0.04);
+    CHECK(std::abs(rto - reg[1]) > 0.03);
+    // Frame k of the output (detected at time k dt) is the pose after step k + 1, whose time phase is phase[k].
     auto phase_at = [&](double t) {
-        const std::size_t k = std::min(w.phase.size() - 1, static_cast<std::size_t>(std::max(0.0, std::round(t / w.frame_time - 1))));
+        const std::size_t k = std::min(w.phase.size() - 1, static_cast<std::size_t>(std::max(0.0, std::round(t / w.frame_time))));
         return w.phase[k];
     };
-    auto check_events = [&](const std::vector<double>& times, double expected, const char* what) {
+    auto check_events = [&](const std::vector<double>& times, double expected, const std::string& what) {
         std::size_t n = 0;
         for (double t : times) {
             if (t < 1.5) continue;  // after the first cycle
-            INFO(what << " at t = " << t);
-            CHECK(keytime_circular(phase_at(t), expected) < 0.035);
+            INFO(what << " at t = " << t << ", phase " << phase_at(t) << ", expected " << expected);
+            CHECK(keytime_circular(phase_at(t), expected) < 0.03);
             ++n;
         }
         CHECK(n >= 5);
@@ -188,18 +262,6 @@ TEST_CASE("keytime: two cycles with different event phases blend into one stance
     check_events(w.gait.left.heel_strikes, lhs, "left heel strike");
     check_events(w.gait.right.toe_offs, rto, "right toe-off");
     check_events(w.gait.right.heel_strikes, rhs, "right heel strike");
-}
-
-TEST_CASE("keytime: the same blend without registration, for comparison") {
-    const keytime_walk w = keytime_blend_walk(false);
-    CHECK(!w.lib.registered());
-    for (std::size_t i = 0; i < w.phase.size(); ++i) CHECK(w.registered[i] == w.phase[i]);
-    MESSAGE("unregistered 50/50 blend: " << w.measure.cycles << " cycles, stances left " << w.measure.foot[0].stances
-                                         << ", right " << w.measure.foot[1].stances);
-    // Not one clean stance per foot per cycle: the right foot's two half-swings (early: 0.32..0.62, late:
-    // 0.55..0.92) blend into a foot that touches down between them or drags.
-    CHECK((w.measure.foot[0].stances != w.measure.cycles || w.measure.foot[1].stances != w.measure.cycles ||
-           w.measure.cycles < 6));
 }
 
 TEST_CASE("keytime: a cycle without gait events gets the identity warp, bit-identical to no registration") {
@@ -227,7 +289,8 @@ TEST_CASE("keytime: a cycle without gait events gets the identity warp, bit-iden
     CHECK(!libs[1].registered());
     CHECK(libs[0].data().coefficients == libs[1].data().coefficients);
     CHECK(libs[0].data().trends == libs[1].data().trends);
-    // The plain walker's detected events lie near the registered phases: knots near the identity.
+    // With the builder's defaults (set for real clips) the plain walker keeps the events that fit their order,
+    // near the identity.
     kt::library_builder<double> on, off_builder([] {
         kt::builder_options o;
         o.register_events = false;
@@ -241,7 +304,7 @@ TEST_CASE("keytime: a cycle without gait events gets the identity warp, bit-iden
     auto l_on = on.finish(), l_off = off_builder.finish();
     REQUIRE(l_on.ok());
     REQUIRE(l_off.ok());
-    REQUIRE(l_on->sample(0).warp.size() == 3);
+    REQUIRE(!l_on->sample(0).warp.empty());
     for (const auto& k : l_on->sample(0).warp) {
         MESSAGE("plain walker event at time phase " << k.time << " -> registered " << k.registered);
         CHECK(std::abs(k.time - k.registered) < 0.08);

@@ -38,7 +38,8 @@ TEST_CASE("loco build --synthetic, loco info (with the SVG), --emit-header") {
     REQUIRE(b.status == 0);
     REQUIRE(b.lines.size() == 68);
     for (const char* k : {"sample", "name", "file", "t0", "t1", "period", "v", "omega", "v_lateral", "v_forward", "backward",
-                          "pattern", "fourier_rms_deg", "fourier_max_deg", "closure_rms_deg", "warnings"})
+                          "pattern", "fourier_rms_deg", "fourier_max_deg", "closure_rms_deg", "left_heel_strike_phase",
+                          "right_toe_off_phase", "right_heel_strike_phase", "warnings"})
         CHECK_MESSAGE(has_key(b.lines[0], k), k);
     CHECK(b.lines[0].find("synthetic_straight_v0.40") != std::string::npos);
     CHECK(slurp("test_cmd_offline_lib.hpp").find("namespace my_lib") != std::string::npos);
@@ -51,6 +52,17 @@ TEST_CASE("loco build --synthetic, loco info (with the SVG), --emit-header") {
     CHECK(number(i.lines[0], "harmonics") == 8);
     CHECK(i.lines[0].find("SYNTHETIC") != std::string::npos);
     CHECK(has_key(i.lines[1], "contacts_left"));
+    CHECK(has_key(i.lines[1], "warp"));
+    CHECK(i.lines[1].find("\"warp\":[[") != std::string::npos);  // registered by default: knots
+    {
+        const loco_test::tool_run off = loco_test::run_tool("build -o test_cmd_offline_off.lib --synthetic --register off");
+        REQUIRE(off.status == 0);
+        const loco_test::tool_run io = loco_test::run_tool("info test_cmd_offline_off.lib");
+        REQUIRE(io.status == 0);
+        REQUIRE(io.lines.size() == 69);
+        CHECK(io.lines[1].find("\"warp\":[]") != std::string::npos);
+        CHECK(loco_test::run_tool("build -o x.lib --synthetic --register maybe").status != 0);
+    }
     const std::string svg = slurp("test_cmd_offline.svg");
     CHECK(svg.find("<svg") == 0);
     std::size_t lines = 0;
@@ -67,7 +79,8 @@ TEST_CASE("loco build --synthetic, loco info (with the SVG), --emit-header") {
     CHECK(bad.lines[0].find("checksum") != std::string::npos);
     CHECK(loco_test::run_tool("build --synthetic").status == 2);                  // no -o
     CHECK(loco_test::run_tool("build -o x.lib --synthetic --harmonics 2.5").status == 2);
-    for (const char* f : {"test_cmd_offline.lib", "test_cmd_offline_lib.hpp", "test_cmd_offline.svg", "test_cmd_offline_bad.lib"})
+    for (const char* f : {"test_cmd_offline.lib", "test_cmd_offline_lib.hpp", "test_cmd_offline.svg", "test_cmd_offline_bad.lib",
+                          "test_cmd_offline_off.lib"})
         std::remove(f);
 }
 

@@ -55,9 +55,9 @@ const char* const k_build_help =
     "                   0.5; each dropped with a warning); one: one cycle per clip, chosen by --cycle\n"
     "                   regular|turning as for analyze (the default for --synthetic, whose clips repeat one cycle)\n"
     "  --strict         a clip that cannot be used is an error (default: skipped with a warning)\n"
-    "  --register R     on (default): keytime registration, each cycle's left heel strike, right toe-off and right\n"
-    "                   heel strike warped to the phases 0.4, 0.5, 0.9 before encoding (blends keep one stance per\n"
-    "                   foot); off: every sample encoded in time phase\n"
+    "  --register R     on (default): keytime registration, each cycle's right heel strike, right toe-off and left\n"
+    "                   heel strike time-warped to the phases 0.05, 0.5, 0.55 before encoding, so that blends keep\n"
+    "                   the legs and the contacts in step; off: every sample encoded in time phase\n"
     "  --scalar S       double (default) or float coefficients\n"
     "  --emit-header H  also write a C++ header with the library as constexpr data (namespace --namespace NS,\n"
     "                   default loco_library); include it and call NS::make_library(), no file I/O needed\n"
@@ -71,7 +71,9 @@ const char* const k_build_help =
     "\n"
     "row keys: sample, name, file, t0, t1, period, v, omega, v_lateral, v_forward, backward, pattern,\n"
     "          fourier_rms_deg (K-harmonic series vs the closed cycle, joint rotation channels), fourier_max_deg,\n"
-    "          closure_rms_deg (what closing the cycle changed), warnings. A progress line goes to stderr on a\n"
+    "          closure_rms_deg (what closing the cycle changed), left_heel_strike_phase, right_toe_off_phase,\n"
+    "          right_heel_strike_phase (the cycle's gait events, time phases after its left toe-off; null when\n"
+    "          unknown), warnings. A progress line goes to stderr on a\n"
     "          terminal; warnings (\"loco build: warning: ...\") and a summary line go to stderr.";
 
 const char* const k_info_help =
@@ -208,8 +210,16 @@ void print_rows(const std::vector<off::sample_report>& reps, const std::vector<s
             .add("pattern", off::to_string(v.pattern))
             .add("fourier_rms_deg", r.fourier_rms_deg)
             .add("fourier_max_deg", r.fourier_max_deg)
-            .add("closure_rms_deg", r.closure_rms_deg)
-            .add("warnings", r.warnings);
+            .add("closure_rms_deg", r.closure_rms_deg);
+        // The cycle's gait events as time phases after its left toe-off (what keytime registration warps).
+        const auto& c = r.cycle.cycle;
+        const double ev[3] = {c.left_heel_strike, c.right_toe_off, c.right_heel_strike};
+        const char* key[3] = {"left_heel_strike_phase", "right_toe_off_phase", "right_heel_strike_phase"};
+        for (int k = 0; k < 3; ++k) {
+            if (ev[k] >= 0 && c.period() > 0) o.add(key[k], (ev[k] - c.t0) / c.period());
+            else o.raw(key[k], "null");
+        }
+        o.add("warnings", r.warnings);
         o.print();
     }
 }

@@ -33,9 +33,11 @@
 //   by the monotone piecewise-linear warp u = w(p) through (0, 0), (p_k, r_k), (1, 1). Step 2 then resamples at
 //   u_n = n / N instead of p_n = n / N, i.e. at t_n = t0 + T w^-1(n / N), so that every channel (residual included)
 //   and the contacts are encoded as functions of u, and the same u is the same gait event in every sample (blends
-//   of samples whose events sit at other time phases keep one stance per foot). An event the analysis did not find
-//   (a cycle given by time range, e.g. standing), or that is out of order or closer than min_event_gap to the
-//   previous knot or to the cycle end, gets no knot (the sample's warnings say which); no knot = the identity warp.
+//   of samples whose events sit at other time phases keep one stance per foot). Each event is taken on the branch
+//   nearest its registered phase (a heel strike found just before the cycle end may belong just after its start);
+//   of the events found, the largest set that is in the order of the registered phases, min_event_gap apart (and
+//   from the cycle ends) and warps no stretch of the cycle by more than max_warp_slope gets knots; the others (the sample's warnings name them) and the events the analysis
+//   did not find (a cycle given by time range, e.g. standing) get none; no knot = the identity warp.
 //   The moving frame's placement and B use time means over uniform time samples as before.
 // Each sample's report gives, over the joint rotation channels and the clip's frames inside the cycle, in degrees:
 // the RMS and largest difference between the K-harmonic series (plus trend) and the closed cycle (the truncation
@@ -86,12 +88,16 @@ struct builder_options {
     cycle_choice choice = cycle_choice::most_regular;
     double offset_tolerance = 0.02;   // m, largest offset difference between the clips' skeletons
     // Keytime registration (header comment). event_phases: registered phases of the left heel strike, the right
-    // toe-off and the right heel strike (increasing, inside (0, 1)); fixed rather than taken from the library, so
-    // that adding a clip changes no other sample. Defaults: a symmetric walk with a stance of 60 % of the cycle and
-    // 10 % double support after each heel strike.
+    // toe-off and the right heel strike (distinct, inside (0, 1), in any order); fixed rather than taken from the
+    // library, so that adding a clip changes no other sample. Defaults: where the gait analysis (offline/gait.hpp)
+    // finds these events in real walking, rounded (its heel strike, the ankle down at its stance height, comes just
+    // after the other foot's toe-off): right heel strike 0.05, right toe-off 0.5, left heel strike 0.55.
     bool register_events = true;
-    std::array<double, 3> event_phases{{0.4, 0.5, 0.9}};
+    std::array<double, 3> event_phases{{0.55, 0.5, 0.05}};
     double min_event_gap = 0.02;      // time phase
+    // Largest slope of the warp (and of its inverse): events that would stretch or squeeze a stretch of the cycle
+    // more get no knot (a strong warp puts kinks into the resampled channels, which K harmonics smear).
+    double max_warp_slope = 2.0;
     std::string description;          // stored in the library
     analysis_options analysis;        // gait / velocity settings (all_cycles, choice and user range are set per clip)
 };
@@ -385,17 +391,54 @@ private:
         if (m_opt.register_events) {
             const double ev[3] = {cr.cycle.left_heel_strike, cr.cycle.right_toe_off, cr.cycle.right_heel_strike};
             const char* ev_name[3] = {"left heel strike", "right toe-off", "right heel strike"};
-            double last_p = 0, last_r = 0;
-            for (std::size_t k = 0; k < 3; ++k) {
-                if (ev[k] < 0) continue;
-                const double p = (ev[k] - t0) / T, r = m_opt.event_phases[k];
-                if (p > last_p + m_opt.min_event_gap && p < 1 - m_opt.min_event_gap && r > last_r && r < 1) {
-                    knots.emplace_back(p, r);
-                    last_p = p;
-                    last_r = r;
-                } else {
-                    warp_warnings.push_back(std::string(ev_name[k]) + " at phase " + fmt3(p) + " not registered (out of order or too close)");
+            // Each event on the branch nearest its registered phase (p - round(p - r): a right heel strike found at
+            // 0.97 with r = 0.05 is the one of the next cycle, at -0.03, outside); then the largest set of events
+            // whose phases increase in the order of their registered phases, min_event_gap apart and from the
+            // cycle ends, with every segment's slope in [1 / max_warp_slope, max_warp_slope] (ties: the smallest
+            // sum |p - r|). The others get no knot (the warnings name them).
+            std::array<double, 3> p{{-1, -1, -1}};
+            std::array<std::size_t, 3> order{{0, 1, 2}};
+            std::sort(order.begin(), order.end(),
+                      [&](std::size_t x, std::size_t y) { return m_opt.event_phases[x] < m_opt.event_phases[y]; });
+            for (std::size_t k = 0; k < 3; ++k)
+                if (ev[k] >= 0) {
+                    const double q = (ev[k] - t0) / T, r = m_opt.event_phases[k];
+                    p[k] = q - std::round(q - r);
                 }
+            unsigned best = 0;
+            int best_n = 0;
+            double best_cost = 0;
+            for (unsigned set = 1; set < 8; ++set) {
+                double last_p = 0, last_r = 0, cost = 0;
+                int n = 0;
+                bool ok = true;
+                auto slope_ok = [&](double p1, double r1) {
+                    const double sl = (r1 - last_r) / (p1 - last_p);
+                    return sl <= m_opt.max_warp_slope && sl * m_opt.max_warp_slope >= 1;
+                };
+                for (std::size_t k : order) {
+                    if (!(set & (1u << k))) continue;
+                    const double r = m_opt.event_phases[k];
+                    ok = ok && ev[k] >= 0 && p[k] > last_p + m_opt.min_event_gap && p[k] < 1 - m_opt.min_event_gap &&
+                         r > last_r && r < 1 && slope_ok(p[k], r);
+                    last_p = p[k];
+                    last_r = r;
+                    cost += std::abs(p[k] - r);
+                    ++n;
+                }
+                ok = ok && slope_ok(1, 1);
+                if (ok && (n > best_n || (n == best_n && cost < best_cost))) {
+                    best = set;
+                    best_n = n;
+                    best_cost = cost;
+                }
+            }
+            for (std::size_t k : order) {
+                if (best & (1u << k)) knots.emplace_back(p[k], m_opt.event_phases[k]);
+                else if (ev[k] >= 0)
+                    warp_warnings.push_back(std::string(ev_name[k]) + " at phase " + fmt3((ev[k] - t0) / T) +
+                                            " not registered (out of order with the others, too close to a cycle end, or too far from " +
+                                            fmt3(m_opt.event_phases[k]) + ")");
             }
         }
         // u = w(p) and p = w^-1(u), piecewise linear through (0, 0), the knots, (1, 1).

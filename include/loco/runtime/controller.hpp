@@ -12,6 +12,10 @@
 //             written each step; the pelvis's 6 DOFs and the carriers' DOFs (the joints above the pelvis,
 //             motion_library.hpp) only with options.fill_root_channels (write_root_channels), otherwise untouched.
 //   root      the pelvis world transform (position in metres, orientation), always written.
+// Phase: the time phase phi advances by dt / T_d (step_report::phase); the pose, the trends and the contacts are
+// evaluated at the registered phase u = sum_i w_i warp_i(phi) (step_report::registered_phase; = phi for a library
+// without time warps, motion_library.hpp "Keytime registration"). Code that reads the library's contact phases for a
+// step (a foot lock run by hand) passes registered_phase.
 // Foot lock (options.foot_lock, off by default): after the pose is written, the stance feet are held where they
 // landed with two-bone IK (runtime/foot_lock.hpp); the legs' hip, knee and ankle channels are rewritten in the same
 // buffer and step_report::foot_lock says what was done. The lock state lives in the context (fixed size, no heap);
