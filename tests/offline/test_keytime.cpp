@@ -212,7 +212,7 @@ TEST_CASE("keytime: two cycles with far apart event phases blend into one stance
         const keytime_walk w = keytime_blend_walk(reg == 1, keytime_far_a, keytime_far_b);
         REQUIRE(w.blend.count == 2);
         for (int i = 0; i < 2; ++i) CHECK(w.blend.weights[static_cast<std::size_t>(i)] == doctest::Approx(0.5).epsilon(0.05));
-        MESSAGE((reg ? "registered" : "unregistered") << " 50/50 blend: " << w.measure.cycles << " cycles, stances left "
+        MESSAGE(std::string(reg ? "registered" : "unregistered") << " 50/50 blend: " << w.measure.cycles << " cycles, stances left "
                                                       << w.measure.foot[0].stances << ", right " << w.measure.foot[1].stances);
         REQUIRE(w.measure.cycles >= 6);
         if (reg) {  // the gait of the output pose: exactly one stance per foot in every cycle
