@@ -62,6 +62,9 @@ const char* const k_build_help =
     "                   (omega and v_lateral change sign); off: the clips only\n"
     "  --mirror-map F   left/right joint pairs, \"left right\" names per line ('#' comments), where names do not\n"
     "                   say it (Left/Right, _L/_R, L/R prefixes and the semantic map are recognised)\n"
+    "  --register R     on (default): keytime registration, each cycle's right heel strike, right toe-off and left\n"
+    "                   heel strike time-warped to the phases 0.05, 0.5, 0.55 before encoding, so that blends keep\n"
+    "                   the legs and the contacts in step; off: every sample encoded in time phase\n"
     "  --scalar S       double (default) or float coefficients\n"
     "  --emit-header H  also write a C++ header with the library as constexpr data (namespace --namespace NS,\n"
     "                   default loco_library); include it and call NS::make_library(), no file I/O needed\n"
@@ -75,7 +78,9 @@ const char* const k_build_help =
     "\n"
     "row keys: sample, name, file, t0, t1, period, v, omega, v_lateral, v_forward, backward, pattern,\n"
     "          fourier_rms_deg (K-harmonic series vs the closed cycle, joint rotation channels), fourier_max_deg,\n"
-    "          closure_rms_deg (what closing the cycle changed), warnings. A progress line goes to stderr on a\n"
+    "          closure_rms_deg (what closing the cycle changed), left_heel_strike_phase, right_toe_off_phase,\n"
+    "          right_heel_strike_phase (the cycle's gait events, time phases after its left toe-off; null when\n"
+    "          unknown), warnings. A progress line goes to stderr on a\n"
     "          terminal; warnings (\"loco build: warning: ...\") and a summary line go to stderr.";
 
 const char* const k_info_help =
@@ -88,7 +93,8 @@ const char* const k_info_help =
     "              parametrization (speed = (v, omega, v_l); signed_forward when a sample walks backwards),\n"
     "              dimension (affine dimension of the control space), cells, edges\n"
     "sample keys:  sample, name, v, omega, v_lateral, v_forward, backward, period, contacts_left, contacts_right\n"
-    "              (phase intervals [start, end), end < start wraps through 0)";
+    "              (registered phase intervals [start, end), end < start wraps through 0), warp (the time warp's\n"
+    "              knots [time phase, registered phase]; [] = identity)";
 
 bool read_options(loco_cli::args& a, const char*, loco::bvh_read_options& opt, std::string& err) {
     return loco_cli::read_bvh_flags(a, opt, err);
@@ -191,8 +197,16 @@ void print_rows(const std::vector<off::sample_report>& reps, const std::vector<s
             .add("pattern", off::to_string(v.pattern))
             .add("fourier_rms_deg", r.fourier_rms_deg)
             .add("fourier_max_deg", r.fourier_max_deg)
-            .add("closure_rms_deg", r.closure_rms_deg)
-            .add("warnings", r.warnings);
+            .add("closure_rms_deg", r.closure_rms_deg);
+        // The cycle's gait events as time phases after its left toe-off (what keytime registration warps).
+        const auto& c = r.cycle.cycle;
+        const double ev[3] = {c.left_heel_strike, c.right_toe_off, c.right_heel_strike};
+        const char* key[3] = {"left_heel_strike_phase", "right_toe_off_phase", "right_heel_strike_phase"};
+        for (int k = 0; k < 3; ++k) {
+            if (ev[k] >= 0 && c.period() > 0) o.add(key[k], (ev[k] - c.t0) / c.period());
+            else o.raw(key[k], "null");
+        }
+        o.add("warnings", r.warnings);
         o.print();
     }
 }
@@ -359,7 +373,8 @@ int build_and_save(loco_cli::args& a, const off::builder_options& bo, bool synth
 int run_build(int argc, char** argv) {
     loco_cli::args a = loco_cli::parse_args(argc, argv,
                                             {"-o", "--harmonics", "--cycle", "--cycles", "--scalar", "--emit-header",
-                                             "--namespace", "--units", "--tpose", "--mirror", "--mirror-map"},
+                                             "--namespace", "--units", "--tpose", "--mirror", "--mirror-map",
+                                             "--register"},
                                             {"--synthetic", "--strict"});
     if (!a.error.empty()) return loco_cli::usage_error("build", a.error);
     if (!a.has("-o")) return loco_cli::usage_error("build", "-o LIB is required");
@@ -375,6 +390,9 @@ int run_build(int argc, char** argv) {
     const std::string cycles = a.get("--cycles", synthetic ? "one" : "all");
     if (cycles != "all" && cycles != "one") return loco_cli::usage_error("build", "--cycles must be all or one");
     bo.all_cycles = cycles == "all";
+    const std::string reg = a.get("--register", "on");
+    if (reg != "on" && reg != "off") return loco_cli::usage_error("build", "--register must be on or off");
+    bo.register_events = reg == "on";
     std::string err;
     loco::bvh_read_options ropt;
     if (!cycle_choice(a, bo.choice, err) || !read_options(a, "build", ropt, err)) return loco_cli::usage_error("build", err);
@@ -533,6 +551,11 @@ int info_as(const std::string& file, const loco::library_file_info& fi, const st
             .add("period", static_cast<double>(s.period))
             .raw("contacts_left", intervals(s.contacts[0]))
             .raw("contacts_right", intervals(s.contacts[1]));
+        std::string w = "[";
+        for (std::size_t k = 0; k < s.warp.size(); ++k)
+            w += (k ? ",[" : "[") + loco_cli::fmt(static_cast<double>(s.warp[k].time)) + "," +
+                 loco_cli::fmt(static_cast<double>(s.warp[k].registered)) + "]";
+        r.raw("warp", w + "]");
         r.print();
     }
     if (!svg_out.empty()) {
