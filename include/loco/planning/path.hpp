@@ -16,6 +16,7 @@
 #include <loco/core/angle.hpp>
 #include <loco/core/result.hpp>
 #include <loco/core/scalar_traits.hpp>
+#include <loco/planning/feasibility.hpp>
 #include <loco/runtime/root_motion.hpp>
 
 #include <algorithm>
@@ -122,6 +123,151 @@ inline result<std::vector<command>> segments_to_commands(const std::vector<segme
     return out;
 }
 
+struct feasible_path_options {
+    // Fraction of each turn / lateral bound kept free for the follower's feedback corrections.
+    double margin = 0.25;
+    // Detours replace lateral moves the library cannot make at this fraction of the move's speed or more.
+    double min_speed_fraction = 0.3;
+};
+
+// What feasible_segments() changed, one line per rewritten segment (for reports).
+struct feasible_path_report {
+    std::vector<std::string> changes;
+};
+
+namespace detail {
+
+// Turn-walk-turn detour for a move of `forward` m and `lateral` m (heading kept at the end): an arc of radius r by
+// alpha, a straight of length L at heading alpha, an arc back by -alpha. forward = 2 r sin(alpha) + L cos(alpha),
+// lateral = 2 r (1 - cos(alpha)) + L sin(alpha), solved for alpha in (0, pi/2) and L >= 0 (bisection: the lateral
+// reached grows with alpha while L stays >= 0). Returns false when the radius is too large for the move.
+inline bool detour_geometry(double forward, double lateral, double r, double& alpha, double& straight) {
+    const double l = std::abs(lateral);
+    if (!(forward > 0) || !(l > 0) || !(r > 0)) return false;
+    const double top = 2 * r >= forward ? std::asin(forward / (2 * r)) : 1.5;  // L >= 0 up to here (and alpha < pi/2)
+    auto reach = [&](double a) { return 2 * r * (1 - std::cos(a)) + (forward - 2 * r * std::sin(a)) * std::tan(a); };
+    if (reach(top) < l) return false;
+    double lo = 0, hi = top;
+    for (int it = 0; it < 60; ++it) {
+        const double m = 0.5 * (lo + hi);
+        (reach(m) < l ? lo : hi) = m;
+    }
+    alpha = 0.5 * (lo + hi);
+    straight = std::max((forward - 2 * r * std::sin(alpha)) / std::cos(alpha), 0.0);
+    return true;
+}
+
+}  // namespace detail
+
+// Rewrites a segment list into one the library can make (offline):
+//   - an arc whose turn rate speed / radius is outside the library's turn interval at that speed (less `margin`) is
+//     walked slower, at the largest speed where it is feasible (same geometry), down to min_speed_fraction of its
+//     speed; below that it is widened to the tightest radius the library makes (max_curvature), keeping the corner
+//     where its entry and exit lines cross (the straights before and after it are shortened accordingly);
+//   - a side or diagonal step whose lateral speed the library cannot make holding the heading becomes a detour
+//     (turn, walk, turn: arc, straight, arc back to the heading) ending at the same place; its speed is the largest
+//     <= the step's speed at which the detour's turns are feasible, its radius that speed over the turn bound.
+// Other segments, and feasible ones, are kept. Segments that cannot be made feasible are kept and reported.
+inline std::vector<segment> feasible_segments(const std::vector<segment>& segs, const feasibility_table& table,
+                                              const feasible_path_options& o = {}, feasible_path_report* report = nullptr) {
+    std::vector<segment> out;
+    auto note = [&](std::size_t i, const std::string& what) {
+        if (report) report->changes.push_back("segment " + std::to_string(i + 1) + ": " + what);
+    };
+    double shorten_next = 0;  // m taken off the next straight by a widened arc
+    for (std::size_t i = 0; i < segs.size(); ++i) {
+        const segment& s = segs[i];
+        if (s.kind == segment_kind::arc && s.radius > 0 && s.speed > 0) {
+            const double sg = s.angle >= 0 ? 1.0 : -1.0;
+            const double v = table.speed_for_curvature(sg / s.radius, s.speed, o.margin);
+            if (v >= s.speed) {
+                out.push_back(s);
+            } else if (v >= o.min_speed_fraction * s.speed) {
+                segment t = s;
+                t.speed = v;
+                out.push_back(t);
+                note(i, "arc slowed from " + std::to_string(s.speed) + " to " + std::to_string(v) + " m/s");
+            } else {
+                // Wider: the tightest curvature the library makes, keeping the corner (the crossing of the arc's
+                // entry and exit tangents): the arc starts d = (R - r) tan(|angle| / 2) earlier on the straight
+                // before it and ends d further on, so the next straight (after any stops) is d shorter.
+                const auto cap = table.max_curvature(sg > 0 ? 1 : -1, s.speed, o.margin);
+                const double half = std::tan(0.5 * std::min(std::abs(s.angle), 3.0));
+                double prev = (!out.empty() && out.back().kind == segment_kind::straight) ? out.back().distance : 0.0;
+                double next = 0;
+                for (std::size_t j = i + 1; j < segs.size(); ++j) {
+                    if (segs[j].kind == segment_kind::stop) continue;
+                    if (segs[j].kind == segment_kind::straight) next = segs[j].distance;
+                    break;
+                }
+                if (!(cap.first > 0) || !(half > 0) || !(std::min(prev, next) > 0)) {
+                    out.push_back(s);
+                    note(i, "arc infeasible at every speed and cannot be widened; kept");
+                    continue;
+                }
+                double r = 1.0 / cap.first;
+                const double d_max = std::min(prev, next);
+                if ((r - s.radius) * half > d_max) r = s.radius + d_max / half;
+                const double d = (r - s.radius) * half;
+                out.back().distance -= d;
+                shorten_next += d;
+                segment t = s;
+                t.radius = r;
+                t.speed = cap.second;
+                out.push_back(t);
+                note(i, "arc widened from radius " + std::to_string(s.radius) + " to " + std::to_string(r) + " m at " +
+                            std::to_string(cap.second) + " m/s (corner kept)");
+            }
+            continue;
+        }
+        if (s.kind == segment_kind::straight && shorten_next > 0) {
+            segment t = s;
+            t.distance = std::max(t.distance - shorten_next, 0.0);
+            shorten_next = 0;
+            out.push_back(t);
+            continue;
+        }
+        const bool lateral_move = (s.kind == segment_kind::side_step || s.kind == segment_kind::diagonal) && s.speed > 0;
+        if (!lateral_move) {
+            out.push_back(s);
+            continue;
+        }
+        const double fwd = s.kind == segment_kind::side_step ? 0.0 : s.distance;
+        const double lat = s.kind == segment_kind::side_step ? s.distance : s.lateral;
+        const double len = std::hypot(fwd, lat);
+        const double vl = len > 0 ? s.speed * lat / len : 0.0;
+        const interval li = table.lateral(table.axis_speed(std::sqrt(std::max(s.speed * s.speed - vl * vl, 0.0)), vl));
+        if (!li.empty() && vl >= (1 - o.margin) * std::min(li.lo, 0.0) && vl <= (1 - o.margin) * std::max(li.hi, 0.0)) {
+            out.push_back(s);
+            continue;
+        }
+        // Detour: the fastest speed (down to min_speed_fraction of the step's) whose turn radius fits the move.
+        bool done = false;
+        for (double f = 1.0; f >= o.min_speed_fraction - 1e-9 && !done; f -= 0.05) {
+            const double v = f * s.speed;
+            const interval w = table.turn(v);
+            if (w.empty()) continue;
+            const double bound = (1 - o.margin) * (lat > 0 ? w.hi : -w.lo);
+            if (!(bound > 1e-6)) continue;
+            const double r = v / bound;
+            double alpha = 0, straight = 0;
+            if (!detail::detour_geometry(fwd, lat, r, alpha, straight)) continue;
+            const double sg = lat > 0 ? 1.0 : -1.0;
+            out.push_back(segment::arc(r, sg * alpha, v));
+            if (straight > 1e-6) out.push_back(segment::straight(straight, v));
+            out.push_back(segment::arc(r, -sg * alpha, v));
+            note(i, "lateral move -> detour: arcs of radius " + std::to_string(r) + " m by " + std::to_string(alpha) +
+                        " rad around a straight of " + std::to_string(straight) + " m at " + std::to_string(v) + " m/s");
+            done = true;
+        }
+        if (!done) {
+            out.push_back(s);
+            note(i, "lateral move infeasible and no detour fits; kept");
+        }
+    }
+    return out;
+}
+
 // Command in force at time t (the last one with c.t <= t; the first before it).
 inline command command_at(const std::vector<command>& cmds, double t) noexcept {
     if (cmds.empty()) return {};
@@ -218,6 +364,14 @@ struct follower_options {
     // s: the feed-forward command is taken this far ahead of the reference clock, to compensate the lag of the
     // controller's input filter (a critically damped filter delays a ramp by 2 time constants). 0: no lead.
     double lead_time = 0;
+    // What the library can make (must outlive the follower), or null. With it, the lateral correction is kept inside
+    // the library's lateral interval (less `feasibility_margin`) and the rest of it turns the walker towards the path
+    // instead (k_lateral_heading rad/s per m/s of lateral speed it cannot make: a nonholonomic walker reaches a lateral
+    // offset by heading towards it); and a turn rate beyond the turn interval at the commanded speed slows the walker
+    // to the speed at which the same curvature is feasible.
+    const feasibility_table* feasibility = nullptr;
+    double feasibility_margin = 0.1;
+    double k_lateral_heading = 1.5;
 };
 
 // Tracks a reference trajectory with feedback. The reference clock tau runs with time but slows when the walker lags
@@ -257,6 +411,25 @@ public:
         if (!moving && e_f < m_options.stand_position_band && std::abs(e_l) < m_options.stand_position_band) vf = vl = 0;
         if (moving || std::abs(e_th) >= m_options.stand_heading_band)
             c.omega += clampd(m_options.k_heading * e_th, m_options.max_correction_omega);
+        if (m_options.feasibility && moving) {
+            const feasibility_table& T = *m_options.feasibility;
+            const double keep = 1 - m_options.feasibility_margin;
+            const interval li = T.lateral(T.axis_speed(vf, vl));
+            const double vl_ok = li.empty() ? 0.0 : std::min(std::max(vl, keep * std::min(li.lo, 0.0)), keep * std::max(li.hi, 0.0));
+            c.omega += clampd(m_options.k_lateral_heading * (vl - vl_ok), m_options.max_correction_omega);
+            vl = vl_ok;
+            const double s = T.axis_speed(vf, vl);
+            const interval w = T.turn(s);
+            if (s > 1e-6 && !w.empty() && !(c.omega >= keep * std::min(w.lo, 0.0) && c.omega <= keep * std::max(w.hi, 0.0))) {
+                const double slow = T.speed_for_curvature(c.omega / s, s, m_options.feasibility_margin);
+                if (slow > 0 && slow < s) {
+                    const double k = slow / s;
+                    vf *= k;
+                    vl *= k;
+                    c.omega *= k;
+                }
+            }
+        }
         c.v_lateral = vl;
         c.v = std::hypot(vf, vl);
         // Reference clock: slow down when the reference is ahead along the path by more than a little.

@@ -18,6 +18,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -32,7 +33,8 @@ struct scenario_agent {
 struct scenario {
     std::string name;
     std::vector<scenario_agent> agents;
-    std::vector<std::array<double, 4>> walls;  // (x0, y0, x1, y1), for drawing
+    std::vector<std::array<double, 4>> walls;  // (x0, y0, x1, y1) segments
+    std::vector<std::array<double, 4>> floor;  // (x_min, y_min, x_max, y_max): the walkable region is their union
     double duration = 0;                       // s
 };
 
@@ -58,8 +60,23 @@ inline scenario corridor_scenario() {
     s.agents = {a, b};
     s.walls = {{{-1.0, -1.25, 6.0, -1.25}}, {{8.0, -1.25, 17.0, -1.25}}, {{-1.0, 1.25, 17.0, 1.25}},
                {{6.0, -1.25, 6.0, -8.0}},   {{8.0, -1.25, 8.0, -8.0}}};
+    s.floor = {{{-1.0, -1.25, 17.0, 1.25}}, {{6.0, -8.0, 8.0, -1.25}}};
     s.duration = 14.5;
     return s;
+}
+
+// Signed clearance of the ground point (x, y): the distance to the nearest wall, positive on the floor, negative
+// off it (through a wall). An empty floor counts as everywhere.
+inline double wall_clearance(const scenario& sc, double x, double y) noexcept {
+    double d = std::numeric_limits<double>::infinity();
+    for (const auto& w : sc.walls) {
+        const double dx = w[2] - w[0], dy = w[3] - w[1], len2 = dx * dx + dy * dy;
+        const double t = len2 > 0 ? std::min(std::max(((x - w[0]) * dx + (y - w[1]) * dy) / len2, 0.0), 1.0) : 0.0;
+        d = std::min(d, std::hypot(x - w[0] - t * dx, y - w[1] - t * dy));
+    }
+    bool inside = sc.floor.empty();
+    for (const auto& f : sc.floor) inside = inside || (x >= f[0] && x <= f[2] && y >= f[1] && y <= f[3]);
+    return inside ? d : -d;
 }
 
 struct scenario_run_options {
@@ -68,6 +85,12 @@ struct scenario_run_options {
     bool feedback = true;    // path feedback; off: play the open-loop commands
     follower_options follower;
     bool auto_lead = true;   // lead_time = 2 x the controller filter's largest time constant (0 when it is off)
+    // Fit the paths to the library (planning/feasibility.hpp): feasible_segments() rewrites each agent's segments
+    // (slower or wider turns, detours for lateral moves the library cannot make) and the follower keeps its
+    // corrections feasible. Off: the segments as written, the follower unaware of the hull.
+    bool feasible = true;
+    feasible_path_options feasible_options;
+    feasible_path_report* report = nullptr;  // when given, receives each agent's rewrites ("A: segment 2: ...")
 };
 
 // Runs every agent of `sc` through `ctrl` (one context each, filter as configured in the controller) and records it.
@@ -80,11 +103,17 @@ result<std::vector<motion_recording<Scalar>>> run_scenario(const controller<Scal
     const auto frames = static_cast<std::size_t>(std::floor(duration * opt.fps + 0.5));
     const bool signed_fw = ctrl.space().parametrization() == control_parametrization::signed_forward;
     std::vector<motion_recording<Scalar>> out;
+    const feasibility_table table = opt.feasible ? feasibility_table(ctrl.space()) : feasibility_table();
     for (const auto& ag : sc.agents) {
-        auto cmds = segments_to_commands(ag.segments);
+        feasible_path_report rep;
+        const std::vector<segment> segs = opt.feasible ? feasible_segments(ag.segments, table, opt.feasible_options, &rep) : ag.segments;
+        if (opt.report)
+            for (const auto& line : rep.changes) opt.report->changes.push_back(ag.name + ": " + line);
+        auto cmds = segments_to_commands(segs);
         if (!cmds) return make_error(error_code::invalid_argument, "agent " + ag.name + ": " + cmds.err().message);
         const trajectory ref = reference_trajectory(cmds.value(), ag.start, 0.005);
         follower_options fo = opt.follower;
+        if (opt.feasible) fo.feasibility = &table;
         if (opt.auto_lead && ctrl.options().filter.enabled) {
             const auto& tcs = ctrl.options().filter.time_constant;
             fo.lead_time = 2.0 * static_cast<double>(std::max(tcs[0], std::max(tcs[1], tcs[2])));
