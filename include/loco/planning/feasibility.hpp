@@ -40,6 +40,16 @@ struct interval {
     bool contains(double x) const noexcept { return x >= lo && x <= hi; }
     double width() const noexcept { return empty() ? 0.0 : hi - lo; }
     double clamp(double x) const noexcept { return empty() ? x : std::min(std::max(x, lo), hi); }
+    // The interval less a fraction `margin` in [0, 1) of it, kept free for feedback corrections: each bound moves
+    // towards 0 by that fraction when the interval holds 0 (turning both ways stays possible), else both move
+    // towards the middle.
+    interval shrunk(double margin) const noexcept {
+        if (empty()) return *this;
+        const double k = 1 - margin;
+        if (contains(0.0)) return {k * lo, k * hi};
+        const double m = 0.5 * (lo + hi);
+        return {m + k * (lo - m), m + k * (hi - m)};
+    }
     void add(double x) noexcept {
         lo = std::min(lo, x);
         hi = std::max(hi, x);
@@ -58,13 +68,14 @@ struct hull_slice_result {
 
 namespace detail {
 
-// Interval of coordinate `other` on the line {coordinate `axis` = 0} inside the convex polygon `poly`.
-inline interval line_cut(const std::vector<std::array<double, 2>>& poly, std::size_t axis, double tol) {
+// Interval of coordinate `other` on the line {coordinate `axis` = value} inside the convex polygon `poly`.
+inline interval line_cut(const std::vector<std::array<double, 2>>& poly, std::size_t axis, double tol, double value = 0) {
     interval r;
     const std::size_t n = poly.size(), other = 1 - axis;
     for (std::size_t i = 0; i < n; ++i) {
-        const auto& a = poly[i];
-        const auto& b = poly[(i + 1) % n];
+        std::array<double, 2> a = poly[i], b = poly[(i + 1) % n];
+        a[axis] -= value;
+        b[axis] -= value;
         if (std::abs(a[axis]) <= tol) r.add(a[other]);
         if ((a[axis] < -tol && b[axis] > tol) || (a[axis] > tol && b[axis] < -tol)) {
             const double t = a[axis] / (a[axis] - b[axis]);
@@ -103,6 +114,8 @@ inline std::vector<std::array<double, 2>> convex_hull_2d(std::vector<std::array<
 // The hull's boundary edges of a control space (unscaled coordinates), extracted once (offline).
 class hull_edges {
 public:
+    hull_edges() = default;
+
     template <class Scalar>
     explicit hull_edges(const control_space<Scalar>& cs) {
         const auto& tri = cs.triangulation();
@@ -200,8 +213,8 @@ public:
     feasibility_table() = default;
 
     template <class Scalar>
-    explicit feasibility_table(const control_space<Scalar>& cs, std::size_t count = 64) {
-        const hull_edges h(cs);
+    explicit feasibility_table(const control_space<Scalar>& cs, std::size_t count = 64) : m_hull(cs) {
+        const hull_edges& h = m_hull;
         m_signed = cs.parametrization() == control_parametrization::signed_forward;
         m_speed = h.speed_range();
         if (m_speed.empty()) return;
@@ -213,6 +226,7 @@ public:
             const hull_slice_result sl = h.slice(s);
             m_turn.push_back(sl.turn);
             m_lateral.push_back(sl.lateral);
+            m_turn_any.push_back(sl.omega_extent);
         }
     }
 
@@ -232,16 +246,25 @@ public:
     interval turn(double speed) const noexcept { return lookup(m_turn, speed); }
     // Lateral speeds at `speed` holding the heading (omega = 0).
     interval lateral(double speed) const noexcept { return lookup(m_lateral, speed); }
+    // Turn rates at `speed` with any lateral speed (the slice's omega extent). In the speed parametrization the axis
+    // is the path speed, so a walker turning at omega with a lateral speed v_l still follows a circle of radius
+    // speed / omega, its body turned by asin(v_l / speed) off the tangent (many clips turn that way).
+    interval turn_any(double speed) const noexcept { return lookup(m_turn_any, speed); }
+    // The lateral speeds that go with turn rate omega at `speed` (offline: slices the hull, O(hull edges)).
+    interval lateral_for_turn(double speed, double omega) const {
+        return detail::line_cut(m_hull.slice(speed).polygon, 0, 1e-9, omega);
+    }
+    const hull_edges& hull() const noexcept { return m_hull; }
 
     // The largest speed s <= max_speed at which the turn rate kappa * s is feasible with `margin` (a fraction of the
     // turn interval's bound kept free for the follower's corrections, in [0, 1)); < 0 when there is none. Scans the
     // table's speeds and bisects the last step, O(table size).
-    double speed_for_curvature(double kappa, double max_speed, double margin = 0) const noexcept {
+    // With any_lateral, the turn rate may come with a lateral speed (turn_any; speed parametrization).
+    double speed_for_curvature(double kappa, double max_speed, double margin = 0, bool any_lateral = false) const noexcept {
         auto ok = [&](double s) {
-            const interval w = turn(s);
+            const interval w = any_lateral ? turn_any(s) : turn(s);
             if (w.empty()) return false;
-            const double need = kappa * s;
-            return need >= (1 - margin) * std::min(w.lo, 0.0) && need <= (1 - margin) * std::max(w.hi, 0.0);
+            return w.shrunk(margin).contains(kappa * s);
         };
         if (m_turn.empty() || max_speed < m_speed.lo) return -1;
         double hi = std::min(max_speed, m_speed.hi);
@@ -266,13 +289,15 @@ public:
     // The tightest turn (largest curvature |omega| / s, with `margin`) the library makes to the left (sign > 0) or
     // right (sign < 0) at a speed s in (0, max_speed] (at the lowest hull speed when the hull starts above max_speed),
     // over the table's speeds: {curvature (1/m, >= 0), speed}; {0, -1} when it cannot turn that way.
-    std::pair<double, double> max_curvature(int sign, double max_speed, double margin = 0) const noexcept {
+    std::pair<double, double> max_curvature(int sign, double max_speed, double margin = 0, bool any_lateral = false) const noexcept {
         std::pair<double, double> best{0.0, -1.0};
         const double cap = std::max(max_speed, m_speed.lo);
-        for (std::size_t k = 0; k < m_turn.size(); ++k) {
+        const std::vector<interval>& tv = any_lateral ? m_turn_any : m_turn;
+        for (std::size_t k = 0; k < tv.size(); ++k) {
             const double s = speed_at(k);
-            if (!(s > 1e-6) || s > cap + 1e-12 || m_turn[k].empty()) continue;
-            const double b = (1 - margin) * (sign > 0 ? m_turn[k].hi : -m_turn[k].lo);
+            if (!(s > 1e-6) || s > cap + 1e-12 || tv[k].empty()) continue;
+            const interval w = tv[k].shrunk(margin);
+            const double b = sign > 0 ? w.hi : -w.lo;
             if (b / s > best.first) best = {b / s, s};
         }
         return best;
@@ -297,7 +322,8 @@ private:
     interval m_speed;
     bool m_signed = false;
     double m_step = 0;
-    std::vector<interval> m_turn, m_lateral;
+    std::vector<interval> m_turn, m_lateral, m_turn_any;
+    hull_edges m_hull;
 };
 
 

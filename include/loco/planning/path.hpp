@@ -50,6 +50,9 @@ struct segment {
     double speed = 1;          // m/s (straight, arc, side_step, diagonal)
     double angular_speed = 1;  // rad/s (turn)
     double duration = 0;       // s (stop)
+    // m/s (arc): lateral speed held along the arc (> 0 left); `speed` stays the path speed |(v_f, v_l)|, so the
+    // ground point still follows the circle while the body is turned by asin(v_lateral / speed) off its tangent.
+    double v_lateral = 0;
 
     static segment straight(double distance, double speed) { segment s; s.kind = segment_kind::straight; s.distance = distance; s.speed = speed; return s; }
     static segment arc(double radius, double angle, double speed) { segment s; s.kind = segment_kind::arc; s.radius = radius; s.angle = angle; s.speed = speed; return s; }
@@ -86,7 +89,9 @@ inline result<std::vector<command>> segments_to_commands(const std::vector<segme
                 break;
             case segment_kind::arc:
                 if (!positive(s.speed) || !positive(s.radius) || !std::isfinite(s.angle)) return make_error(error_code::invalid_argument, who + "arc needs speed > 0, radius > 0, finite angle");
+                if (!(std::abs(s.v_lateral) < s.speed)) return make_error(error_code::invalid_argument, who + "arc needs |v_lateral| < speed");
                 c.v = s.speed;
+                c.v_lateral = s.v_lateral;
                 c.omega = (s.angle >= 0 ? 1 : -1) * s.speed / s.radius;
                 dur = std::abs(s.angle) * s.radius / s.speed;
                 break;
@@ -125,9 +130,11 @@ inline result<std::vector<command>> segments_to_commands(const std::vector<segme
 
 struct feasible_path_options {
     // Fraction of each turn / lateral bound kept free for the follower's feedback corrections.
-    double margin = 0.25;
-    // Detours replace lateral moves the library cannot make at this fraction of the move's speed or more.
+    double margin = 0.15;
+    // Slower arcs and detours walk at this fraction of the segment's speed or more.
     double min_speed_fraction = 0.3;
+    // A widened arc may be walked up to this factor faster than written, when the library turns tighter there.
+    double max_turn_speed_factor = 1.25;
 };
 
 // What feasible_segments() changed, one line per rewritten segment (for reports).
@@ -179,19 +186,47 @@ inline std::vector<segment> feasible_segments(const std::vector<segment>& segs, 
         const segment& s = segs[i];
         if (s.kind == segment_kind::arc && s.radius > 0 && s.speed > 0) {
             const double sg = s.angle >= 0 ? 1.0 : -1.0;
-            const double v = table.speed_for_curvature(sg / s.radius, s.speed, o.margin);
+            // In the speed parametrization a turn may carry a lateral speed (turn_any); first without one.
+            const bool crab = !table.signed_forward();
+            double v = table.speed_for_curvature(sg / s.radius, s.speed, o.margin);
+            bool with_lateral = false;
+            if (v < s.speed && crab) {
+                const double v2 = table.speed_for_curvature(sg / s.radius, s.speed, o.margin, true);
+                if (v2 > v) {
+                    v = v2;
+                    with_lateral = true;
+                }
+            }
+            // The lateral speed that goes with the turn: the middle of the slice's cut at that turn rate.
+            auto crab_lateral = [&](double speed, double omega) {
+                const interval li = table.lateral_for_turn(speed, omega);
+                return li.empty() || li.contains(0.0) ? 0.0 : std::max(std::min(0.5 * (li.lo + li.hi), 0.9 * speed), -0.9 * speed);
+            };
             if (v >= s.speed) {
-                out.push_back(s);
+                segment t = s;
+                if (with_lateral) t.v_lateral = crab_lateral(s.speed, sg * s.speed / s.radius);
+                out.push_back(t);
+                if (with_lateral) note(i, "arc turned with a lateral speed of " + std::to_string(t.v_lateral) + " m/s");
             } else if (v >= o.min_speed_fraction * s.speed) {
                 segment t = s;
                 t.speed = v;
+                if (with_lateral) t.v_lateral = crab_lateral(v, sg * v / s.radius);
                 out.push_back(t);
-                note(i, "arc slowed from " + std::to_string(s.speed) + " to " + std::to_string(v) + " m/s");
+                note(i, "arc slowed from " + std::to_string(s.speed) + " to " + std::to_string(v) + " m/s" +
+                            (with_lateral ? ", lateral speed " + std::to_string(t.v_lateral) + " m/s" : std::string()));
             } else {
                 // Wider: the tightest curvature the library makes, keeping the corner (the crossing of the arc's
                 // entry and exit tangents): the arc starts d = (R - r) tan(|angle| / 2) earlier on the straight
                 // before it and ends d further on, so the next straight (after any stops) is d shorter.
-                const auto cap = table.max_curvature(sg > 0 ? 1 : -1, s.speed, o.margin);
+                auto cap = table.max_curvature(sg > 0 ? 1 : -1, o.max_turn_speed_factor * s.speed, o.margin);
+                bool wide_lateral = false;
+                if (crab) {
+                    const auto cap2 = table.max_curvature(sg > 0 ? 1 : -1, o.max_turn_speed_factor * s.speed, o.margin, true);
+                    if (cap2.first > cap.first) {
+                        cap = cap2;
+                        wide_lateral = true;
+                    }
+                }
                 const double half = std::tan(0.5 * std::min(std::abs(s.angle), 3.0));
                 double prev = (!out.empty() && out.back().kind == segment_kind::straight) ? out.back().distance : 0.0;
                 double next = 0;
@@ -214,9 +249,11 @@ inline std::vector<segment> feasible_segments(const std::vector<segment>& segs, 
                 segment t = s;
                 t.radius = r;
                 t.speed = cap.second;
+                if (wide_lateral) t.v_lateral = crab_lateral(t.speed, sg * t.speed / r);
                 out.push_back(t);
                 note(i, "arc widened from radius " + std::to_string(s.radius) + " to " + std::to_string(r) + " m at " +
-                            std::to_string(cap.second) + " m/s (corner kept)");
+                            std::to_string(cap.second) + " m/s (corner kept)" +
+                            (wide_lateral ? ", lateral speed " + std::to_string(t.v_lateral) + " m/s" : std::string()));
             }
             continue;
         }
@@ -237,28 +274,41 @@ inline std::vector<segment> feasible_segments(const std::vector<segment>& segs, 
         const double len = std::hypot(fwd, lat);
         const double vl = len > 0 ? s.speed * lat / len : 0.0;
         const interval li = table.lateral(table.axis_speed(std::sqrt(std::max(s.speed * s.speed - vl * vl, 0.0)), vl));
-        if (!li.empty() && vl >= (1 - o.margin) * std::min(li.lo, 0.0) && vl <= (1 - o.margin) * std::max(li.hi, 0.0)) {
+        if (li.shrunk(o.margin).contains(vl)) {
             out.push_back(s);
             continue;
         }
-        // Detour: the fastest speed (down to min_speed_fraction of the step's) whose turn radius fits the move.
+        // Detour: the fastest speed (down to min_speed_fraction of the step's) whose turn radius fits the move, the
+        // move lengthened, when it must be, by up to the whole of the straight after it (its forward distance then
+        // comes off that straight).
+        const double spare = (i + 1 < segs.size() && segs[i + 1].kind == segment_kind::straight) ? segs[i + 1].distance : 0.0;
         bool done = false;
-        for (double f = 1.0; f >= o.min_speed_fraction - 1e-9 && !done; f -= 0.05) {
-            const double v = f * s.speed;
-            const interval w = table.turn(v);
-            if (w.empty()) continue;
-            const double bound = (1 - o.margin) * (lat > 0 ? w.hi : -w.lo);
-            if (!(bound > 1e-6)) continue;
-            const double r = v / bound;
-            double alpha = 0, straight = 0;
-            if (!detail::detour_geometry(fwd, lat, r, alpha, straight)) continue;
-            const double sg = lat > 0 ? 1.0 : -1.0;
-            out.push_back(segment::arc(r, sg * alpha, v));
-            if (straight > 1e-6) out.push_back(segment::straight(straight, v));
-            out.push_back(segment::arc(r, -sg * alpha, v));
-            note(i, "lateral move -> detour: arcs of radius " + std::to_string(r) + " m by " + std::to_string(alpha) +
-                        " rad around a straight of " + std::to_string(straight) + " m at " + std::to_string(v) + " m/s");
-            done = true;
+        for (double extra = 0; extra <= spare + 1e-9 && !done; extra += std::max(0.25, 1e-3 * spare)) {
+            for (double f = 1.0; f >= o.min_speed_fraction - 1e-9 && !done; f -= 0.05) {
+                const double v = f * s.speed;
+                const interval w = table.turn(v);
+                if (w.empty()) continue;
+                const double bound = lat > 0 ? w.shrunk(o.margin).hi : -w.shrunk(o.margin).lo;
+                if (!(bound > 1e-6)) continue;
+                const double r = v / bound;
+                double alpha = 0, straight = 0;
+                if (!detail::detour_geometry(fwd + extra, lat, r, alpha, straight)) continue;
+                const double sg = lat > 0 ? 1.0 : -1.0;
+                out.push_back(segment::arc(r, sg * alpha, v));
+                if (straight > 1e-6) out.push_back(segment::straight(straight, v));
+                out.push_back(segment::arc(r, -sg * alpha, v));
+                if (extra > 0) {
+                    segment nx = segs[i + 1];
+                    nx.distance = std::max(nx.distance - extra, 0.0);
+                    out.push_back(nx);
+                    ++i;  // the next straight is consumed here
+                }
+                note(i - (extra > 0 ? 1 : 0), "lateral move -> detour: arcs of radius " + std::to_string(r) + " m by " +
+                                                  std::to_string(alpha) + " rad around a straight of " +
+                                                  std::to_string(straight) + " m at " + std::to_string(v) + " m/s, " +
+                                                  std::to_string(extra) + " m taken from the next straight");
+                done = true;
+            }
         }
         if (!done) {
             out.push_back(s);
@@ -413,20 +463,55 @@ public:
             c.omega += clampd(m_options.k_heading * e_th, m_options.max_correction_omega);
         if (m_options.feasibility && moving) {
             const feasibility_table& T = *m_options.feasibility;
-            const double keep = 1 - m_options.feasibility_margin;
             const interval li = T.lateral(T.axis_speed(vf, vl));
-            const double vl_ok = li.empty() ? 0.0 : std::min(std::max(vl, keep * std::min(li.lo, 0.0)), keep * std::max(li.hi, 0.0));
-            c.omega += clampd(m_options.k_lateral_heading * (vl - vl_ok), m_options.max_correction_omega);
+            // Never narrower than the feed-forward lateral speed (a planned turn may carry one).
+            const double ff = c.v_lateral;
+            const interval lk = li.shrunk(m_options.feasibility_margin);
+            const double lo = std::min(lk.empty() ? 0.0 : lk.lo, ff);
+            const double hi = std::max(lk.empty() ? 0.0 : lk.hi, ff);
+            const double vl_ok = std::min(std::max(vl, lo), hi);
+            // The part of the lateral correction the library cannot make turns the walker towards the path. The
+            // offset is measured across the path (the reference's frame): measured across the walker, a walker
+            // ahead of the reference and turned off it would see its along-path lead as a lateral offset.
+            const double e_l_path = -std::sin(r.theta) * ex + std::cos(r.theta) * ey;
+            const double asked = vl - ff;
+            const double unmade = std::abs(asked) > 1e-9 ? std::min(std::abs(vl - vl_ok) / std::abs(asked), 1.0) : 0.0;
+            c.omega += clampd(m_options.k_lateral_heading * unmade * clampd(m_options.k_position * e_l_path, m_options.max_correction_speed),
+                              m_options.max_correction_omega);
             vl = vl_ok;
             const double s = T.axis_speed(vf, vl);
-            const interval w = T.turn(s);
-            if (s > 1e-6 && !w.empty() && !(c.omega >= keep * std::min(w.lo, 0.0) && c.omega <= keep * std::max(w.hi, 0.0))) {
-                const double slow = T.speed_for_curvature(c.omega / s, s, m_options.feasibility_margin);
+            const interval w = T.signed_forward() || std::abs(vl) < 1e-9 ? T.turn(s) : T.turn_any(s);
+            if (s > 1e-6 && !w.empty() && !w.shrunk(m_options.feasibility_margin).contains(c.omega)) {
+                const double slow = T.speed_for_curvature(c.omega / s, s, m_options.feasibility_margin,
+                                                          !T.signed_forward() && std::abs(vl) >= 1e-9);
                 if (slow > 0 && slow < s) {
                     const double k = slow / s;
                     vf *= k;
                     vl *= k;
                     c.omega *= k;
+                }
+            }
+        }
+        if (m_options.feasibility) {
+            // Slower than the library walks (a stop, in a library without a standing sample, or a crawl): the hull
+            // would clamp the command to its nearest point, which may turn either way. Walk instead at the slowest
+            // speed at which the turn rate asked for (else a straight walk) is feasible.
+            const feasibility_table& T = *m_options.feasibility;
+            if (T.size() > 0 && T.axis_speed(vf, vl) < T.speed_range().lo) {
+                double found = -1;
+                for (const double want : {c.omega, 0.0}) {
+                    for (std::size_t k = 0; k < T.size() && found < 0; ++k) {
+                        const interval w = T.turn(T.speed_at(k));
+                        if (w.shrunk(m_options.feasibility_margin).contains(want)) found = T.speed_at(k);
+                    }
+                    if (found >= 0) {
+                        c.omega = want;
+                        break;
+                    }
+                }
+                if (found >= 0) {
+                    vf = found;
+                    vl = 0;
                 }
             }
         }

@@ -1,0 +1,172 @@
+// The corridor (paper Fig. 12) on every library that turns: both walkers' ground points stay 0.15 m inside the walls
+// and 0.5 m apart. The synthetic library and a turning library without lateral samples always; the shared real
+// libraries (built as `loco build` builds them by default) when the clips are present.
+#include <loco/io/bvh.hpp>
+#include <loco/offline/library_builder.hpp>
+#include <loco/offline/synthetic_library.hpp>
+#include <loco/planning/scenarios.hpp>
+
+#include "runtime/controller_fixture.hpp"
+#include "support/test_support.hpp"
+
+#include <dirent.h>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <vector>
+
+namespace {
+
+namespace lpc = loco::planning;
+
+struct corridor_figures {
+    double clearance[2] = {1e9, 1e9};  // m, A and B: smallest signed wall clearance of the ground point
+    double closest = 1e9;              // m, smallest distance between A's and B's ground points
+    std::vector<std::string> plan;
+};
+
+corridor_figures run_corridor(const loco::motion_library<double>& lib, bool feasible, bool foot_lock = true) {
+    corridor_figures r;
+    loco::control_space_options<double> so;
+    for (std::size_t i = 0; i < lib.sample_count(); ++i)
+        if (lib.sample(i).backward) so.parametrization = loco::control_parametrization::signed_forward;
+    auto cs = loco::control_space<double>::build(lib, so);
+    REQUIRE_MESSAGE(cs.ok(), cs.err().to_string());
+    loco::controller_options<double> co;
+    co.foot_lock.enabled = foot_lock;
+    auto ctrl = loco::controller<double>::create(lib, cs.value(), co);
+    REQUIRE_MESSAGE(ctrl.ok(), ctrl.err().to_string());
+    const lpc::scenario sc = lpc::corridor_scenario();
+    lpc::scenario_run_options ro;
+    ro.feasible = feasible;
+    lpc::feasible_path_report rep;
+    ro.report = &rep;
+    auto run = lpc::run_scenario(ctrl.value(), sc, ro);
+    REQUIRE_MESSAGE(run.ok(), run.err().to_string());
+    const auto& recs = run.value();
+    REQUIRE(recs.size() == 2);
+    for (std::size_t a = 0; a < 2; ++a)
+        for (const auto& f : recs[a].frames)
+            r.clearance[a] = std::min(r.clearance[a], lpc::wall_clearance(sc, f.ground.x, f.ground.y));
+    for (std::size_t f = 0; f < recs[0].frames.size(); ++f)
+        r.closest = std::min(r.closest, std::hypot(recs[0].frames[f].ground.x - recs[1].frames[f].ground.x,
+                                                   recs[0].frames[f].ground.y - recs[1].frames[f].ground.y));
+    r.plan = rep.changes;
+    return r;
+}
+
+void check_corridor(const loco::motion_library<double>& lib, const std::string& name) {
+    const corridor_figures f = run_corridor(lib, true);
+    for (const auto& line : f.plan) MESSAGE(name << " plan: " << line);
+    MESSAGE(name << ": wall clearance A " << f.clearance[0] << " m, B " << f.clearance[1] << " m; closest A-B "
+                 << f.closest << " m");
+    CAPTURE(name);
+    CHECK(f.clearance[0] >= 0.15);
+    CHECK(f.clearance[1] >= 0.15);
+    CHECK(f.closest >= 0.5);
+}
+
+std::vector<std::string> bvh_files(const std::string& dir, const std::string& exclude = {}) {
+    std::vector<std::string> files;
+    if (DIR* d = ::opendir(dir.c_str())) {
+        while (const dirent* e = ::readdir(d)) {
+            const std::string n = e->d_name;
+            if (n.size() > 4 && n.substr(n.size() - 4) == ".bvh" && (exclude.empty() || n.find(exclude) == std::string::npos))
+                files.push_back(dir + "/" + n);
+        }
+        ::closedir(d);
+    }
+    std::sort(files.begin(), files.end());
+    return files;
+}
+
+// As `loco build FILES` with the defaults: every cycle, T-pose detection, clips that cannot be used skipped.
+loco::motion_library<double> tool_library(const std::vector<std::string>& files) {
+    std::vector<loco::motion_clip> clips;
+    std::vector<double> first;
+    for (const auto& f : files) {
+        loco::bvh_read_options ro;
+        ro.leading_tpose = loco::bvh_tpose::detect;
+        loco::bvh_read_report rep;
+        auto c = loco::read_bvh_file(f, ro, &rep);
+        REQUIRE_MESSAGE(c.ok(), c.err().to_string());
+        first.push_back(rep.tpose_dropped ? c->frame_time : 0.0);
+        clips.push_back(std::move(*c));
+    }
+    loco::offline::builder_options bo;
+    bo.all_cycles = true;
+    loco::offline::library_builder<double> b(bo);
+    for (std::size_t i = 0; i < clips.size(); ++i) {
+        loco::offline::builder_clip in;
+        in.name = files[i];
+        in.clip = &clips[i];
+        in.first_time = first[i];
+        auto r = b.add(in);
+        if (!r) MESSAGE("skipped " << files[i] << ": " << r.err().message);
+    }
+    auto lib = b.finish();
+    REQUIRE_MESSAGE(lib.ok(), lib.err().to_string());
+    return std::move(lib).value();
+}
+
+}  // namespace
+
+TEST_CASE("corridor: the synthetic library keeps both walkers inside the walls and apart") {
+    auto lib = loco::offline::build_synthetic_library<double>();
+    REQUIRE_MESSAGE(lib.ok(), lib.err().to_string());
+    check_corridor(lib.value(), "synthetic");
+}
+
+TEST_CASE("corridor: a library that turns but has no lateral samples detours A's side steps and stays inside") {
+    // Walks at 0.6 to 1.4 m/s turning up to 0.7 rad/s, never sideways (as the CMU-16 clips).
+    loco_test::analytic_options o;
+    o.joint_channels = 12;
+    o.harmonics = 2;
+    o.smooth = true;
+    for (double v : {0.6, 1.0, 1.4})
+        for (double om : {-0.7, 0.0, 0.7}) o.points.push_back({v, om, 0.0});
+    const auto lib = loco_test::analytic_library<double>(o);
+    const corridor_figures before = run_corridor(lib, false, false);
+    MESSAGE("no lateral samples, paths as written: clearance A " << before.clearance[0] << " B " << before.clearance[1]
+                                                                 << ", closest " << before.closest);
+    const corridor_figures after = run_corridor(lib, true, false);
+    for (const auto& line : after.plan) MESSAGE("plan: " << line);
+    MESSAGE("no lateral samples, feasible paths: clearance A " << after.clearance[0] << " B " << after.clearance[1]
+                                                               << ", closest " << after.closest);
+    // The paths as written cannot be walked: the follower's lateral commands are projected away, B's 1 m turn needs
+    // 0.9 rad/s, B's stop is clamped onto a walk. The feasible paths are walked inside the walls and apart.
+    CHECK((std::min(before.clearance[0], before.clearance[1]) < 0.15 || before.closest < 0.5));
+    CHECK(after.clearance[0] >= 0.15);
+    CHECK(after.clearance[1] >= 0.15);
+    CHECK(after.closest >= 0.5);
+    bool detour = false, wider = false;
+    for (const auto& line : after.plan) {
+        detour = detour || (line.rfind("A:", 0) == 0 && line.find("detour") != std::string::npos);
+        wider = wider || (line.rfind("B:", 0) == 0 && line.find("widened") != std::string::npos);
+    }
+    CHECK(detour);
+    CHECK(wider);
+}
+
+TEST_CASE("corridor: the real libraries keep both walkers inside the walls and apart") {
+    LOCO_REQUIRE_MOCAP(dir);
+    struct set {
+        const char* name;
+        std::string folder;
+        const char* exclude;
+    };
+    const std::vector<set> sets{{"Bandai (10)", dir + "/bandai", ""},
+                                {"Bandai without walk-back (9)", dir + "/bandai", "walk-back"},
+                                {"Bandai normal (42)", dir + "/bandai_normal", ""},
+                                {"CMU-16 (11)", dir + "/cmu16_retarget30", ""}};
+    for (const auto& s : sets) {
+        const auto files = bvh_files(s.folder, s.exclude);
+        if (files.empty()) {
+            MESSAGE("SKIPPED: no clips in " << s.folder);
+            continue;
+        }
+        const auto lib = tool_library(files);
+        check_corridor(lib, std::string(s.name) + " (" + std::to_string(lib.sample_count()) + " samples)");
+    }
+}
