@@ -421,6 +421,8 @@ struct follower_options {
     // to the speed at which the same curvature is feasible.
     const feasibility_table* feasibility = nullptr;
     double feasibility_margin = 0.1;
+    // m/s: a library whose slowest sample is slower than this stands (a 0 command is clamped onto that sample).
+    double standing_speed = 0.1;
     double k_lateral_heading = 1.5;
 };
 
@@ -493,11 +495,11 @@ public:
             }
         }
         if (m_options.feasibility) {
-            // Slower than the library walks (a stop, in a library without a standing sample, or a crawl): the hull
-            // would clamp the command to its nearest point, which may turn either way. Walk instead at the slowest
-            // speed at which the turn rate asked for (else a straight walk) is feasible.
+            // Slower than a library without a standing sample walks (a stop, or a crawl): the hull would clamp the
+            // command to its nearest point, which may turn either way. Walk instead at the slowest speed at which
+            // the turn rate asked for (else a straight walk) is feasible.
             const feasibility_table& T = *m_options.feasibility;
-            if (T.size() > 0 && T.axis_speed(vf, vl) < T.speed_range().lo) {
+            if (T.size() > 0 && T.speed_range().lo > m_options.standing_speed && T.axis_speed(vf, vl) < T.speed_range().lo) {
                 double found = -1;
                 for (const double want : {c.omega, 0.0}) {
                     for (std::size_t k = 0; k < T.size() && found < 0; ++k) {
