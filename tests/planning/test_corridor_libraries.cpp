@@ -4,6 +4,8 @@
 #include <loco/io/bvh.hpp>
 #include <loco/offline/library_builder.hpp>
 #include <loco/offline/synthetic_library.hpp>
+#include <loco/io/motion_output.hpp>
+#include <loco/offline/quality_measures.hpp>
 #include <loco/planning/scenarios.hpp>
 
 #include "runtime/controller_fixture.hpp"
@@ -169,4 +171,49 @@ TEST_CASE("corridor: the real libraries keep both walkers inside the walls and a
         const auto lib = tool_library(files);
         check_corridor(lib, std::string(s.name) + " (" + std::to_string(lib.sample_count()) + " samples)");
     }
+}
+
+TEST_CASE("corridor: on a library with a standing sample B stops, stands on the standing cycle and starts again without a pop") {
+    auto lib = loco::offline::build_synthetic_library<double>();
+    REQUIRE_MESSAGE(lib.ok(), lib.err().to_string());
+    int standing = -1;
+    for (std::size_t i = 0; i < lib->sample_count(); ++i)
+        if (lib->sample(i).name.find("standing") != std::string::npos) standing = static_cast<int>(i);
+    REQUIRE(standing >= 0);
+    auto cs = loco::control_space<double>::build(lib.value());
+    REQUIRE(cs.ok());
+    loco::controller_options<double> co;
+    co.foot_lock.enabled = true;
+    auto ctrl = loco::controller<double>::create(lib.value(), cs.value(), co);
+    REQUIRE_MESSAGE(ctrl.ok(), ctrl.err().to_string());
+    auto run = lpc::run_scenario(ctrl.value(), lpc::corridor_scenario());
+    REQUIRE_MESSAGE(run.ok(), run.err().to_string());
+    const auto& b = run.value()[1];
+    // Still: ground speed under 2 cm/s, blended (almost) only from the standing sample.
+    std::size_t still = 0, longest = 0, standing_frames = 0;
+    double after = 0;
+    for (std::size_t f = 1; f < b.frames.size(); ++f) {
+        const double speed = std::hypot(b.frames[f].ground.x - b.frames[f - 1].ground.x,
+                                        b.frames[f].ground.y - b.frames[f - 1].ground.y) / b.frame_time;
+        still = speed < 0.02 ? still + 1 : 0;
+        longest = std::max(longest, still);
+        if (still > 0) {
+            double w = 0;
+            for (int k = 0; k < b.frames[f].report.blend.count; ++k)
+                if (b.frames[f].report.blend.samples[static_cast<std::size_t>(k)] == standing)
+                    w += b.frames[f].report.blend.weights[static_cast<std::size_t>(k)];
+            standing_frames += w > 0.9 ? 1 : 0;
+        }
+        if (longest > 60 && still == 0) after = std::max(after, speed);
+    }
+    MESSAGE("B stands still for " << static_cast<double>(longest) / 60.0 << " s (" << standing_frames << " frames on the standing sample), then walks at up to "
+                                  << after << " m/s");
+    CHECK(longest >= 90);             // at least 1.5 s of the 3 s stop
+    CHECK(standing_frames >= 90);
+    CHECK(after > 0.9);               // and walks on
+    auto clip = loco::recording_to_clip(b, lib.value());
+    REQUIRE(clip.ok());
+    const auto p = loco::offline::pops(clip.value());
+    MESSAGE("largest joint turn between frames: " << p.max_turn_deg << " deg (" << p.worst_joint << ")");
+    CHECK(p.frames == 0);
 }
