@@ -9,7 +9,10 @@
 // slows the reference clock when the walker lags (e.g. when the control-space hull clamps its input), so the walker
 // stays on the path instead of drifting off it. Commands use the speed parametrization: v = |(v_f, v_l)| >= 0, so
 // v_f = sqrt(v^2 - v_l^2) >= 0 (backward commands are clamped to v_f = 0).
-// Building a path is offline (vectors); path_follower::command() is noexcept and allocation-free.
+// feasible_segments() fits a segment list to what a library can make (planning/feasibility.hpp): slower or wider
+// turns, turn-walk-turn detours for lateral moves; with follower_options::feasibility the follower keeps its own
+// corrections feasible too.
+// Building a path is offline (vectors); path_follower::command_for() is noexcept and allocation-free.
 #ifndef LOCO_PLANNING_PATH_HPP
 #define LOCO_PLANNING_PATH_HPP
 

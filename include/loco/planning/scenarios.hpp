@@ -2,7 +2,11 @@
 // recorded (io/recording.hpp). The corridor scenario is the paper's Fig. 12: person A walks along the main
 // corridor, side-steps (a diagonal step to the left) to avoid person B, and goes on; B comes straight from the side
 // corridor, turns right into the main corridor, stops to let A pass, then continues. Both are synthesised by the
-// controller from their commands, not keyframed. Offline (allocates).
+// controller from their commands, not keyframed. By default the paths are first fitted to the library
+// (feasible_segments: a library that cannot turn B's 1 m radius at 0.9 m/s walks it slower or wider, one without
+// lateral samples detours A's side steps) and the follower keeps its corrections feasible; a library without a
+// standing sample cannot stop, so B then walks on at the slowest speed the library makes straight ahead while
+// "stopped". wall_clearance() measures a ground point against the walls. Offline (allocates).
 //
 // Geometry (metres, loco world frame): the main corridor runs along +x between the walls y = -1.25 and y = +1.25;
 // the side corridor comes from the south (-y) between the walls x = 6 and x = 8 and opens into the main one.
