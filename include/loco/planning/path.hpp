@@ -421,9 +421,12 @@ struct follower_options {
     // the library's lateral interval (less `feasibility_margin`) and the rest of it turns the walker towards the path
     // instead (k_lateral_heading rad/s per m/s of lateral speed it cannot make: a nonholonomic walker reaches a lateral
     // offset by heading towards it); and a turn rate beyond the turn interval at the commanded speed slows the walker
-    // to the speed at which the same curvature is feasible.
+    // to the speed at which the same curvature is feasible (or, when there is none, speeds it up to the slowest
+    // speed at which the turn rate is).
     const feasibility_table* feasibility = nullptr;
     double feasibility_margin = 0.1;
+    // A turn rate the library makes only faster may speed the walker up to this factor.
+    double max_speed_up = 1.5;
     // m/s: a library whose slowest sample is slower than this stands (a 0 command is clamped onto that sample).
     double standing_speed = 0.1;
     double k_lateral_heading = 1.5;
@@ -460,6 +463,8 @@ public:
                                  clampd(m_options.k_position * e_f, m_options.max_correction_speed), 0.0);
         double vl = c.v_lateral + clampd(m_options.k_position * e_l, m_options.max_correction_speed);
         const bool moving = c.v > 1e-6 || std::abs(c.omega) > 1e-6;
+        const double omega_ff = c.omega;
+        const double e_l_path = -std::sin(r.theta) * ex + std::cos(r.theta) * ey;  // across the path (reference frame)
         // (`moving` looks ahead by lead_time: the walker starts braking before the reference stops.)
         // Standing: a dead band, so that a stop is a stop (no creeping or fidgeting for small errors).
         // (Being ahead of a standing reference is accepted: the speed parametrization cannot step back.)
@@ -478,7 +483,6 @@ public:
             // The part of the lateral correction the library cannot make turns the walker towards the path. The
             // offset is measured across the path (the reference's frame): measured across the walker, a walker
             // ahead of the reference and turned off it would see its along-path lead as a lateral offset.
-            const double e_l_path = -std::sin(r.theta) * ex + std::cos(r.theta) * ey;
             const double asked = vl - ff;
             const double unmade = std::abs(asked) > 1e-9 ? std::min(std::abs(vl - vl_ok) / std::abs(asked), 1.0) : 0.0;
             c.omega += clampd(m_options.k_lateral_heading * unmade * clampd(m_options.k_position * e_l_path, m_options.max_correction_speed),
@@ -494,17 +498,34 @@ public:
                     vf *= k;
                     vl *= k;
                     c.omega *= k;
+                } else {
+                    // Not at any slower speed (some libraries turn one way only when walking fast enough): the
+                    // slowest faster speed, up to max_speed_up times this one, at which the turn rate is feasible.
+                    for (std::size_t k = 0; k < T.size(); ++k) {
+                        const double sk = T.speed_at(k);
+                        if (sk <= s || sk > m_options.max_speed_up * s) continue;
+                        const interval wk = T.signed_forward() || std::abs(vl) < 1e-9 ? T.turn(sk) : T.turn_any(sk);
+                        if (wk.shrunk(m_options.feasibility_margin).contains(c.omega)) {
+                            vf *= sk / s;
+                            vl *= sk / s;
+                            break;
+                        }
+                    }
                 }
             }
         }
         if (m_options.feasibility) {
             // Slower than a library without a standing sample walks (a stop, or a crawl): the hull would clamp the
             // command to its nearest point, which may turn either way. Walk instead at the slowest speed at which
-            // the turn rate asked for (else a straight walk) is feasible.
+            // the turn rate asked for (else a straight walk) is feasible. Walking on, the walker is steered back to
+            // the path's line (heading and cross-path offset, the lateral speed being left out).
             const feasibility_table& T = *m_options.feasibility;
             if (T.size() > 0 && T.speed_range().lo > m_options.standing_speed && T.axis_speed(vf, vl) < T.speed_range().lo) {
+                const double steer = omega_ff + clampd(m_options.k_heading * e_th, m_options.max_correction_omega) +
+                                     clampd(m_options.k_lateral_heading * clampd(m_options.k_position * e_l_path, m_options.max_correction_speed),
+                                            m_options.max_correction_omega);
                 double found = -1;
-                for (const double want : {c.omega, 0.0}) {
+                for (const double want : {steer, 0.0}) {
                     for (std::size_t k = 0; k < T.size() && found < 0; ++k) {
                         const interval w = T.turn(T.speed_at(k));
                         if (w.shrunk(m_options.feasibility_margin).contains(want)) found = T.speed_at(k);
