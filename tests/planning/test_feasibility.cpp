@@ -192,3 +192,63 @@ TEST_CASE("feasible_segments: detours end where the lateral move ends; widened a
         CHECK(out[0].speed / 2.5 <= 0.85 * t.turn(out[0].speed).hi + 1e-9);
     }
 }
+
+TEST_CASE("path_follower with feasibility: a walker that cannot step sideways reaches a lateral offset by turning") {
+    // Turns up to 0.8 rad/s at 0.6 to 1.4 m/s, no lateral samples (a 2-D hull).
+    loco_test::analytic_options o;
+    o.joint_channels = 3;
+    o.harmonics = 1;
+    for (double v : {0.6, 1.0, 1.4})
+        for (double om : {-0.8, 0.0, 0.8}) o.points.push_back({v, om, 0.0});
+    loco_test::walker_fixture<double> w(o);
+    const lpf::feasibility_table t(*w.space);
+    auto c = lpf::segments_to_commands({lpf::segment::straight(12.0, 1.0)});
+    REQUIRE(c.ok());
+    const auto ref = lpf::reference_trajectory(c.value(), {0, 0, 0});
+    for (bool aware : {false, true}) {
+        lpf::follower_options fo;
+        if (aware) fo.feasibility = &t;
+        lpf::path_follower f(ref, &c.value(), fo);
+        loco::ground_pose<double> g{0, -0.5, 0};  // 0.5 m right of the path
+        double offset_after_6s = 0, worst_turn = 0;
+        for (int i = 0; i < 60 * 10; ++i) {
+            const lpf::command k = f.command_for(g, 1.0 / 60);
+            // The walker makes what the hull makes: no lateral speed.
+            g = loco::integrate_ground(g, lpf::forward_speed(k), k.omega, 0.0, 1.0 / 60);
+            worst_turn = std::max(worst_turn, std::abs(k.omega));
+            if (i == 60 * 6) offset_after_6s = std::abs(g.y);
+        }
+        MESSAGE(std::string(aware ? "with" : "without") << " feasibility: offset after 6 s " << offset_after_6s << " m, largest |omega| " << worst_turn);
+        if (aware) {
+            CHECK(offset_after_6s < 0.05);
+            CHECK(worst_turn <= 0.9 * 0.8 + 0.6 + 1e-9);
+        } else {
+            CHECK(offset_after_6s > 0.4);  // the lateral correction alone never gets there
+        }
+    }
+}
+
+TEST_CASE("path_follower with feasibility: a stop in a library that cannot stand walks on straight at a feasible speed") {
+    // Slowest samples (0.6 m/s) only turn left; straight walking from 0.8 m/s up. A 0 command would be clamped onto a
+    // left turn.
+    loco_test::analytic_options o;
+    o.joint_channels = 3;
+    o.harmonics = 1;
+    o.points = {{0.6, 0.4, 0.0}, {0.6, 0.8, 0.0}, {1.0, -0.6, 0.0}, {1.0, 0.6, 0.0}, {1.4, -0.6, 0.0}, {1.4, 0.6, 0.0}};
+    loco_test::walker_fixture<double> w(o);
+    const lpf::feasibility_table t(*w.space);
+    auto c = lpf::segments_to_commands({lpf::segment::stop(5.0)});
+    REQUIRE(c.ok());
+    const auto ref = lpf::reference_trajectory(c.value(), {0, 0, 0});
+    lpf::follower_options fo;
+    fo.feasibility = &t;
+    lpf::path_follower f(ref, &c.value(), fo);
+    const lpf::command k = f.command_for({0, 0, 0}, 1.0 / 60);
+    MESSAGE("stop -> v " << k.v << " omega " << k.omega);
+    CHECK(k.v >= t.speed_range().lo);
+    CHECK(k.omega == 0.0);
+    CHECK(t.turn(k.v).shrunk(fo.feasibility_margin).contains(0.0));
+    // Any slower table speed cannot walk straight.
+    for (std::size_t i = 0; i < t.size(); ++i)
+        if (t.speed_at(i) < k.v - 1e-12) CHECK(!t.turn(t.speed_at(i)).shrunk(fo.feasibility_margin).contains(0.0));
+}
