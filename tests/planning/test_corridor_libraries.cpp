@@ -3,6 +3,7 @@
 // libraries (built as `loco build` builds them by default) when the clips are present.
 #include <loco/io/bvh.hpp>
 #include <loco/offline/library_builder.hpp>
+#include <loco/offline/mirror.hpp>
 #include <loco/offline/synthetic_library.hpp>
 #include <loco/io/motion_output.hpp>
 #include <loco/offline/quality_measures.hpp>
@@ -83,8 +84,9 @@ std::vector<std::string> bvh_files(const std::string& dir, const std::string& ex
     return files;
 }
 
-// As `loco build FILES` with the defaults: every cycle, T-pose detection, clips that cannot be used skipped.
-loco::motion_library<double> tool_library(const std::vector<std::string>& files) {
+// As `loco build FILES` with the defaults: every cycle, each clip's left/right mirror, T-pose detection, clips that
+// cannot be used skipped (with mirror = false: as `--mirror off`).
+loco::motion_library<double> tool_library(const std::vector<std::string>& files, bool mirror = true) {
     std::vector<loco::motion_clip> clips;
     std::vector<double> first;
     for (const auto& f : files) {
@@ -105,7 +107,20 @@ loco::motion_library<double> tool_library(const std::vector<std::string>& files)
         in.clip = &clips[i];
         in.first_time = first[i];
         auto r = b.add(in);
-        if (!r) MESSAGE("skipped " << files[i] << ": " << r.err().message);
+        if (!r) {
+            MESSAGE("skipped " << files[i] << ": " << r.err().message);
+            continue;
+        }
+        if (!mirror) continue;
+        auto map = loco::offline::make_mirror_map(clips[i].skeleton, {}, files[i]);
+        REQUIRE_MESSAGE(map.ok(), map.err().to_string());
+        auto m = loco::offline::mirror_clip(clips[i], map.value(), files[i]);
+        REQUIRE_MESSAGE(m.ok(), m.err().to_string());
+        loco::offline::builder_clip mi = in;
+        mi.name = files[i] + " (mirror)";
+        mi.clip = &m.value();
+        auto rm = b.add(mi);
+        if (!rm) MESSAGE("skipped the mirror of " << files[i] << ": " << rm.err().message);
     }
     auto lib = b.finish();
     REQUIRE_MESSAGE(lib.ok(), lib.err().to_string());
@@ -168,8 +183,11 @@ TEST_CASE("corridor: the real libraries keep both walkers inside the walls and a
             MESSAGE("SKIPPED: no clips in " << s.folder);
             continue;
         }
-        const auto lib = tool_library(files);
-        check_corridor(lib, std::string(s.name) + " (" + std::to_string(lib.sample_count()) + " samples)");
+        for (bool mirror : {true, false}) {
+            const auto lib = tool_library(files, mirror);
+            check_corridor(lib, std::string(s.name) + (mirror ? ", mirrored" : ", --mirror off") + " (" +
+                                    std::to_string(lib.sample_count()) + " samples)");
+        }
     }
 }
 
