@@ -9,13 +9,17 @@
 // slows the reference clock when the walker lags (e.g. when the control-space hull clamps its input), so the walker
 // stays on the path instead of drifting off it. Commands use the speed parametrization: v = |(v_f, v_l)| >= 0, so
 // v_f = sqrt(v^2 - v_l^2) >= 0 (backward commands are clamped to v_f = 0).
-// Building a path is offline (vectors); path_follower::command() is noexcept and allocation-free.
+// feasible_segments() fits a segment list to what a library can make (planning/feasibility.hpp): slower or wider
+// turns, turn-walk-turn detours for lateral moves; with follower_options::feasibility the follower keeps its own
+// corrections feasible too.
+// Building a path is offline (vectors); path_follower::command_for() is noexcept and allocation-free.
 #ifndef LOCO_PLANNING_PATH_HPP
 #define LOCO_PLANNING_PATH_HPP
 
 #include <loco/core/angle.hpp>
 #include <loco/core/result.hpp>
 #include <loco/core/scalar_traits.hpp>
+#include <loco/planning/feasibility.hpp>
 #include <loco/runtime/root_motion.hpp>
 
 #include <algorithm>
@@ -49,6 +53,9 @@ struct segment {
     double speed = 1;          // m/s (straight, arc, side_step, diagonal)
     double angular_speed = 1;  // rad/s (turn)
     double duration = 0;       // s (stop)
+    // m/s (arc): lateral speed held along the arc (> 0 left); `speed` stays the path speed |(v_f, v_l)|, so the
+    // ground point still follows the circle while the body is turned by asin(v_lateral / speed) off its tangent.
+    double v_lateral = 0;
 
     static segment straight(double distance, double speed) { segment s; s.kind = segment_kind::straight; s.distance = distance; s.speed = speed; return s; }
     static segment arc(double radius, double angle, double speed) { segment s; s.kind = segment_kind::arc; s.radius = radius; s.angle = angle; s.speed = speed; return s; }
@@ -85,7 +92,9 @@ inline result<std::vector<command>> segments_to_commands(const std::vector<segme
                 break;
             case segment_kind::arc:
                 if (!positive(s.speed) || !positive(s.radius) || !std::isfinite(s.angle)) return make_error(error_code::invalid_argument, who + "arc needs speed > 0, radius > 0, finite angle");
+                if (!(std::abs(s.v_lateral) < s.speed)) return make_error(error_code::invalid_argument, who + "arc needs |v_lateral| < speed");
                 c.v = s.speed;
+                c.v_lateral = s.v_lateral;
                 c.omega = (s.angle >= 0 ? 1 : -1) * s.speed / s.radius;
                 dur = std::abs(s.angle) * s.radius / s.speed;
                 break;
@@ -119,6 +128,196 @@ inline result<std::vector<command>> segments_to_commands(const std::vector<segme
     command end;
     end.t = t;
     out.push_back(end);
+    return out;
+}
+
+struct feasible_path_options {
+    // Fraction of each turn / lateral bound kept free for the follower's feedback corrections.
+    double margin = 0.15;
+    // Slower arcs and detours walk at this fraction of the segment's speed or more.
+    double min_speed_fraction = 0.3;
+    // A widened arc may be walked up to this factor faster than written, when the library turns tighter there.
+    double max_turn_speed_factor = 1.25;
+};
+
+// What feasible_segments() changed, one line per rewritten segment (for reports).
+struct feasible_path_report {
+    std::vector<std::string> changes;
+};
+
+namespace detail {
+
+// Turn-walk-turn detour for a move of `forward` m and `lateral` m (heading kept at the end): an arc of radius r by
+// alpha, a straight of length L at heading alpha, an arc back by -alpha. forward = 2 r sin(alpha) + L cos(alpha),
+// lateral = 2 r (1 - cos(alpha)) + L sin(alpha), solved for alpha in (0, pi/2) and L >= 0 (bisection: the lateral
+// reached grows with alpha while L stays >= 0). Returns false when the radius is too large for the move.
+inline bool detour_geometry(double forward, double lateral, double r, double& alpha, double& straight) {
+    const double l = std::abs(lateral);
+    if (!(forward > 0) || !(l > 0) || !(r > 0)) return false;
+    const double top = 2 * r >= forward ? std::asin(forward / (2 * r)) : 1.5;  // L >= 0 up to here (and alpha < pi/2)
+    auto reach = [&](double a) { return 2 * r * (1 - std::cos(a)) + (forward - 2 * r * std::sin(a)) * std::tan(a); };
+    if (reach(top) < l) return false;
+    double lo = 0, hi = top;
+    for (int it = 0; it < 60; ++it) {
+        const double m = 0.5 * (lo + hi);
+        (reach(m) < l ? lo : hi) = m;
+    }
+    alpha = 0.5 * (lo + hi);
+    straight = std::max((forward - 2 * r * std::sin(alpha)) / std::cos(alpha), 0.0);
+    return true;
+}
+
+}  // namespace detail
+
+// Rewrites a segment list into one the library can make (offline):
+//   - an arc whose turn rate speed / radius is outside the library's turn interval at that speed (less `margin`) is
+//     walked slower, at the largest speed where it is feasible (same geometry), down to min_speed_fraction of its
+//     speed; below that it is widened to the tightest radius the library makes (max_curvature), keeping the corner
+//     where its entry and exit lines cross (the straights before and after it are shortened accordingly);
+//   - a side or diagonal step whose lateral speed the library cannot make holding the heading becomes a detour
+//     (turn, walk, turn: arc, straight, arc back to the heading) ending at the same place; its speed is the largest
+//     <= the step's speed at which the detour's turns are feasible, its radius that speed over the turn bound.
+// Other segments, and feasible ones, are kept. Segments that cannot be made feasible are kept and reported.
+inline std::vector<segment> feasible_segments(const std::vector<segment>& segs, const feasibility_table& table,
+                                              const feasible_path_options& o = {}, feasible_path_report* report = nullptr) {
+    std::vector<segment> out;
+    auto note = [&](std::size_t i, const std::string& what) {
+        if (report) report->changes.push_back("segment " + std::to_string(i + 1) + ": " + what);
+    };
+    double shorten_next = 0;  // m taken off the next straight by a widened arc
+    for (std::size_t i = 0; i < segs.size(); ++i) {
+        const segment& s = segs[i];
+        if (s.kind == segment_kind::arc && s.radius > 0 && s.speed > 0) {
+            const double sg = s.angle >= 0 ? 1.0 : -1.0;
+            // In the speed parametrization a turn may carry a lateral speed (turn_any); first without one.
+            const bool crab = !table.signed_forward();
+            double v = table.speed_for_curvature(sg / s.radius, s.speed, o.margin);
+            bool with_lateral = false;
+            if (v < s.speed && crab) {
+                const double v2 = table.speed_for_curvature(sg / s.radius, s.speed, o.margin, true);
+                if (v2 > v) {
+                    v = v2;
+                    with_lateral = true;
+                }
+            }
+            // The lateral speed that goes with the turn: the middle of the slice's cut at that turn rate.
+            auto crab_lateral = [&](double speed, double omega) {
+                const interval li = table.lateral_for_turn(speed, omega);
+                return li.empty() || li.contains(0.0) ? 0.0 : std::max(std::min(0.5 * (li.lo + li.hi), 0.9 * speed), -0.9 * speed);
+            };
+            if (v >= s.speed) {
+                segment t = s;
+                if (with_lateral) t.v_lateral = crab_lateral(s.speed, sg * s.speed / s.radius);
+                out.push_back(t);
+                if (with_lateral) note(i, "arc turned with a lateral speed of " + std::to_string(t.v_lateral) + " m/s");
+            } else if (v >= o.min_speed_fraction * s.speed) {
+                segment t = s;
+                t.speed = v;
+                if (with_lateral) t.v_lateral = crab_lateral(v, sg * v / s.radius);
+                out.push_back(t);
+                note(i, "arc slowed from " + std::to_string(s.speed) + " to " + std::to_string(v) + " m/s" +
+                            (with_lateral ? ", lateral speed " + std::to_string(t.v_lateral) + " m/s" : std::string()));
+            } else {
+                // Wider: the tightest curvature the library makes, keeping the corner (the crossing of the arc's
+                // entry and exit tangents): the arc starts d = (R - r) tan(|angle| / 2) earlier on the straight
+                // before it and ends d further on, so the next straight (after any stops) is d shorter.
+                auto cap = table.max_curvature(sg > 0 ? 1 : -1, o.max_turn_speed_factor * s.speed, o.margin);
+                bool wide_lateral = false;
+                if (crab) {
+                    const auto cap2 = table.max_curvature(sg > 0 ? 1 : -1, o.max_turn_speed_factor * s.speed, o.margin, true);
+                    if (cap2.first > cap.first) {
+                        cap = cap2;
+                        wide_lateral = true;
+                    }
+                }
+                const double half = std::tan(0.5 * std::min(std::abs(s.angle), 3.0));
+                double prev = (!out.empty() && out.back().kind == segment_kind::straight) ? out.back().distance : 0.0;
+                double next = 0;
+                for (std::size_t j = i + 1; j < segs.size(); ++j) {
+                    if (segs[j].kind == segment_kind::stop) continue;
+                    if (segs[j].kind == segment_kind::straight) next = segs[j].distance;
+                    break;
+                }
+                if (!(cap.first > 0) || !(half > 0) || !(std::min(prev, next) > 0)) {
+                    out.push_back(s);
+                    note(i, "arc infeasible at every speed and cannot be widened; kept");
+                    continue;
+                }
+                double r = 1.0 / cap.first;
+                const double d_max = std::min(prev, next);
+                if ((r - s.radius) * half > d_max) r = s.radius + d_max / half;
+                const double d = (r - s.radius) * half;
+                out.back().distance -= d;
+                shorten_next += d;
+                segment t = s;
+                t.radius = r;
+                t.speed = cap.second;
+                if (wide_lateral) t.v_lateral = crab_lateral(t.speed, sg * t.speed / r);
+                out.push_back(t);
+                note(i, "arc widened from radius " + std::to_string(s.radius) + " to " + std::to_string(r) + " m at " +
+                            std::to_string(cap.second) + " m/s (corner kept)" +
+                            (wide_lateral ? ", lateral speed " + std::to_string(t.v_lateral) + " m/s" : std::string()));
+            }
+            continue;
+        }
+        if (s.kind == segment_kind::straight && shorten_next > 0) {
+            segment t = s;
+            t.distance = std::max(t.distance - shorten_next, 0.0);
+            shorten_next = 0;
+            out.push_back(t);
+            continue;
+        }
+        const bool lateral_move = (s.kind == segment_kind::side_step || s.kind == segment_kind::diagonal) && s.speed > 0;
+        if (!lateral_move) {
+            out.push_back(s);
+            continue;
+        }
+        const double fwd = s.kind == segment_kind::side_step ? 0.0 : s.distance;
+        const double lat = s.kind == segment_kind::side_step ? s.distance : s.lateral;
+        const double len = std::hypot(fwd, lat);
+        const double vl = len > 0 ? s.speed * lat / len : 0.0;
+        const interval li = table.lateral(table.axis_speed(std::sqrt(std::max(s.speed * s.speed - vl * vl, 0.0)), vl));
+        if (li.shrunk(o.margin).contains(vl)) {
+            out.push_back(s);
+            continue;
+        }
+        // Detour: the fastest speed (down to min_speed_fraction of the step's) whose turn radius fits the move, the
+        // move lengthened, when it must be, by up to the whole of the straight after it (its forward distance then
+        // comes off that straight).
+        const double spare = (i + 1 < segs.size() && segs[i + 1].kind == segment_kind::straight) ? segs[i + 1].distance : 0.0;
+        bool done = false;
+        for (double extra = 0; extra <= spare + 1e-9 && !done; extra += std::max(0.25, 1e-3 * spare)) {
+            for (double f = 1.0; f >= o.min_speed_fraction - 1e-9 && !done; f -= 0.05) {
+                const double v = f * s.speed;
+                const interval w = table.turn(v);
+                if (w.empty()) continue;
+                const double bound = lat > 0 ? w.shrunk(o.margin).hi : -w.shrunk(o.margin).lo;
+                if (!(bound > 1e-6)) continue;
+                const double r = v / bound;
+                double alpha = 0, straight = 0;
+                if (!detail::detour_geometry(fwd + extra, lat, r, alpha, straight)) continue;
+                const double sg = lat > 0 ? 1.0 : -1.0;
+                out.push_back(segment::arc(r, sg * alpha, v));
+                if (straight > 1e-6) out.push_back(segment::straight(straight, v));
+                out.push_back(segment::arc(r, -sg * alpha, v));
+                if (extra > 0) {
+                    segment nx = segs[i + 1];
+                    nx.distance = std::max(nx.distance - extra, 0.0);
+                    out.push_back(nx);
+                    ++i;  // the next straight is consumed here
+                }
+                note(i - (extra > 0 ? 1 : 0), "lateral move -> detour: arcs of radius " + std::to_string(r) + " m by " +
+                                                  std::to_string(alpha) + " rad around a straight of " +
+                                                  std::to_string(straight) + " m at " + std::to_string(v) + " m/s, " +
+                                                  std::to_string(extra) + " m taken from the next straight");
+                done = true;
+            }
+        }
+        if (!done) {
+            out.push_back(s);
+            note(i, "lateral move infeasible and no detour fits; kept");
+        }
+    }
     return out;
 }
 
@@ -218,6 +417,19 @@ struct follower_options {
     // s: the feed-forward command is taken this far ahead of the reference clock, to compensate the lag of the
     // controller's input filter (a critically damped filter delays a ramp by 2 time constants). 0: no lead.
     double lead_time = 0;
+    // What the library can make (must outlive the follower), or null. With it, the lateral correction is kept inside
+    // the library's lateral interval (less `feasibility_margin`) and the rest of it turns the walker towards the path
+    // instead (k_lateral_heading rad/s per m/s of lateral speed it cannot make: a nonholonomic walker reaches a lateral
+    // offset by heading towards it); and a turn rate beyond the turn interval at the commanded speed slows the walker
+    // to the speed at which the same curvature is feasible (or, when there is none, speeds it up to the slowest
+    // speed at which the turn rate is).
+    const feasibility_table* feasibility = nullptr;
+    double feasibility_margin = 0.1;
+    // A turn rate the library makes only faster may speed the walker up to this factor.
+    double max_speed_up = 1.5;
+    // m/s: a library whose slowest sample is slower than this stands (a 0 command is clamped onto that sample).
+    double standing_speed = 0.1;
+    double k_lateral_heading = 1.5;
 };
 
 // Tracks a reference trajectory with feedback. The reference clock tau runs with time but slows when the walker lags
@@ -251,12 +463,84 @@ public:
                                  clampd(m_options.k_position * e_f, m_options.max_correction_speed), 0.0);
         double vl = c.v_lateral + clampd(m_options.k_position * e_l, m_options.max_correction_speed);
         const bool moving = c.v > 1e-6 || std::abs(c.omega) > 1e-6;
+        const double omega_ff = c.omega;
+        const double e_l_path = -std::sin(r.theta) * ex + std::cos(r.theta) * ey;  // across the path (reference frame)
         // (`moving` looks ahead by lead_time: the walker starts braking before the reference stops.)
         // Standing: a dead band, so that a stop is a stop (no creeping or fidgeting for small errors).
         // (Being ahead of a standing reference is accepted: the speed parametrization cannot step back.)
         if (!moving && e_f < m_options.stand_position_band && std::abs(e_l) < m_options.stand_position_band) vf = vl = 0;
         if (moving || std::abs(e_th) >= m_options.stand_heading_band)
             c.omega += clampd(m_options.k_heading * e_th, m_options.max_correction_omega);
+        if (m_options.feasibility && moving) {
+            const feasibility_table& T = *m_options.feasibility;
+            const interval li = T.lateral(T.axis_speed(vf, vl));
+            // Never narrower than the feed-forward lateral speed (a planned turn may carry one).
+            const double ff = c.v_lateral;
+            const interval lk = li.shrunk(m_options.feasibility_margin);
+            const double lo = std::min(lk.empty() ? 0.0 : lk.lo, ff);
+            const double hi = std::max(lk.empty() ? 0.0 : lk.hi, ff);
+            const double vl_ok = std::min(std::max(vl, lo), hi);
+            // The part of the lateral correction the library cannot make turns the walker towards the path. The
+            // offset is measured across the path (the reference's frame): measured across the walker, a walker
+            // ahead of the reference and turned off it would see its along-path lead as a lateral offset.
+            const double asked = vl - ff;
+            const double unmade = std::abs(asked) > 1e-9 ? std::min(std::abs(vl - vl_ok) / std::abs(asked), 1.0) : 0.0;
+            c.omega += clampd(m_options.k_lateral_heading * unmade * clampd(m_options.k_position * e_l_path, m_options.max_correction_speed),
+                              m_options.max_correction_omega);
+            vl = vl_ok;
+            const double s = T.axis_speed(vf, vl);
+            const interval w = T.signed_forward() || std::abs(vl) < 1e-9 ? T.turn(s) : T.turn_any(s);
+            if (s > 1e-6 && !w.empty() && !w.shrunk(m_options.feasibility_margin).contains(c.omega)) {
+                const double slow = T.speed_for_curvature(c.omega / s, s, m_options.feasibility_margin,
+                                                          !T.signed_forward() && std::abs(vl) >= 1e-9);
+                if (slow > 0 && slow < s) {
+                    const double k = slow / s;
+                    vf *= k;
+                    vl *= k;
+                    c.omega *= k;
+                } else {
+                    // Not at any slower speed (some libraries turn one way only when walking fast enough): the
+                    // slowest faster speed, up to max_speed_up times this one, at which the turn rate is feasible.
+                    for (std::size_t k = 0; k < T.size(); ++k) {
+                        const double sk = T.speed_at(k);
+                        if (sk <= s || sk > m_options.max_speed_up * s) continue;
+                        const interval wk = T.signed_forward() || std::abs(vl) < 1e-9 ? T.turn(sk) : T.turn_any(sk);
+                        if (wk.shrunk(m_options.feasibility_margin).contains(c.omega)) {
+                            vf *= sk / s;
+                            vl *= sk / s;
+                            break;
+                        }
+                    }
+                }
+            }
+        }
+        if (m_options.feasibility) {
+            // Slower than a library without a standing sample walks (a stop, or a crawl): the hull would clamp the
+            // command to its nearest point, which may turn either way. Walk instead at the slowest speed at which
+            // the turn rate asked for (else a straight walk) is feasible. Walking on, the walker is steered back to
+            // the path's line (heading and cross-path offset, the lateral speed being left out).
+            const feasibility_table& T = *m_options.feasibility;
+            if (T.size() > 0 && T.speed_range().lo > m_options.standing_speed && T.axis_speed(vf, vl) < T.speed_range().lo) {
+                const double steer = omega_ff + clampd(m_options.k_heading * e_th, m_options.max_correction_omega) +
+                                     clampd(m_options.k_lateral_heading * clampd(m_options.k_position * e_l_path, m_options.max_correction_speed),
+                                            m_options.max_correction_omega);
+                double found = -1;
+                for (const double want : {steer, 0.0}) {
+                    for (std::size_t k = 0; k < T.size() && found < 0; ++k) {
+                        const interval w = T.turn(T.speed_at(k));
+                        if (w.shrunk(m_options.feasibility_margin).contains(want)) found = T.speed_at(k);
+                    }
+                    if (found >= 0) {
+                        c.omega = want;
+                        break;
+                    }
+                }
+                if (found >= 0) {
+                    vf = found;
+                    vl = 0;
+                }
+            }
+        }
         c.v_lateral = vl;
         c.v = std::hypot(vf, vl);
         // Reference clock: slow down when the reference is ahead along the path by more than a little.
