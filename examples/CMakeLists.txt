@@ -25,6 +25,13 @@ if(LOCO_BUILD_TESTS AND TARGET loco_tool)
       "-DPATTERN=t= 8\\.0 s  pelvis \\([ 0-9.-]+, [ 0-9.-]+, [ 0-9.]+\\)  phase [0-9.]+  [a-z_]+" -P "${_run_and_match}")
     set_tests_properties(examples.embed PROPERTIES FIXTURES_REQUIRED loco_example_library LABELS examples)
   endif()
+  if(TARGET loco_game_loop)
+    # 12 s of a fixed-timestep loop; the capsule reaches the wall; the last line checks the bones and the drift.
+    add_test(NAME examples.game_loop COMMAND "${CMAKE_COMMAND}" "-DEXE=$<TARGET_FILE:loco_game_loop>" "-DARGS=${_example_lib}"
+      "-DPATTERN=t=12\\.00 s  capsule .* blocked [1-9][0-9.]* s  ticks 720\n[0-9]+ bones, .* all rotations unit quaternions"
+      -P "${_run_and_match}")
+    set_tests_properties(examples.game_loop PROPERTIES FIXTURES_REQUIRED loco_example_library LABELS examples)
+  endif()
   if(TARGET loco_crowd_example)
     add_test(NAME examples.crowd COMMAND "${CMAKE_COMMAND}" "-DEXE=$<TARGET_FILE:loco_crowd_example>"
       "-DARGS=${_example_lib_float};--agents;300;--seconds;1;--threads;2"

@@ -186,7 +186,7 @@ template <class Scalar>
 void pose_check(const loco::motion_library<Scalar>& lib, const char* what, double seconds = 8) {
     const pose_errors e = pose_compare(lib, seconds);
     // float: the model matrices carry world positions a few metres from the origin through a chain of ~20 joints.
-    const double tol = std::is_same<Scalar, float>::value ? 2e-4 : 1e-9;
+    const double tol = std::is_same<Scalar, float>::value ? 2e-5 : 1e-12;
     MESSAGE(std::string(what) << " (" << (std::is_same<Scalar, float>::value ? "float" : "double") << ", " << e.joints
                  << " joints, " << seconds << " s): palette vs FK " << e.palette << ", local vs FK " << e.local
                  << ", |q| - 1 " << e.unit << ", composed displacement vs ground " << e.ground_pos << " m / "
