@@ -79,6 +79,7 @@ int main(int argc, char** argv) {
     std::vector<engine_bone> skeleton(bones);  // the engine's bone array
     for (std::size_t b = 0; b < bones; ++b) skeleton[b].parent = pose.parents()[b];
     loco::root_transform<double> root;
+    walker.step(agent, 0.0, {{0.0, 0.0, 0.0}}, loco::span<double>(channels), root);  // spawn: a pose before the first tick
 
     // Scene: a wall at engine x = 2.5 m (the capsule's radius kept off it).
     const double wall_x = 2.5, radius = 0.3;

@@ -14,6 +14,11 @@
 
 #include "support/test_support.hpp"
 
+#if __has_include(<loco/io/gltf.hpp>)
+#include <loco/io/gltf.hpp>
+#define LOCO_TEST_POSE_HAS_GLTF 1
+#endif
+
 #include <algorithm>
 #include <cmath>
 #include <dirent.h>
@@ -187,7 +192,7 @@ void pose_check(const loco::motion_library<Scalar>& lib, const char* what, doubl
     const pose_errors e = pose_compare(lib, seconds);
     // float: the model matrices carry world positions a few metres from the origin through a chain of ~20 joints.
     const double tol = std::is_same<Scalar, float>::value ? 2e-5 : 1e-12;
-    MESSAGE(std::string(what) << " (" << (std::is_same<Scalar, float>::value ? "float" : "double") << ", " << e.joints
+    MESSAGE(std::string(what) << " (" << std::string(std::is_same<Scalar, float>::value ? "float" : "double") << ", " << e.joints
                  << " joints, " << seconds << " s): palette vs FK " << e.palette << ", local vs FK " << e.local
                  << ", |q| - 1 " << e.unit << ", composed displacement vs ground " << e.ground_pos << " m / "
                  << e.ground_yaw << " rad over " << e.travelled << " m, " << e.turned << " rad");
@@ -229,6 +234,10 @@ TEST_CASE("gltf_axes: a proper rotation taking forward to +Z, left to +X, up to 
     // A left turn (about loco +z) is a positive rotation about glTF +Y.
     const Eigen::Matrix3d turn = Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitZ()).toRotationMatrix();
     CHECK((a * turn * a.transpose() - Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitY()).toRotationMatrix()).norm() < 1e-15);
+#ifdef LOCO_TEST_POSE_HAS_GLTF
+    // The glTF writer uses the same axes.
+    CHECK((loco::gltf_from_world() - a).norm() == 0);
+#endif
     // The default mapping of Y-up BVH files composed with it is the identity.
     CHECK((a * poff::synthetic_skeleton().file_to_world() - Eigen::Matrix3d::Identity()).norm() < 1e-15);
 }
