@@ -172,11 +172,11 @@ public:
         if (d.carrier_dofs.size() != d.carrier_values.size()) return bad("carrier_dofs and carrier_values differ in size");
         pose_output p;
         p.m_lib = &lib;
-        p.m_skel = &sk;
         p.m_pelvis = d.root_joint;
         p.m_kind.assign(static_cast<std::size_t>(n), joint_kind::channels);
         p.m_parent.resize(static_cast<std::size_t>(n));
         p.m_offset.resize(static_cast<std::size_t>(n));
+        p.m_layout.resize(static_cast<std::size_t>(n));
         p.m_fixed.resize(static_cast<std::size_t>(n));
         // A rest row: carrier_values in the carriers' DOFs.
         std::vector<double> rest(static_cast<std::size_t>(sk.dof_count()), 0.0);
@@ -188,6 +188,13 @@ public:
         for (int j = 0; j < n; ++j) {
             p.m_parent[static_cast<std::size_t>(j)] = sk.parent(j);
             p.m_offset[static_cast<std::size_t>(j)] = sk.offset(j).template cast<Scalar>();
+            joint_layout& l = p.m_layout[static_cast<std::size_t>(j)];
+            l.rotation_count = static_cast<std::uint8_t>(sk.rotation_count(j));
+            for (int i = 0; i < sk.rotation_count(j); ++i) {
+                l.rotation_axis[static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(sk.rotation_axis(j, i));
+                l.rotation_dof[static_cast<std::size_t>(i)] = sk.rotation_dof(j, i);
+            }
+            for (int a = 0; a < 3; ++a) l.position_dof[static_cast<std::size_t>(a)] = sk.position_dof(j, a);
         }
         p.m_kind[static_cast<std::size_t>(p.m_pelvis)] = joint_kind::pelvis;
         // The carriers (the pelvis's ancestors) and the product of their rest transforms, in file axes.
@@ -250,9 +257,7 @@ public:
             s_pos = -(s_rot * vec3(ground.x, ground.y, Scalar(0)));
         }
         const quat top_rot = s_rot * m_file_to_world;
-        const skeleton& sk = *m_skel;
         for (std::size_t jj = 0; jj < n; ++jj) {
-            const int j = static_cast<int>(jj);
             quat q;
             vec3 t;
             switch (m_kind[jj]) {
@@ -265,12 +270,13 @@ public:
                     t = m_pelvis_parent_inv * root.position - m_pelvis_parent_inv_position;
                     break;
                 default:
+                    const joint_layout& l = m_layout[jj];
                     q = quat::Identity();
-                    for (int i = 0; i < sk.rotation_count(j); ++i)
-                        q = q * axis_quat(sk.rotation_axis(j, i), channels[static_cast<std::size_t>(sk.rotation_dof(j, i))]);
+                    for (std::size_t i = 0; i < l.rotation_count; ++i)
+                        post_rotate(q, l.rotation_axis[i], channels[static_cast<std::size_t>(l.rotation_dof[i])]);
                     t = m_offset[jj];
                     for (int a = 0; a < 3; ++a) {
-                        const int dof = sk.position_dof(j, a);
+                        const int dof = l.position_dof[static_cast<std::size_t>(a)];
                         if (dof >= 0) t[a] = channels[static_cast<std::size_t>(dof)];
                     }
                     break;
@@ -322,13 +328,25 @@ public:
 private:
     enum class joint_kind : std::uint8_t { channels, pelvis, carrier };
 
-    // Rotation by `angle` radians about axis 0, 1 or 2.
-    static quat axis_quat(int axis, Scalar angle) noexcept {
+    // Channel layout of one joint, copied from the skeleton (rotation channels in file order).
+    struct joint_layout {
+        std::size_t rotation_count = 0;
+        std::array<std::uint8_t, 3> rotation_axis{{0, 0, 0}};
+        std::array<int, 3> rotation_dof{{-1, -1, -1}};
+        std::array<int, 3> position_dof{{-1, -1, -1}};
+    };
+
+    // q <- q * (cos(angle/2), sin(angle/2) e_axis), the elementary rotation by `angle` radians about axis 0, 1 or 2:
+    //   w' = w c - v_a s,  v_a' = v_a c + w s,  v_i' = v_i c + v_k s,  v_k' = v_k c - v_i s  (i, k the next axes).
+    static void post_rotate(quat& q, std::uint8_t axis, Scalar angle) noexcept {
         const Scalar h = angle * Scalar(0.5);
-        const Scalar s = std::sin(h);
-        quat q(std::cos(h), Scalar(0), Scalar(0), Scalar(0));
-        q.vec()[axis] = s;
-        return q;
+        const Scalar c = std::cos(h), s = std::sin(h);
+        const Eigen::Index a = axis, i = (a + 1) % 3, k = (a + 2) % 3;
+        const Scalar w = q.w(), va = q.vec()[a], vi = q.vec()[i], vk = q.vec()[k];
+        q.w() = w * c - va * s;
+        q.vec()[a] = va * c + w * s;
+        q.vec()[i] = vi * c + vk * s;
+        q.vec()[k] = vk * c - vi * s;
     }
     // Normalised, sign chosen so that w >= 0, stored (x, y, z, w).
     static void store(const quat& q, const vec3& t, local_transform<Scalar>& out) noexcept {
@@ -344,11 +362,11 @@ private:
     }
 
     const motion_library<Scalar>* m_lib = nullptr;
-    const skeleton* m_skel = nullptr;  // the library's hierarchy
     int m_pelvis = 0;
     std::vector<joint_kind> m_kind;
     std::vector<int> m_parent;
     std::vector<vec3> m_offset;                     // rest offsets, metres, file axes
+    std::vector<joint_layout> m_layout;
     std::vector<local_transform<Scalar>> m_fixed;   // carriers: constant local transforms
     quat m_file_to_world = quat::Identity();
     // Inverse of the pelvis's parent world transform [F Cr | F Cp]: L = m_pelvis_parent_inv * W - position.
