@@ -4,7 +4,10 @@
 //  - the engine's capsule moved by the root displacement of each step (forward, left, yaw in the walker's moving
 //    frame), then stopped by a wall, as a character controller would;
 //  - the body placed at the capsule: the local transforms in pose_space::ground, written into an engine-like bone
-//    array (float quaternion + translation per bone), and the model palette times the capsule for world positions.
+//    array (float quaternion + translation per bone), and the model palette times the capsule for world positions;
+//    the engine's own float pass over its bone array is checked against loco's palette.
+// Exits with 1 unless the capsule followed the walker's ground frame until the wall, the wall was reached, every
+// rotation was a unit quaternion and the engine's bones agree with the palette within 0.1 mm.
 // The engine's axes are glTF's (+Y up, the character facing +Z in model space, metres): those of the pose API.
 #include <loco/core/angle.hpp>
 #include <loco/io/library_io.hpp>
@@ -35,6 +38,16 @@ struct capsule {
     double yaw = 0;                                      // radians about +Y; 0 faces +Z
     Eigen::Quaterniond rotation() const { return Eigen::Quaterniond(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitY())); }
 };
+
+// The engine's own model-space pass over its bone array (float, parents first), as its renderer would run it.
+void engine_model_space(const std::vector<engine_bone>& bones, std::vector<Eigen::Affine3f>& model) {
+    for (std::size_t b = 0; b < bones.size(); ++b) {
+        const engine_bone& e = bones[b];
+        Eigen::Affine3f local = Eigen::Translation3f(e.translation[0], e.translation[1], e.translation[2]) *
+                                Eigen::Quaternionf(e.rotation[3], e.rotation[0], e.rotation[1], e.rotation[2]);
+        model[b] = e.parent < 0 ? local : model[static_cast<std::size_t>(e.parent)] * local;
+    }
+}
 
 struct gamepad {
     double left_x = 0, left_y = 0, right_x = 0;  // [-1, 1]; +x right, +y forward
@@ -77,6 +90,7 @@ int main(int argc, char** argv) {
     std::vector<loco::local_transform<double>> local(bones);
     std::vector<Eigen::Matrix<double, 3, 4>> palette(bones);
     std::vector<engine_bone> skeleton(bones);  // the engine's bone array
+    std::vector<Eigen::Affine3f> engine_model(bones);
     for (std::size_t b = 0; b < bones; ++b) skeleton[b].parent = pose.parents()[b];
     loco::root_transform<double> root;
     walker.step(agent, 0.0, {{0.0, 0.0, 0.0}}, loco::span<double>(channels), root);  // spawn: a pose before the first tick
@@ -84,7 +98,7 @@ int main(int argc, char** argv) {
     // Scene: a wall at engine x = 2.5 m (the capsule's radius kept off it).
     const double wall_x = 2.5, radius = 0.3;
     capsule cap;
-    double blocked_time = 0, lowest_foot = 1e9, free_drift = 0;
+    double blocked_time = 0, lowest_foot = 1e9, free_drift = 0, bone_error = 0;
     const double tick = 1.0 / 60;  // simulation step
     double accumulator = 0, sim_time = 0, next_report = 0;
     int ticks = 0;
@@ -128,6 +142,10 @@ int main(int argc, char** argv) {
         }
         pose.model_palette(loco::span<const loco::local_transform<double>>(local),
                            loco::span<Eigen::Matrix<double, 3, 4>>(palette));
+        // The engine's float pass over its bones agrees with loco's palette (the bone array is complete).
+        engine_model_space(skeleton, engine_model);
+        for (std::size_t b = 0; b < bones; ++b)
+            bone_error = std::max(bone_error, (engine_model[b].translation().cast<double>() - palette[b].col(3)).norm());
         // Bone world positions in the engine = capsule * model palette.
         const Eigen::Isometry3d at_capsule = Eigen::Translation3d(cap.position) * cap.rotation();
         for (std::size_t b = 0; b < bones; ++b)
@@ -142,8 +160,8 @@ int main(int argc, char** argv) {
         }
     }
     // Until the wall, the capsule followed the walker's own ground frame: the displacements compose to it.
-    std::printf("%d bones, lowest foot joint %.3f m above the floor, capsule off the ground frame before the wall "
-                "%.1e m, %s\n", static_cast<int>(bones), lowest_foot, free_drift,
+    std::printf("%d bones, lowest foot joint %.3f m above the floor, engine bones vs palette %.1e m, capsule off the "
+                "ground frame before the wall %.1e m, %s\n", static_cast<int>(bones), lowest_foot, bone_error, free_drift,
                 ok ? "all rotations unit quaternions" : "NOT ALL ROTATIONS UNIT QUATERNIONS");
-    return ok && blocked_time > 0 && free_drift < 1e-9 ? 0 : 1;
+    return ok && blocked_time > 0 && free_drift < 1e-9 && bone_error < 1e-4 ? 0 : 1;
 }
