@@ -189,7 +189,7 @@ public:
             p.m_parent[static_cast<std::size_t>(j)] = sk.parent(j);
             p.m_offset[static_cast<std::size_t>(j)] = sk.offset(j).template cast<Scalar>();
             joint_layout& l = p.m_layout[static_cast<std::size_t>(j)];
-            l.rotation_count = static_cast<std::uint8_t>(sk.rotation_count(j));
+            l.rotation_count = static_cast<std::size_t>(sk.rotation_count(j));
             for (int i = 0; i < sk.rotation_count(j); ++i) {
                 l.rotation_axis[static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(sk.rotation_axis(j, i));
                 l.rotation_dof[static_cast<std::size_t>(i)] = sk.rotation_dof(j, i);
