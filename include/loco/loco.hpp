@@ -17,10 +17,13 @@
 #include <loco/offline/offline.hpp>
 #include <loco/runtime/runtime.hpp>
 #include <loco/planning/path.hpp>
+#include <loco/planning/feasibility.hpp>
 #include <loco/planning/scenarios.hpp>
 #include <loco/planning/goal.hpp>
 #include <loco/io/recording.hpp>
 #include <loco/io/motion_output.hpp>
+#include <loco/io/gltf.hpp>
+#include <loco/io/gltf_viewer.hpp>
 #include <loco/runtime/foot_lock.hpp>
 #include <loco/offline/quality.hpp>
 

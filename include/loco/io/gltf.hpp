@@ -36,6 +36,7 @@
 #ifndef LOCO_IO_GLTF_HPP
 #define LOCO_IO_GLTF_HPP
 
+#include <loco/runtime/pose.hpp>
 #include <loco/core/result.hpp>
 #include <loco/core/span.hpp>
 #include <loco/io/recording.hpp>
@@ -62,13 +63,7 @@
 namespace loco {
 
 // loco world (z up) -> glTF (Y up): (x, y, z) -> (y, z, x). A proper rotation.
-inline Eigen::Matrix3d gltf_from_world() {
-    Eigen::Matrix3d m;
-    m << 0, 1, 0,  //
-        0, 0, 1,   //
-        1, 0, 0;
-    return m;
-}
+inline Eigen::Matrix3d gltf_from_world() { return gltf_axes::matrix<double>(); }
 
 // One animated walker: a skeleton with its hierarchy and frame_count rows of skeleton.dof_count() channel values
 // (row-major; positions in metres, file axes; rotations in radians). The rows are borrowed for the call.

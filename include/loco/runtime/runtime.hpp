@@ -7,6 +7,7 @@
 #include <loco/runtime/crowd.hpp>
 #include <loco/runtime/input_filter.hpp>
 #include <loco/runtime/motion_library.hpp>
+#include <loco/runtime/pose.hpp>
 #include <loco/runtime/root_motion.hpp>
 #include <loco/skeleton/skeleton_policy.hpp>
 #endif
