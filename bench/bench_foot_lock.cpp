@@ -96,9 +96,9 @@ void bm_step(benchmark::State& state) {
     if (Lock) state.counters["left_locked_fraction"] = static_cast<double>(locked) / static_cast<double>(i ? i : 1);
 }
 
-// A lock-off step followed by the foot lock run by hand through apply_path() (the integration that foot_lock.hpp's
-// header describes; with Path automatic the same work as step/*/with_foot_lock): the two paths compared inside a step.
-template <class Scalar, loco::foot_lock_path Path>
+// A lock-off step followed by the foot lock run by hand on a chosen path (detail::foot_lock_access; with Path automatic
+// the integration that foot_lock.hpp's header describes, the same work as step/*/with_foot_lock).
+template <class Scalar, loco::detail::foot_lock_path Path>
 void bm_step_by_hand(benchmark::State& state) {
     const auto& s = setup<Scalar>::get();
     loco::controller_context<Scalar> ctx;
@@ -111,7 +111,7 @@ void bm_step_by_hand(benchmark::State& state) {
     std::size_t i = 0;
     for (auto _ : state) {
         const auto rep = s.ctrl->step(ctx, dt, inputs[i++ & 4095], loco::span<Scalar>(ch), root);
-        const auto lr = s.lock->apply_path(Path, fls, rep.blend, rep.phase, dt, root, loco::span<Scalar>(ch));
+        const auto lr = loco::detail::foot_lock_access::apply_path(*s.lock, Path, fls, rep.blend, rep.phase, dt, root, loco::span<Scalar>(ch));
         benchmark::DoNotOptimize(lr);
         benchmark::DoNotOptimize(ch.data());
         benchmark::DoNotOptimize(root);
@@ -121,9 +121,9 @@ void bm_step_by_hand(benchmark::State& state) {
 }
 
 // The foot lock alone: apply() on a recorded sequence of 600 controller frames (blend, phase, root, pose), the pose
-// row restored before each call (a 66-scalar copy, included in the figure). Path: apply_path()'s choice (automatic:
-// apply(), both legs side by side where both are active; per_leg: the legs one after the other).
-template <class Scalar, loco::foot_lock_path Path>
+// row restored before each call (a 66-scalar copy, included in the figure). Path: automatic is apply() (both legs
+// side by side where both are active), per_leg the fast path one leg after the other, reference the scalar reference.
+template <class Scalar, loco::detail::foot_lock_path Path>
 void bm_apply_only(benchmark::State& state) {
     const auto& s = setup<Scalar>::get();
     loco::controller_context<Scalar> ctx;
@@ -144,7 +144,7 @@ void bm_apply_only(benchmark::State& state) {
     std::size_t f = 0, active = 0;
     for (auto _ : state) {
         std::copy(rows.begin() + static_cast<std::ptrdiff_t>(f * dofs), rows.begin() + static_cast<std::ptrdiff_t>((f + 1) * dofs), ch.begin());
-        const auto lr = s.lock->apply_path(Path, fls, blends[f], phases[f], dt, roots[f], loco::span<Scalar>(ch));
+        const auto lr = loco::detail::foot_lock_access::apply_path(*s.lock, Path, fls, blends[f], phases[f], dt, roots[f], loco::span<Scalar>(ch));
         active += (lr.mode[0] != loco::foot_lock_mode::free ? 1 : 0) + (lr.mode[1] != loco::foot_lock_mode::free ? 1 : 0);
         benchmark::DoNotOptimize(ch.data());
         benchmark::ClobberMemory();
@@ -164,11 +164,13 @@ BENCHMARK_TEMPLATE(bm_step, float, false)->Name("step/float/plain");
 BENCHMARK_TEMPLATE(bm_step, float, true)->Name("step/float/with_foot_lock");
 BENCHMARK_TEMPLATE(bm_step, double, false)->Name("step/double/plain");
 BENCHMARK_TEMPLATE(bm_step, double, true)->Name("step/double/with_foot_lock");
-BENCHMARK_TEMPLATE(bm_step_by_hand, float, loco::foot_lock_path::automatic)->Name("step/float/lock_by_hand");
-BENCHMARK_TEMPLATE(bm_step_by_hand, float, loco::foot_lock_path::per_leg)->Name("step/float/lock_by_hand/per_leg");
-BENCHMARK_TEMPLATE(bm_step_by_hand, double, loco::foot_lock_path::automatic)->Name("step/double/lock_by_hand");
-BENCHMARK_TEMPLATE(bm_step_by_hand, double, loco::foot_lock_path::per_leg)->Name("step/double/lock_by_hand/per_leg");
-BENCHMARK_TEMPLATE(bm_apply_only, float, loco::foot_lock_path::automatic)->Name("foot_lock_only/float");
-BENCHMARK_TEMPLATE(bm_apply_only, double, loco::foot_lock_path::automatic)->Name("foot_lock_only/double");
-BENCHMARK_TEMPLATE(bm_apply_only, float, loco::foot_lock_path::per_leg)->Name("foot_lock_only/float/per_leg");
-BENCHMARK_TEMPLATE(bm_apply_only, double, loco::foot_lock_path::per_leg)->Name("foot_lock_only/double/per_leg");
+BENCHMARK_TEMPLATE(bm_step_by_hand, float, loco::detail::foot_lock_path::automatic)->Name("step/float/lock_by_hand");
+BENCHMARK_TEMPLATE(bm_step_by_hand, float, loco::detail::foot_lock_path::per_leg)->Name("step/float/lock_by_hand/per_leg");
+BENCHMARK_TEMPLATE(bm_step_by_hand, double, loco::detail::foot_lock_path::automatic)->Name("step/double/lock_by_hand");
+BENCHMARK_TEMPLATE(bm_step_by_hand, double, loco::detail::foot_lock_path::per_leg)->Name("step/double/lock_by_hand/per_leg");
+BENCHMARK_TEMPLATE(bm_apply_only, float, loco::detail::foot_lock_path::automatic)->Name("foot_lock_only/float");
+BENCHMARK_TEMPLATE(bm_apply_only, double, loco::detail::foot_lock_path::automatic)->Name("foot_lock_only/double");
+BENCHMARK_TEMPLATE(bm_apply_only, float, loco::detail::foot_lock_path::per_leg)->Name("foot_lock_only/float/per_leg");
+BENCHMARK_TEMPLATE(bm_apply_only, double, loco::detail::foot_lock_path::per_leg)->Name("foot_lock_only/double/per_leg");
+BENCHMARK_TEMPLATE(bm_apply_only, float, loco::detail::foot_lock_path::reference)->Name("foot_lock_only/float/reference");
+BENCHMARK_TEMPLATE(bm_apply_only, double, loco::detail::foot_lock_path::reference)->Name("foot_lock_only/double/reference");

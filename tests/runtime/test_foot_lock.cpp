@@ -315,6 +315,8 @@ TEST_CASE_TEMPLATE("foot lock: bad input writes nothing; create() names what is 
     CHECK(fl2.err().message.find("right_knee") != std::string::npos);
 }
 
+// The fast path's parts (runtime/detail/), where lane vectors exist.
+#if defined(LOCO_LANE_VECTORS)
 TEST_CASE_TEMPLATE("foot lock: the batched polynomial sin, cos and atan2 match the C library to a few ulp", Scalar, float, double) {
     using T = loco::scalar_traits<Scalar>;
     namespace d = loco::detail;
@@ -334,29 +336,18 @@ TEST_CASE_TEMPLATE("foot lock: the batched polynomial sin, cos and atan2 match t
     x[200] = Scalar(0);
     x[201] = -Scalar(0);
     x[202] = Scalar(1e-30);
-    // fast_sincos (GNU vector types where available) and the portable loop, each against the C library.
-    std::vector<Scalar> sp(n), cp(n);
+    // fast_sincos against the C library (evaluated in double).
     d::fast_sincos<Scalar>(x.data(), s.data(), c.data(), n);
-    d::fast_sincos_portable<Scalar>(x.data(), sp.data(), cp.data(), n);
-    double worst_s = 0, worst_c = 0, worst_sc_paths = 0;
-    std::size_t identical_sc = 0;
+    double worst_s = 0, worst_c = 0;
     for (std::size_t i = 0; i < n; ++i) {
         const double xd = static_cast<double>(x[i]);
-        for (const Scalar v : {s[i], sp[i]}) worst_s = std::max(worst_s, std::abs(static_cast<double>(v) - std::sin(xd)));
-        for (const Scalar v : {c[i], cp[i]}) worst_c = std::max(worst_c, std::abs(static_cast<double>(v) - std::cos(xd)));
-        worst_sc_paths = std::max({worst_sc_paths, std::abs(static_cast<double>(s[i] - sp[i])),
-                                   std::abs(static_cast<double>(c[i] - cp[i]))});
-        identical_sc += (s[i] == sp[i] && c[i] == cp[i]) ? 1 : 0;
+        worst_s = std::max(worst_s, std::abs(static_cast<double>(s[i]) - std::sin(xd)));
+        worst_c = std::max(worst_c, std::abs(static_cast<double>(c[i]) - std::cos(xd)));
     }
     const double eps = static_cast<double>(T::epsilon());
-    MESSAGE("sin error " << worst_s / eps << " eps, cos error " << worst_c / eps << " eps (both paths); " << identical_sc
-                         << " of " << n << " identical");
+    MESSAGE("sin error " << worst_s / eps << " eps, cos error " << worst_c / eps << " eps");
     CHECK(worst_s <= 2 * eps);
     CHECK(worst_c <= 2 * eps);
-    CHECK(worst_sc_paths <= 2 * eps);
-#if !defined(__FMA__)
-    CHECK(identical_sc == n);  // no contraction possible: the same IEEE operations
-#endif
     CHECK(s[200] == Scalar(0));
     CHECK(c[200] == Scalar(1));
     CHECK(s[202] == Scalar(1e-30));
@@ -364,16 +355,11 @@ TEST_CASE_TEMPLATE("foot lock: the batched polynomial sin, cos and atan2 match t
     std::vector<Scalar> big(d::trig_lanes, Scalar(0.5)), bs(d::trig_lanes), bc(d::trig_lanes);
     big[3] = Scalar(1e6);
     big[4] = std::numeric_limits<Scalar>::quiet_NaN();
-    for (const bool portable : {false, true}) {
-        if (portable)
-            d::fast_sincos_portable<Scalar>(big.data(), bs.data(), bc.data(), d::trig_lanes);
-        else
-            d::fast_sincos<Scalar>(big.data(), bs.data(), bc.data(), d::trig_lanes);
-        CHECK(bs[3] == std::sin(Scalar(1e6)));
-        CHECK(bc[3] == std::cos(Scalar(1e6)));
-        CHECK(std::isnan(bs[4]));
-        CHECK(bs[0] == std::sin(Scalar(0.5)));
-    }
+    d::fast_sincos<Scalar>(big.data(), bs.data(), bc.data(), d::trig_lanes);
+    CHECK(bs[3] == std::sin(Scalar(1e6)));
+    CHECK(bc[3] == std::cos(Scalar(1e6)));
+    CHECK(std::isnan(bs[4]));
+    CHECK(bs[0] == std::sin(Scalar(0.5)));
 
     // atan2: random directions of random lengths (all octants), the axes, the diagonals, zero.
     std::uniform_real_distribution<double> ang(-T::pi, T::pi), len(-3, 3);
@@ -387,33 +373,19 @@ TEST_CASE_TEMPLATE("foot lock: the batched polynomial sin, cos and atan2 match t
         y[i] = special[i][0];
         x[i] = special[i][1];
     }
-    // fast_atan2 (GNU vector types where available) and the portable loop, each against the C library.
-    std::vector<Scalar> ap(n);
+    // fast_atan2 against the C library.
     d::fast_atan2<Scalar>(y.data(), x.data(), a.data(), n);
-    d::fast_atan2_portable<Scalar>(y.data(), x.data(), ap.data(), n);
-    double worst_a = 0, worst_p = 0, worst_paths = 0;
-    std::size_t identical = 0;
+    double worst_a = 0;
     for (std::size_t i = 0; i < n; ++i) {
         const double ref = std::atan2(static_cast<double>(y[i]), static_cast<double>(x[i]));
         worst_a = std::max(worst_a, std::abs(static_cast<double>(a[i]) - ref));
-        worst_p = std::max(worst_p, std::abs(static_cast<double>(ap[i]) - ref));
-        worst_paths = std::max(worst_paths, std::abs(static_cast<double>(a[i] - ap[i])));
-        identical += a[i] == ap[i] ? 1 : 0;
     }
-    MESSAGE("atan2 error " << worst_a / eps << " eps, portable loop " << worst_p / eps << " eps (angles up to pi); "
-                           << identical << " of " << n << " identical");
+    MESSAGE("atan2 error " << worst_a / eps << " eps (angles up to pi)");
     CHECK(worst_a <= 4 * eps);
-    CHECK(worst_p <= 4 * eps);
-    CHECK(worst_paths <= 2 * eps);
-#if !defined(__FMA__)
-    CHECK(identical == n);  // no contraction possible: the same IEEE operations
-#endif
     CHECK(a[0] == Scalar(0));
     CHECK(a[8] == Scalar(0));
-    CHECK(ap[8] == Scalar(0));
 }
 
-#if defined(LOCO_LANE_VECTORS)
 TEST_CASE_TEMPLATE("foot lock: the small-argument atan2 of the Euler deltas gives lane_atan2's bits", Scalar, float, double) {
     // lane_atan2_small (taken when every lane of a block has x > 0 and |y| <= tan(pi/8) x) must return what
     // lane_atan2 returns there, bit for bit (euler_nearest_block chooses between them per block): random
@@ -454,7 +426,6 @@ TEST_CASE_TEMPLATE("foot lock: the small-argument atan2 of the Euler deltas give
     MESSAGE(checked << " arguments, " << mismatches << " bit mismatches");
     CHECK(mismatches == 0);
 }
-#endif
 
 TEST_CASE_TEMPLATE("foot lock: the trig-free two-bone IK rotations agree with skeleton/kinematics' two_bone_ik", Scalar, float, double) {
     using vec3 = typename loco::scalar_traits<Scalar>::vec3;
@@ -507,8 +478,8 @@ TEST_CASE_TEMPLATE("foot lock: the lane-batched Euler angles (euler_args + euler
         for (int q = 0; q < 3; ++q) loco::detail::post_rotate_axis(r, ax[q], e[q]);
         return r;
     };
-    double worst_ref = 0, worst_rot = 0, worst_paths = 0;
-    int alternatives = 0, gimbal = 0, compared = 0, identical = 0;
+    double worst_ref = 0, worst_rot = 0;
+    int alternatives = 0, gimbal = 0, compared = 0;
     for (int trial = 0; trial < 400; ++trial) {
         Scalar y[3 * L], x[3 * L], n[3 * L], sn[3 * L], cn[3 * L], out[3 * L], refs[3 * L];
         mat3 r[L];
@@ -555,18 +526,7 @@ TEST_CASE_TEMPLATE("foot lock: the lane-batched Euler angles (euler_args + euler
             }
             for (std::size_t q = 0; q < 3; ++q) refs[q * L + l] = ref[q];
         }
-        // The same batch through the portable loops (the default path uses GNU vector types where the compiler
-        // has them): both must agree with each other and with the reference.
-        Scalar yp[3 * L], xp[3 * L], outp[3 * L];
-        std::copy(y, y + 3 * L, yp);
-        std::copy(x, x + 3 * L, xp);
         d::euler_nearest_batch<Scalar>(y, x, n, sn, cn, out);
-        d::euler_nearest_batch<Scalar, true>(yp, xp, n, sn, cn, outp);
-        for (std::size_t i = 0; i < 3 * L; ++i) {
-            const double dif = std::abs(static_cast<double>(out[i] - outp[i])) / (1 + std::abs(static_cast<double>(out[i])));
-            worst_paths = std::max(worst_paths, dif);
-            identical += out[i] == outp[i] ? 1 : 0;
-        }
         for (std::size_t l = 0; l < L; ++l) {
             const int ax[3] = {code[l] / 9, (code[l] / 3) % 3, code[l] % 3};
             const Scalar e[3] = {out[l], out[L + l], out[2 * L + l]};
@@ -587,21 +547,16 @@ TEST_CASE_TEMPLATE("foot lock: the lane-batched Euler angles (euler_args + euler
     CHECK(gimbal > 20);
     CHECK(worst_ref < 64 * eps);
     CHECK(worst_rot < 64 * eps);
-    MESSAGE("vector vs portable lane loops: " << identical << " of " << 400 * 3 * L << " identical, worst " << worst_paths / eps
-                                              << " eps");
-    CHECK(worst_paths <= 2 * eps);
-#if !defined(__FMA__)
-    // Without FMA instructions nothing can be contracted: the two paths do the same IEEE operations.
-    CHECK(identical == static_cast<int>(400 * 3 * L));
-#endif
 }
+#endif
+
 
 TEST_CASE_TEMPLATE("foot lock: both legs side by side (the paired path) give the per-leg result", Scalar, float, double) {
     quality_fixture<Scalar> fx;
 #if defined(LOCO_LANE_VECTORS)
-    REQUIRE(fx.lock->paired());  // the synthetic library's legs have the same chain
+    REQUIRE(loco::detail::foot_lock_access::paired(*fx.lock));  // the synthetic library's legs have the same chain
 #else
-    REQUIRE_FALSE(fx.lock->paired());
+    REQUIRE_FALSE(loco::detail::foot_lock_access::paired(*fx.lock));
 #endif
     loco::controller_context<Scalar> ctx;
     REQUIRE(fx.ctrl->resize(ctx));
@@ -653,8 +608,8 @@ TEST_CASE_TEMPLATE("foot lock: both legs side by side (the paired path) give the
             CHECK(re.released[si] == ra.released[si]);
         }
         last = ra;
-        const auto rb = fx.lock->apply_path(loco::foot_lock_path::per_leg, ref, rep.blend, rep.phase, dt, root, loco::span<Scalar>(b));
-        const auto rc = fx.lock->apply_path(loco::foot_lock_path::paired_fallback, sc, rep.blend, rep.phase, dt, root,
+        const auto rb = loco::detail::foot_lock_access::apply_path(*fx.lock, loco::detail::foot_lock_path::per_leg, ref, rep.blend, rep.phase, dt, root, loco::span<Scalar>(b));
+        const auto rc = loco::detail::foot_lock_access::apply_path(*fx.lock, loco::detail::foot_lock_path::paired_fallback, sc, rep.blend, rep.phase, dt, root,
                                             loco::span<Scalar>(c));
         both_solved += (rb.mode[0] != loco::foot_lock_mode::free && rb.mode[1] != loco::foot_lock_mode::free) ? 1 : 0;
         paired_frames += ra.paired ? 1 : 0;
