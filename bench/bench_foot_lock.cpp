@@ -111,7 +111,7 @@ void bm_step_by_hand(benchmark::State& state) {
     std::size_t i = 0;
     for (auto _ : state) {
         const auto rep = s.ctrl->step(ctx, dt, inputs[i++ & 4095], loco::span<Scalar>(ch), root);
-        const auto lr = loco::detail::foot_lock_access::apply_path(*s.lock, Path, fls, rep.blend, rep.phase, dt, root, loco::span<Scalar>(ch));
+        const auto lr = loco::detail::foot_lock_access::apply_path<Path>(*s.lock, fls, rep.blend, rep.phase, dt, root, loco::span<Scalar>(ch));
         benchmark::DoNotOptimize(lr);
         benchmark::DoNotOptimize(ch.data());
         benchmark::DoNotOptimize(root);
@@ -122,7 +122,7 @@ void bm_step_by_hand(benchmark::State& state) {
 
 // The foot lock alone: apply() on a recorded sequence of 600 controller frames (blend, phase, root, pose), the pose
 // row restored before each call (a 66-scalar copy, included in the figure). Path: automatic is apply() (both legs
-// side by side where both are active), per_leg the fast path one leg after the other, reference the scalar reference.
+// side by side where both are active), per_leg the fast path one leg after the other.
 template <class Scalar, loco::detail::foot_lock_path Path>
 void bm_apply_only(benchmark::State& state) {
     const auto& s = setup<Scalar>::get();
@@ -144,7 +144,7 @@ void bm_apply_only(benchmark::State& state) {
     std::size_t f = 0, active = 0;
     for (auto _ : state) {
         std::copy(rows.begin() + static_cast<std::ptrdiff_t>(f * dofs), rows.begin() + static_cast<std::ptrdiff_t>((f + 1) * dofs), ch.begin());
-        const auto lr = loco::detail::foot_lock_access::apply_path(*s.lock, Path, fls, blends[f], phases[f], dt, roots[f], loco::span<Scalar>(ch));
+        const auto lr = loco::detail::foot_lock_access::apply_path<Path>(*s.lock, fls, blends[f], phases[f], dt, roots[f], loco::span<Scalar>(ch));
         active += (lr.mode[0] != loco::foot_lock_mode::free ? 1 : 0) + (lr.mode[1] != loco::foot_lock_mode::free ? 1 : 0);
         benchmark::DoNotOptimize(ch.data());
         benchmark::ClobberMemory();
@@ -172,5 +172,3 @@ BENCHMARK_TEMPLATE(bm_apply_only, float, loco::detail::foot_lock_path::automatic
 BENCHMARK_TEMPLATE(bm_apply_only, double, loco::detail::foot_lock_path::automatic)->Name("foot_lock_only/double");
 BENCHMARK_TEMPLATE(bm_apply_only, float, loco::detail::foot_lock_path::per_leg)->Name("foot_lock_only/float/per_leg");
 BENCHMARK_TEMPLATE(bm_apply_only, double, loco::detail::foot_lock_path::per_leg)->Name("foot_lock_only/double/per_leg");
-BENCHMARK_TEMPLATE(bm_apply_only, float, loco::detail::foot_lock_path::reference)->Name("foot_lock_only/float/reference");
-BENCHMARK_TEMPLATE(bm_apply_only, double, loco::detail::foot_lock_path::reference)->Name("foot_lock_only/double/reference");

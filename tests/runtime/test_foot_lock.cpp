@@ -608,8 +608,8 @@ TEST_CASE_TEMPLATE("foot lock: both legs side by side (the paired path) give the
             CHECK(re.released[si] == ra.released[si]);
         }
         last = ra;
-        const auto rb = loco::detail::foot_lock_access::apply_path(*fx.lock, loco::detail::foot_lock_path::per_leg, ref, rep.blend, rep.phase, dt, root, loco::span<Scalar>(b));
-        const auto rc = loco::detail::foot_lock_access::apply_path(*fx.lock, loco::detail::foot_lock_path::paired_fallback, sc, rep.blend, rep.phase, dt, root,
+        const auto rb = loco::detail::foot_lock_access::apply_path<loco::detail::foot_lock_path::per_leg>(*fx.lock, ref, rep.blend, rep.phase, dt, root, loco::span<Scalar>(b));
+        const auto rc = loco::detail::foot_lock_access::apply_path<loco::detail::foot_lock_path::paired_fallback>(*fx.lock, sc, rep.blend, rep.phase, dt, root,
                                             loco::span<Scalar>(c));
         both_solved += (rb.mode[0] != loco::foot_lock_mode::free && rb.mode[1] != loco::foot_lock_mode::free) ? 1 : 0;
         paired_frames += ra.paired ? 1 : 0;

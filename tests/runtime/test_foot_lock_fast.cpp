@@ -134,8 +134,8 @@ fast_vs_reference<Scalar> compare_paths(const Fixture& fx, double seconds) {
         const auto rep = fx.ctrl->step(ctx, dt, {{Scalar(c.v), Scalar(c.omega), Scalar(c.v_lateral)}}, loco::span<Scalar>(ch), root);
         fast = ref = ch;
         loco::foot_lock_state<Scalar> sf = st, sr = st;
-        const auto rf = access::apply_path(*fx.lock, path::automatic, sf, rep.blend, rep.phase, dt, root, loco::span<Scalar>(fast));
-        const auto rr = access::apply_path(*fx.lock, path::reference, sr, rep.blend, rep.phase, dt, root, loco::span<Scalar>(ref));
+        const auto rf = access::apply_path<path::automatic>(*fx.lock, sf, rep.blend, rep.phase, dt, root, loco::span<Scalar>(fast));
+        const auto rr = access::apply_path<path::reference>(*fx.lock, sr, rep.blend, rep.phase, dt, root, loco::span<Scalar>(ref));
         ++out.frames;
         out.paired += rf.paired ? 1 : 0;
         CHECK_FALSE(rr.paired);

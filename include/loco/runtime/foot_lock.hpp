@@ -393,6 +393,8 @@ private:
         Scalar thigh = 0, shin = 0;     // |knee offset|, |ankle offset| (m)
     };
 
+    // apply() on path p: automatic, per_leg or paired_fallback (the reference: apply_reference). Without lane vectors
+    // every path is the reference.
     void apply_path(foot_lock_report<Scalar>& rep, path_t p, foot_lock_state<Scalar>& st, const blend_weights<Scalar>& b,
                     Scalar phase, Scalar dt, const root_transform<Scalar>& root, span<Scalar> channels) const noexcept {
         rep = foot_lock_report<Scalar>{};
@@ -404,14 +406,23 @@ private:
             run_legs<path_t::per_leg>(st, b, phase, dt, root, channels.data(), rep);
         else if (p == path_t::paired_fallback)
             run_legs<path_t::paired_fallback>(st, b, phase, dt, root, channels.data(), rep);
-        else if (p == path_t::reference)
-            run_legs<path_t::reference>(st, b, phase, dt, root, channels.data(), rep);
         else
             run_legs<path_t::automatic>(st, b, phase, dt, root, channels.data(), rep);
 #else
         (void)p;
         run_legs<path_t::reference>(st, b, phase, dt, root, channels.data(), rep);
 #endif
+        st.started = true;
+        rep.applied = true;
+    }
+    // apply() on the reference path (instantiated only where it is asked for: foot_lock_access).
+    void apply_reference(foot_lock_report<Scalar>& rep, foot_lock_state<Scalar>& st, const blend_weights<Scalar>& b,
+                         Scalar phase, Scalar dt, const root_transform<Scalar>& root, span<Scalar> channels) const noexcept {
+        rep = foot_lock_report<Scalar>{};
+        if (!m_lib || channels.size() < m_dofs || !std::isfinite(phase) || !std::isfinite(dt) || !root.position.allFinite())
+            return;
+        if (dt < Scalar(0)) dt = Scalar(0);
+        run_legs<path_t::reference>(st, b, phase, dt, root, channels.data(), rep);
         st.started = true;
         rep.applied = true;
     }
@@ -501,32 +512,46 @@ private:
         bool solve[2] = {false, false};
 #if defined(LOCO_LANE_VECTORS)
         if constexpr (Path != path_t::reference) {
-            typename fast::frame fr;
-            m_fast.template forward<Path == path_t::per_leg>(fr, root, ch, active);
-            if (!lock_legs(st, fr.lf[0].p, fr.lf[1].p, active, dt, rep, reach, d, solve)) return;
-            rep.paired = m_fast.template solve<Path == path_t::paired_fallback>(fr, solve, d, reach, ch);
+            typename fast::leg_frame_type lf[2];
+            typename fast::batch bt;
+            typename fast::pair_frame_type pf;
+            const bool paired = m_fast.template forward<Path == path_t::per_leg>(lf, bt, pf, root, ch, active);
+            typename fast::lengths len[2];
+            const auto lengths = [&](std::size_t si, const leg_points& p, Scalar& thigh, Scalar& shin) {
+                len[si] = m_fast.leg_lengths(si, p);
+                thigh = len[si].l1;
+                shin = len[si].l2;
+            };
+            if (!lock_legs(st, lf[0].p, lf[1].p, active, dt, rep, reach, d, solve, lengths)) return;
+            rep.paired = m_fast.template solve<Path == path_t::paired_fallback>(lf, bt, pf, paired, solve, d, reach, len, ch);
             return;
         }
 #endif
         reference_frame fr;
         reference_forward(fr, root, ch, active);
-        if (!lock_legs(st, fr.p[0], fr.p[1], active, dt, rep, reach, d, solve)) return;
+        const auto lengths = [this](std::size_t si, const leg_points& p, Scalar& thigh, Scalar& shin) {
+            const leg& L = m_legs[si];
+            thigh = L.fixed_lengths ? L.thigh : std::sqrt((p.knee - p.hip).squaredNorm());
+            shin = L.fixed_lengths ? L.shin : std::sqrt((p.ankle - p.knee).squaredNorm());
+        };
+        if (!lock_legs(st, fr.p[0], fr.p[1], active, dt, rep, reach, d, solve, lengths)) return;
         reference_solve(fr, solve, d, reach, ch);
     }
 
     // The lock state machine of the active legs (update_state) from their animated points p0 (left), p1 (right): the
-    // corrections d and the reach of their ankle targets (max_reach x (thigh + shin)); solve: the legs that end the
-    // frame locked or fading. Returns whether any does.
+    // corrections d and the reach of their ankle targets (max_reach x (thigh + shin), the bone lengths from
+    // lengths(si, points, thigh, shin)); solve: the legs that end the frame locked or fading. Returns whether any does.
+    template <class Lengths>
     EIGEN_ALWAYS_INLINE bool lock_legs(foot_lock_state<Scalar>& st, const leg_points& p0, const leg_points& p1,
                                        const bool (&active)[2], Scalar dt, foot_lock_report<Scalar>& rep,
-                                       Scalar (&reach)[2], Scalar (&d)[2][2], bool (&solve)[2]) const noexcept {
+                                       Scalar (&reach)[2], Scalar (&d)[2][2], bool (&solve)[2],
+                                       const Lengths& lengths) const noexcept {
         bool any_solve = false;
         for (std::size_t si = 0; si < 2; ++si) {
             if (!active[si]) continue;
-            const leg& L = m_legs[si];
             const leg_points& p = si == 0 ? p0 : p1;
-            const Scalar thigh = L.fixed_lengths ? L.thigh : std::sqrt((p.knee - p.hip).squaredNorm());
-            const Scalar shin = L.fixed_lengths ? L.shin : std::sqrt((p.ankle - p.knee).squaredNorm());
+            Scalar thigh = 0, shin = 0;
+            lengths(si, p, thigh, shin);
             reach[si] = m_options.max_reach * (thigh + shin);
             if (!update_state(st.feet[si], p, reach[si], dt, rep, si, d[si])) continue;
             solve[si] = any_solve = true;
@@ -682,15 +707,18 @@ private:
 };
 
 namespace detail {
-// The test and benchmark access point: a frame computed on a chosen path (detail::foot_lock_path; the same contract
-// as foot_lock::apply), and whether the fast path runs both legs side by side.
+// The test and benchmark access point: a frame computed on path P (detail::foot_lock_path; the same contract as
+// foot_lock::apply), and whether the fast path runs both legs side by side.
 struct foot_lock_access {
-    template <class Scalar>
-    static foot_lock_report<Scalar> apply_path(const foot_lock<Scalar>& fl, foot_lock_path p, foot_lock_state<Scalar>& st,
+    template <foot_lock_path P, class Scalar>
+    static foot_lock_report<Scalar> apply_path(const foot_lock<Scalar>& fl, foot_lock_state<Scalar>& st,
                                                const blend_weights<Scalar>& b, Scalar phase, Scalar dt,
                                                const root_transform<Scalar>& root, span<Scalar> channels) noexcept {
         foot_lock_report<Scalar> rep;
-        fl.apply_path(rep, p, st, b, phase, dt, root, channels);
+        if constexpr (P == foot_lock_path::reference)
+            fl.apply_reference(rep, st, b, phase, dt, root, channels);
+        else
+            fl.apply_path(rep, P, st, b, phase, dt, root, channels);
         return rep;
     }
     template <class Scalar>

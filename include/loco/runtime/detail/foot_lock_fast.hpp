@@ -123,15 +123,14 @@ private:
     };
 
 public:
-    // One frame's work: per leg, its chain's world rotations R and positions P and its points; the sin/cos batch;
-    // the paired path's lanes.
-    struct frame {
-        leg_frame lf[2];
+    // A frame's work, held by the caller: per leg (leg_frame: its chain's world rotations and positions, its points
+    // p), the sin/cos batch, the paired path's lanes (pair_frame).
+    using leg_frame_type = leg_frame;
+    using pair_frame_type = pair_frame;
+    struct batch {
         Scalar ang[max_lanes], sn[max_lanes], cs[max_lanes];  // the channels of the batch, their sines and cosines
-        pair_frame pf;
-        bool paired = false;  // this frame runs on the paired path
-        const leg_points& points(std::size_t si) const noexcept { return lf[si].p; }
     };
+    using lengths = two_bone_lengths<Scalar>;
 
     // From the legs create() found (Leg: the foot lock's chain description, the same fields as leg above, without
     // the lane layout) and the library (its stance intervals); threshold: options.contact_threshold.
@@ -217,6 +216,14 @@ public:
                 }
     }
 
+    // Thigh and shin lengths of leg si (m), measured on its points p where position channels change them.
+    EIGEN_ALWAYS_INLINE lengths leg_lengths(std::size_t si, const leg_points& p) const noexcept {
+        const leg& L = m_legs[si];
+        return L.fixed_lengths ? L.lengths
+                               : two_bone_lengths<Scalar>::from_squares((p.knee - p.hip).squaredNorm(),
+                                                                        (p.ankle - p.knee).squaredNorm());
+    }
+
     // Whether both legs have the same chain structure (the paired path).
     bool paired() const noexcept { return m_paired; }
 
@@ -231,21 +238,25 @@ public:
     }
 
     // The frame's sin/cos batch (both legs, active or not) and forward kinematics: of both legs on the paired path
-    // (unless PerLeg), else of the active ones; their points in fr.points(si).
+    // (unless PerLeg), else of the active ones; their points in lf[si].p. Returns whether the frame is on the paired
+    // path.
     template <bool PerLeg>
-    EIGEN_ALWAYS_INLINE void forward(frame& fr, const root_transform<Scalar>& root, const Scalar* ch,
-                                     const bool (&active)[2]) const noexcept {
-        fr.lf[0].active = active[0];
-        fr.lf[1].active = active[1];
-        fr.paired = !PerLeg && m_paired;
-        if (!batch_in_registers(ch, fr.ang, fr.sn, fr.cs)) sincos_batch(ch, fr.ang, fr.sn, fr.cs);
+    EIGEN_ALWAYS_INLINE bool forward(leg_frame (&lf)[2], batch& bt, pair_frame& pf, const root_transform<Scalar>& root,
+                                     const Scalar* ch, const bool (&active)[2]) const noexcept {
+        lf[0].active = active[0];
+        lf[1].active = active[1];
+        const bool paired = !PerLeg && m_paired;
+        Scalar* ang = bt.ang;
+        Scalar* sn = bt.sn;
+        Scalar* cs = bt.cs;
+        if (!batch_in_registers(ch, ang, sn, cs)) sincos_batch(ch, ang, sn, cs);
         const mat3 root_rotation = detail::quaternion_matrix(root.rotation);
-        if (fr.paired) {
-            pair_fk(root_rotation, root.position, fr.cs, fr.sn, fr.pf);
-            for (std::size_t si = 0; si < 2; ++si) pair_points(fr.pf, si, fr.lf[si].p);
-        } else {
-            fk_legs(fr.lf, root_rotation, root.position, ch, fr.cs, fr.sn);
+        if (paired) {
+            pair_fk(root_rotation, root.position, cs, sn, pf);
+            for (std::size_t si = 0; si < 2; ++si) pair_points(pf, si, lf[si].p);
         }
+        if (!paired) fk_legs(lf, root_rotation, root.position, ch, cs, sn);
+        return paired;
     }
 
     // The IK of the legs that solve (d: their horizontal corrections, reach: their ankle targets' limit from the
@@ -255,27 +266,18 @@ public:
     // ran side by side (the paired path; not when PairedFallback, which takes the per-leg IK after the paired
     // forward kinematics).
     template <bool PairedFallback>
-    EIGEN_ALWAYS_INLINE bool solve(frame& fr, const bool (&solve)[2], const Scalar (&d)[2][2], const Scalar (&reach)[2],
-                                   Scalar* ch) const noexcept {
+    EIGEN_ALWAYS_INLINE bool solve(leg_frame (&lf)[2], const batch& bt, const pair_frame& pf, bool paired,
+                                   const bool (&solve)[2], const Scalar (&d)[2][2], const Scalar (&reach)[2],
+                                   const lengths (&len)[2], Scalar* ch) const noexcept {
         constexpr std::size_t L8 = detail::euler_slot;
-        leg_frame* lf = fr.lf;
-        const Scalar* ang = fr.ang;
-        const Scalar* sn = fr.sn;
-        const Scalar* cs = fr.cs;
-        const pair_frame& pf = fr.pf;
-        two_bone_lengths<Scalar> len[2];
-        for (std::size_t si = 0; si < 2; ++si) {
-            leg_frame& w = lf[si];
-            w.solve = solve[si];
-            if (!w.solve) continue;
-            const leg& L = m_legs[si];
-            len[si] = L.fixed_lengths ? L.lengths
-                                      : two_bone_lengths<Scalar>::from_squares((w.p.knee - w.p.hip).squaredNorm(),
-                                                                               (w.p.ankle - w.p.knee).squaredNorm());
-        }
+        const Scalar* ang = bt.ang;
+        const Scalar* sn = bt.sn;
+        const Scalar* cs = bt.cs;
+        lf[0].solve = solve[0];
+        lf[1].solve = solve[1];
         Scalar out[3 * L8];
         bool solved = false;
-        if (fr.paired) {
+        if (paired) {
             detail::pair_euler_args<Scalar> e;
             solved = !PairedFallback && pair_solve(pf, d, reach, solve, e);
             if (solved) {
@@ -766,7 +768,7 @@ private:
     // solve; its lanes are computed and not used).
     // Returns false, having written nothing that is used, when a solving leg meets a degenerate case of
     // place_two_bone (no bend plane) or rotation_between (opposite directions): the caller then takes the per-leg
-    // path. (create() admitted the pair only with bone lengths above place_two_bone's tolerance.)
+    // path. (build() admitted the pair only with bone lengths above place_two_bone's tolerance.)
     EIGEN_ALWAYS_INLINE bool pair_solve(const pair_frame& w, const Scalar (&d)[2][2], const Scalar (&reach)[2],
                                         const bool (&solve)[2], detail::pair_euler_args<Scalar>& e) const noexcept {
         // (The rotations are loaded where they are used, not all at once: 36 pairs would not stay in registers.)

@@ -56,8 +56,7 @@ struct lane_block<double> {
 #if defined(__AVX512F__) && (defined(__clang__) || __GNUC__ >= 12)
 // Float with AVX-512: two 8-lane float blocks side by side in one 64-byte register (wide_block), for the foot
 // lock's sin/cos batch of three rows (rows 0 and 1 in one): the same lane-wise arithmetic in two thirds of the
-// instructions (float lane blocks stay 8 lanes, the rows' width). (The Euler batch's rows 0 and 2 joined the same
-// way made the frame slower: the shuffles sit on its last stage.)
+// instructions (float lane blocks stay 8 lanes, the rows' width).
 #define LOCO_WIDE_FLOAT 1
 typedef float wide_block __attribute__((vector_size(64)));
 #endif
@@ -185,7 +184,7 @@ EIGEN_ALWAYS_INLINE bool pair_any(const pair_mask<Scalar>& m) noexcept {
 }
 #if defined(__AVX__) && (defined(__clang__) || __GNUC__ >= 12)
 // One matrix column of both legs in one register, lanes (row 0 left, row 0 right, row 1 left, row 1 right, row 2
-// left, row 2 right, -, -), for foot_lock::col_fk: float with AVX (32 bytes), double with AVX-512 (64 bytes).
+// left, row 2 right, -, -), for foot_lock_fast::col_fk: float with AVX (32 bytes), double with AVX-512 (64 bytes).
 #define LOCO_COL_FK 1
 template <class Scalar>
 struct col_block;
