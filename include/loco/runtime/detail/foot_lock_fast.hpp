@@ -127,8 +127,10 @@ public:
     // p), the sin/cos batch, the paired path's lanes (pair_frame).
     using leg_frame_type = leg_frame;
     using pair_frame_type = pair_frame;
-    struct batch {
-        Scalar ang[max_lanes], sn[max_lanes], cs[max_lanes];  // the channels of the batch, their sines and cosines
+    struct batch {  // the channels of the batch, their sines and cosines (cache-line aligned lane rows)
+        alignas(64) Scalar ang[max_lanes];
+        alignas(64) Scalar sn[max_lanes];
+        alignas(64) Scalar cs[max_lanes];
     };
     using lengths = two_bone_lengths<Scalar>;
 
