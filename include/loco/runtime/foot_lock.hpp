@@ -487,7 +487,7 @@ private:
     template <path_t Path>
     void run_legs(foot_lock_state<Scalar>& st, const blend_weights<Scalar>& b, Scalar phase, Scalar dt,
                   const root_transform<Scalar>& root, Scalar* ch, foot_lock_report<Scalar>& rep) const noexcept {
-        bool active[2] = {false, false};
+        int active[2] = {0, 0};  // the legs locked or fading at the start of the frame, or about to lock
         bool stance_now[2];
         if constexpr (Path == path_t::reference) {
             for (int si = 0; si < 2; ++si) stance_now[si] = blended_stance(*m_lib, b, si, phase) >= m_options.contact_threshold;
@@ -505,11 +505,11 @@ private:
                 rep.mode[si] = f.mode;
                 continue;
             }
-            active[si] = true;
+            active[si] = 1;
         }
         if (!active[0] && !active[1]) return;
         Scalar reach[2] = {0, 0}, d[2][2] = {{0, 0}, {0, 0}};
-        bool solve[2] = {false, false};
+        int solve[2] = {0, 0};  // the legs that end the frame locked or fading
 #if defined(LOCO_LANE_VECTORS)
         if constexpr (Path != path_t::reference) {
             typename fast::leg_frame_type lf[2];
@@ -543,8 +543,8 @@ private:
     // lengths(si, points, thigh, shin)); solve: the legs that end the frame locked or fading. Returns whether any does.
     template <class Lengths>
     EIGEN_ALWAYS_INLINE bool lock_legs(foot_lock_state<Scalar>& st, const leg_points& p0, const leg_points& p1,
-                                       const bool (&active)[2], Scalar dt, foot_lock_report<Scalar>& rep,
-                                       Scalar (&reach)[2], Scalar (&d)[2][2], bool (&solve)[2],
+                                       const int (&active)[2], Scalar dt, foot_lock_report<Scalar>& rep,
+                                       Scalar (&reach)[2], Scalar (&d)[2][2], int (&solve)[2],
                                        const Lengths& lengths) const noexcept {
         bool any_solve = false;
         for (std::size_t si = 0; si < 2; ++si) {
@@ -554,7 +554,8 @@ private:
             lengths(si, p, thigh, shin);
             reach[si] = m_options.max_reach * (thigh + shin);
             if (!update_state(st.feet[si], p, reach[si], dt, rep, si, d[si])) continue;
-            solve[si] = any_solve = true;
+            solve[si] = 1;
+            any_solve = true;
         }
         return any_solve;
     }
@@ -567,7 +568,7 @@ private:
     };
     // Forward kinematics of the active legs' chains.
     void reference_forward(reference_frame& fr, const root_transform<Scalar>& root, const Scalar* ch,
-                           const bool (&active)[2]) const noexcept {
+                           const int (&active)[2]) const noexcept {
         for (std::size_t si = 0; si < 2; ++si) {
             if (!active[si]) continue;
             chain_fk(m_legs[si], root, ch, fr.R[si], fr.P[si]);
@@ -579,7 +580,7 @@ private:
     // foot's forward direction toe - ankle as a tie-breaker for a straight leg). New world rotations: thigh' =
     // D_hip R_thigh, shin' = D_knee D_hip R_shin, the foot's animated; the new local rotations' Euler angles nearest
     // the animated channels.
-    void reference_solve(const reference_frame& fr, const bool (&solve)[2], const Scalar (&d)[2][2],
+    void reference_solve(const reference_frame& fr, const int (&solve)[2], const Scalar (&d)[2][2],
                          const Scalar (&reach)[2], Scalar* ch) const noexcept {
         for (std::size_t si = 0; si < 2; ++si) {
             if (!solve[si]) continue;

@@ -244,9 +244,9 @@ public:
     // path.
     template <bool PerLeg>
     EIGEN_ALWAYS_INLINE bool forward(leg_frame (&lf)[2], batch& bt, pair_frame& pf, const root_transform<Scalar>& root,
-                                     const Scalar* ch, const bool (&active)[2]) const noexcept {
-        lf[0].active = active[0];
-        lf[1].active = active[1];
+                                     const Scalar* ch, const int (&active)[2]) const noexcept {
+        lf[0].active = active[0] != 0;
+        lf[1].active = active[1] != 0;
         const bool paired = !PerLeg && m_paired;
         Scalar* ang = bt.ang;
         Scalar* sn = bt.sn;
@@ -269,19 +269,20 @@ public:
     // forward kinematics).
     template <bool PairedFallback>
     EIGEN_ALWAYS_INLINE bool solve(leg_frame (&lf)[2], const batch& bt, const pair_frame& pf, bool paired,
-                                   const bool (&solve)[2], const Scalar (&d)[2][2], const Scalar (&reach)[2],
+                                   const int (&solve)[2], const Scalar (&d)[2][2], const Scalar (&reach)[2],
                                    const lengths (&len)[2], Scalar* ch) const noexcept {
         constexpr std::size_t L8 = detail::euler_slot;
         const Scalar* ang = bt.ang;
         const Scalar* sn = bt.sn;
         const Scalar* cs = bt.cs;
-        lf[0].solve = solve[0];
-        lf[1].solve = solve[1];
+        lf[0].solve = solve[0] != 0;
+        lf[1].solve = solve[1] != 0;
         Scalar out[3 * L8];
         bool solved = false;
         if (paired) {
+            const bool solve_pair[2] = {lf[0].solve, lf[1].solve};
             detail::pair_euler_args<Scalar> e;
-            solved = !PairedFallback && pair_solve(pf, d, reach, solve, e);
+            solved = !PairedFallback && pair_solve(pf, d, reach, solve_pair, e);
             if (solved) {
                 // The Euler batch from the pairs in registers (its rows built by shuffles, not read back from
                 // scalar stores), the animated angles from the sin/cos batch.
@@ -876,10 +877,11 @@ private:
     int m_leg_order = -1;    // the order code shared by hip, knee and ankle (the same on both legs when paired), else -1
     // (pair_width lanes each: left, right repeated, so that one 16-byte load gives detail::pair_v.)
     static constexpr std::size_t pair_width = 16 / sizeof(Scalar);
-    Scalar m_pair_offset[max_chain][3][pair_width] = {};  // chain joint k's offset from its parent, per axis
-    Scalar m_pair_toe[3][pair_width] = {}, m_pair_heel[3][pair_width] = {};
+    alignas(16) Scalar m_pair_offset[max_chain][3][pair_width] = {};  // chain joint k's offset from its parent, per axis
+    alignas(16) Scalar m_pair_toe[3][pair_width] = {};
+    alignas(16) Scalar m_pair_heel[3][pair_width] = {};
     // l1, l2, l1^2, l2^2, |l1 - l2| (two_bone_lengths, place_two_bone's dmin), 1 / l1^2, 1 / l2^2
-    Scalar m_pair_len[7][pair_width] = {};
+    alignas(16) Scalar m_pair_len[7][pair_width] = {};
 };
 
 }  // namespace detail
