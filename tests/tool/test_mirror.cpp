@@ -52,30 +52,34 @@ TEST_CASE("loco build mirrors every clip by default (--mirror on|off, --mirror-m
     auto c = loco::offline::synthesize_walk({1.0, 0.5, 0.0}, "curve");
     REQUIRE(c.ok());
     REQUIRE(loco::write_bvh_file("test_tool_mirror.bvh", c->clip).ok());
-    const loco_test::tool_run on = loco_test::run_tool("build -o test_tool_mirror.lib test_tool_mirror.bvh");
+    const loco_test::tool_run on = loco_test::run_tool("build -o test_tool_mirror.lib --cycles one test_tool_mirror.bvh");
     REQUIRE(on.status == 0);
     REQUIRE(on.lines.size() == 2);
     CHECK(mirror_tool_name(on.lines[0]) == "test_tool_mirror.bvh");
     CHECK(mirror_tool_name(on.lines[1]) == "test_tool_mirror.bvh (mirror)");
     CHECK(mirror_tool_number(on.lines[0], "omega") == doctest::Approx(0.5).epsilon(0.02));
     CHECK(mirror_tool_number(on.lines[1], "omega") == doctest::Approx(-0.5).epsilon(0.02));
-    const loco_test::tool_run off = loco_test::run_tool("build -o test_tool_mirror.lib --mirror off test_tool_mirror.bvh");
+    const loco_test::tool_run off = loco_test::run_tool("build -o test_tool_mirror.lib --cycles one --mirror off test_tool_mirror.bvh");
     REQUIRE(off.status == 0);
     CHECK(off.lines.size() == 1);
     CHECK(loco_test::run_tool("build -o test_tool_mirror.lib --mirror maybe test_tool_mirror.bvh").status == 2);
 
     // A pair file: pairs the names already say are accepted; a malformed one is a usage error.
     std::ofstream("test_tool_mirror_pairs.txt") << "# left right\nLeftHand RightHand\n";
-    CHECK(loco_test::run_tool("build -o test_tool_mirror.lib --mirror-map test_tool_mirror_pairs.txt test_tool_mirror.bvh").lines.size() == 2);
+    CHECK(loco_test::run_tool("build -o test_tool_mirror.lib --cycles one --mirror-map test_tool_mirror_pairs.txt test_tool_mirror.bvh").lines.size() == 2);
     std::ofstream("test_tool_mirror_pairs.txt") << "LeftHand\n";
     CHECK(loco_test::run_tool("build -o test_tool_mirror.lib --mirror-map test_tool_mirror_pairs.txt test_tool_mirror.bvh").status == 2);
 
-    // A skeleton that is not left/right symmetric cannot be mirrored: the build fails, unless --mirror off.
+    // A skeleton that is not left/right symmetric cannot be mirrored.
     loco::motion_clip asym = c->clip;
     const int r = asym.skeleton.find_joint("RightUpLeg");
     asym.skeleton.set_offset(r, asym.skeleton.offset(r) + Eigen::Vector3d(0, 0.1, 0));
     REQUIRE(loco::write_bvh_file("test_tool_mirror_asym.bvh", asym).ok());
-    CHECK(loco_test::run_tool("build -o test_tool_mirror.lib test_tool_mirror_asym.bvh").status == 1);
+    // An error with --strict; else the clip alone, with a warning.
+    CHECK(loco_test::run_tool("build -o test_tool_mirror.lib --strict test_tool_mirror_asym.bvh").status == 1);
+    const loco_test::tool_run asym_run = loco_test::run_tool("build -o test_tool_mirror.lib --cycles one test_tool_mirror_asym.bvh");
+    CHECK(asym_run.status == 0);
+    CHECK(asym_run.lines.size() == 1);
     CHECK(loco_test::run_tool("build -o test_tool_mirror.lib --mirror off test_tool_mirror_asym.bvh").status == 0);
     for (const char* f : {"test_tool_mirror_syn.lib", "test_tool_mirror.lib", "test_tool_mirror.bvh", "test_tool_mirror_pairs.txt",
                           "test_tool_mirror_asym.bvh"})

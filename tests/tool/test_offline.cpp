@@ -55,7 +55,7 @@ TEST_CASE("loco build --synthetic, loco info (with the SVG), --emit-header") {
     CHECK(has_key(i.lines[1], "warp"));
     CHECK(i.lines[1].find("\"warp\":[[") != std::string::npos);  // registered by default: knots
     {
-        const loco_test::tool_run off = loco_test::run_tool("build -o test_cmd_offline_off.lib --synthetic --register off");
+        const loco_test::tool_run off = loco_test::run_tool("build -o test_cmd_offline_off.lib --synthetic --mirror off --register off");
         REQUIRE(off.status == 0);
         const loco_test::tool_run io = loco_test::run_tool("info test_cmd_offline_off.lib");
         REQUIRE(io.status == 0);
@@ -164,7 +164,7 @@ TEST_CASE("loco build: bad clips are skipped with a warning, --strict makes them
     CHECK(rows >= 2);  // --cycles all: every complete cycle of the good clip
     CHECK(file_exists(lib));
     std::size_t one_rows = 0;
-    CHECK(run_tool_stderr("build -o " + lib + " --cycles one test_cmd_offline_good.bvh", err, &one_rows) == 0);
+    CHECK(run_tool_stderr("build -o " + lib + " --cycles one --mirror off test_cmd_offline_good.bvh", err, &one_rows) == 0);
     CHECK(one_rows == 1);
     CHECK(run_tool_stderr("build -o " + lib + " --cycles two test_cmd_offline_good.bvh", err) == 2);
     std::remove(lib.c_str());
