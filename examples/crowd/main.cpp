@@ -1,10 +1,14 @@
 // A crowd of 10 000 walkers sharing one motion library: each agent wanders with its own smoothly varying
-// (v, omega, v_lateral); loco::crowd steps them all in one call per frame, split over two threads (disjoint agent
-// ranges need no locks). Usage: loco_crowd_example [LIBRARY] [--agents N] [--seconds S] [--threads T]
+// (v, omega, v_lateral); loco::crowd steps them all once per frame, split into --threads parts (crowd::partition)
+// run on a small persistent std::thread pool (frame_pool.hpp; an engine would use its own job system). Disjoint
+// agent ranges need no locks, and the poses are the same whatever the thread count.
+// Usage: loco_crowd_example [LIBRARY] [--agents N] [--seconds S] [--threads T]
 // Without LIBRARY the built-in synthetic library is built in memory (procedural motion, not motion capture).
 #include <loco/io/library_io.hpp>
 #include <loco/offline/synthetic_library.hpp>
 #include <loco/runtime/crowd.hpp>
+
+#include "frame_pool.hpp"
 
 #include <chrono>
 #include <cmath>
@@ -12,7 +16,6 @@
 #include <cstdlib>
 #include <cstring>
 #include <string>
-#include <thread>
 #include <vector>
 
 int main(int argc, char** argv) {
@@ -40,6 +43,7 @@ int main(int argc, char** argv) {
     std::vector<std::array<float, 3>> in(agents);
     const float dt = 1.0f / 60.0f;
     const auto frames = static_cast<std::size_t>(seconds * 60);
+    loco_example::frame_pool pool(threads);
     const auto t0 = std::chrono::steady_clock::now();
     for (std::size_t f = 0; f < frames; ++f) {
         const float t = static_cast<float>(f) * dt;
@@ -47,10 +51,9 @@ int main(int argc, char** argv) {
             const float a = 0.37f * static_cast<float>(i);
             in[i] = {{0.9f + 0.4f * std::sin(0.5f * t + a), 0.5f * std::sin(0.3f * t + 2 * a), 0.15f * std::sin(0.7f * t + a)}};
         }
-        std::vector<std::thread> pool;
-        for (std::size_t k = 0; k < threads; ++k)
-            pool.emplace_back([&, k] { crowd.step(agents * k / threads, agents * (k + 1) / threads, dt, loco::span<const std::array<float, 3>>(in)); });
-        for (auto& th : pool) th.join();
+        pool.run([&](std::size_t part, std::size_t parts) {
+            crowd.step(crowd.partition(part, parts), dt, loco::span<const std::array<float, 3>>(in));
+        });
     }
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     std::size_t clamped = 0;

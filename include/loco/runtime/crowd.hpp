@@ -2,6 +2,11 @@
 // Memory: one contiguous scratch arena for all contexts, one (agent, DOF) row-major pose table, one root array —
 // all allocated once by resize(). step(first, last, ...) touches only agents [first, last) and immutable shared data,
 // so disjoint ranges may run concurrently on an engine's job system (no locks, no shared writes).
+// Parallel step, job-system neutral: split the agents with partition(part, parts) (contiguous, sizes differing by at
+// most one granule of 16 agents, so that neighbouring tasks write at most a cache line or two in common),
+// run step(range, ...) for every part on the caller's workers, and wait for all of them before the next frame. Each
+// agent's result depends only on its own state and input, so poses and roots are bit for bit the same whatever the
+// number of parts or the order in which they run (examples/crowd/ has a small std::thread pool doing this).
 // Options: pose_interval > 1 evaluates the joint channels of an agent only every pose_interval-th step (staggered
 // by agent index; the root, phase and blend are advanced every step) — a level-of-detail knob for far agents.
 #ifndef LOCO_RUNTIME_CROWD_HPP
@@ -15,6 +20,29 @@
 #include <vector>
 
 namespace loco {
+
+// A half-open range of agent indices [first, last).
+struct agent_range {
+    std::size_t first = 0;
+    std::size_t last = 0;
+    std::size_t size() const noexcept { return last - first; }
+};
+
+// Part `part` of `parts` contiguous ranges covering [0, n) in order: the boundaries are multiples of `granule`
+// agents (the last range ends at n) and the range sizes differ by at most one granule (the last parts take the
+// extra granules, the short one included; with fewer granules than parts the first parts are empty). part >= parts
+// gives an empty range; parts == 0 is taken as 1.
+inline agent_range partition(std::size_t n, std::size_t part, std::size_t parts, std::size_t granule = 16) noexcept {
+    if (parts == 0) parts = 1;
+    if (granule == 0) granule = 1;
+    const std::size_t blocks = (n + granule - 1) / granule, base = blocks / parts, first_long = parts - blocks % parts;
+    auto edge = [&](std::size_t k) {
+        const std::size_t b = base * k + (k > first_long ? k - first_long : 0);
+        return b * granule < n ? b * granule : n;
+    };
+    if (part >= parts) return {n, n};
+    return {edge(part), edge(part + 1)};
+}
 
 template <class Scalar, class Skeleton = dynamic_skeleton>
 class crowd {
@@ -68,6 +96,10 @@ public:
         }
     }
     void step(Scalar dt, span<const std::array<Scalar, 3>> inputs) noexcept { step(0, size(), dt, inputs); }
+    void step(agent_range r, Scalar dt, span<const std::array<Scalar, 3>> inputs) noexcept { step(r.first, r.last, dt, inputs); }
+
+    // Part `part` of `parts` of this crowd's agents (loco::partition with 16-agent granules).
+    agent_range partition(std::size_t part, std::size_t parts) const noexcept { return loco::partition(size(), part, parts); }
 
 private:
     const controller_type* m_ctrl;
