@@ -8,3 +8,6 @@ foreach(_src IN LISTS _loco_bench_sources)
   target_link_libraries(loco_bench_${_name} PRIVATE loco::loco loco_warnings benchmark::benchmark benchmark::benchmark_main)
   target_include_directories(loco_bench_${_name} PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
 endforeach()
+
+# loco against CGAL (bench/peers/; skipped with a message when CGAL is not installed).
+add_subdirectory(peers)
