@@ -11,6 +11,7 @@
 #include <loco/io/recording.hpp>
 
 #include "builtin_library.hpp"
+#include "../../examples/crowd/frame_pool.hpp"  // bench-step --threads: the crowd example's std::thread pool
 
 #include <algorithm>
 #include <array>
@@ -391,7 +392,7 @@ int run_demo(int argc, char** argv) {
 
 template <class Scalar>
 int bench_step(const loco::motion_library<Scalar>& lib, std::size_t agents, std::size_t steps, const char* scalar_name,
-               const std::string& file, bool foot_lock) {
+               const std::string& file, bool foot_lock, std::size_t threads) {
     auto space = make_space(lib);
     if (!space) {
         std::fprintf(stderr, "loco bench-step: %s\n", space.err().to_string().c_str());
@@ -421,13 +422,16 @@ int bench_step(const loco::motion_library<Scalar>& lib, std::size_t agents, std:
     std::vector<double> per_round;
     const std::size_t rounds = 7, per = std::max<std::size_t>(1, steps / rounds);
     std::size_t step_no = 0;
+    loco_example::frame_pool pool(threads);  // part 0 on this thread, one worker per further thread
     for (std::size_t r = 0; r < rounds; ++r) {
         const auto t0 = std::chrono::steady_clock::now();
         for (std::size_t s = 0; s < per; ++s, ++step_no) {
             const Scalar w = Scalar(0.5) - Scalar(0.5) * std::cos(Scalar(0.01) * static_cast<Scalar>(step_no));
             for (std::size_t i = 0; i < agents; ++i)
                 for (std::size_t k = 0; k < 3; ++k) in[i][k] = a[i][k] + w * (b[i][k] - a[i][k]);
-            crowd.step(dt, loco::span<const std::array<Scalar, 3>>(in));
+            pool.run([&](std::size_t part, std::size_t parts) {
+                crowd.step(crowd.partition(part, parts), dt, loco::span<const std::array<Scalar, 3>>(in));
+            });
         }
         const auto t1 = std::chrono::steady_clock::now();
         per_round.push_back(std::chrono::duration<double, std::nano>(t1 - t0).count() / static_cast<double>(per * agents));
@@ -435,7 +439,7 @@ int bench_step(const loco::motion_library<Scalar>& lib, std::size_t agents, std:
     std::sort(per_round.begin(), per_round.end());
     loco_cli::json_object j;
     j.add("library", file).add("scalar", scalar_name).add("foot_lock", foot_lock ? "on" : "off");
-    j.add("agents", static_cast<unsigned long>(agents));
+    j.add("agents", static_cast<unsigned long>(agents)).add("threads", static_cast<unsigned long>(threads));
     j.add("steps", static_cast<unsigned long>(per * rounds)).add("samples", static_cast<unsigned long>(n));
     j.add("dofs", static_cast<unsigned long>(lib.dof_count())).add("harmonics", lib.harmonics());
     j.add("ns_per_agent_step_median", per_round[rounds / 2]).add("ns_per_agent_step_min", per_round.front());
@@ -445,24 +449,28 @@ int bench_step(const loco::motion_library<Scalar>& lib, std::size_t agents, std:
 }
 
 int run_bench_step(int argc, char** argv) {
-    auto a = loco_cli::parse_args(argc, argv, {"--agents", "--steps", "--scalar", "--foot-lock"}, {});
+    auto a = loco_cli::parse_args(argc, argv, {"--agents", "--steps", "--scalar", "--foot-lock", "--threads"}, {});
     if (!a.error.empty()) return loco_cli::usage_error("bench-step", a.error);
     const std::string fl = a.get("--foot-lock", "off");
     if (fl != "on" && fl != "off") return loco_cli::usage_error("bench-step", "--foot-lock takes on or off, got '" + fl + "'");
     if (a.positional.size() != 1) return loco_cli::usage_error("bench-step", "expected one library file");
     const double agents = a.get_number("--agents", 1000), steps = a.get_number("--steps", 700);
+    const double threads = a.get_number("--threads", 1);
     const std::string scalar = a.get("--scalar", "float");
-    if (!a.error.empty() || !(agents >= 1) || !(steps >= 7) || (scalar != "float" && scalar != "double"))
-        return loco_cli::usage_error("bench-step", a.error.empty() ? "--agents >= 1, --steps >= 7, --scalar float|double" : a.error);
+    if (!a.error.empty() || !(agents >= 1) || !(steps >= 7) || !(threads >= 1 && threads <= 256) ||
+        (scalar != "float" && scalar != "double"))
+        return loco_cli::usage_error("bench-step", a.error.empty() ? "--agents >= 1, --steps >= 7, --threads 1..256, --scalar float|double" : a.error);
     int status = 0;
     if (scalar == "float") {
         loco::motion_library<float> lib;
         if (!load_as<float>("bench-step", a.positional[0], lib, status)) return status;
-        return bench_step(lib, static_cast<std::size_t>(agents), static_cast<std::size_t>(steps), "float", a.positional[0], fl == "on");
+        return bench_step(lib, static_cast<std::size_t>(agents), static_cast<std::size_t>(steps), "float", a.positional[0], fl == "on",
+                          static_cast<std::size_t>(threads));
     }
     loco::motion_library<double> lib;
     if (!load_as<double>("bench-step", a.positional[0], lib, status)) return status;
-    return bench_step(lib, static_cast<std::size_t>(agents), static_cast<std::size_t>(steps), "double", a.positional[0], fl == "on");
+    return bench_step(lib, static_cast<std::size_t>(agents), static_cast<std::size_t>(steps), "double", a.positional[0], fl == "on",
+                      static_cast<std::size_t>(threads));
 }
 
 }  // namespace
@@ -501,8 +509,9 @@ LOCO_CLI_COMMAND("demo", "demo [--out DIR] [--library LIB] [--fps F] [--foot-loc
                  "  --foot-lock on|off  hold stance feet with two-bone IK; default on",
                  run_demo);
 
-LOCO_CLI_COMMAND("bench-step", "bench-step LIB [--agents N] [--steps M] [--scalar float|double] [--foot-lock on|off]",
+LOCO_CLI_COMMAND("bench-step", "bench-step LIB [--agents N] [--steps M] [--threads T] [--scalar float|double] [--foot-lock on|off]",
                  "time controller steps of N agents (default 1000) for M steps (default 700) with smoothly drifting inputs\n"
                  "  inside the hull; --foot-lock on times the steps with controller_options::foot_lock (default off);\n"
+                 "  --threads T splits each step's agents into T ranges (crowd::partition) on T threads (default 1);\n"
                  "  prints one JSON line with ns_per_agent_step_median (7 rounds) and agent_steps_per_second",
                  run_bench_step);
