@@ -513,5 +513,5 @@ LOCO_CLI_COMMAND("bench-step", "bench-step LIB [--agents N] [--steps M] [--threa
                  "time controller steps of N agents (default 1000) for M steps (default 700) with smoothly drifting inputs\n"
                  "  inside the hull; --foot-lock on times the steps with controller_options::foot_lock (default off);\n"
                  "  --threads T splits each step's agents into T ranges (crowd::partition) on T threads (default 1);\n"
-                 "  prints one JSON line with ns_per_agent_step_median (7 rounds) and agent_steps_per_second",
+                 "  prints one JSON line with ns_per_agent_step_median (wall time, 7 rounds) and agent_steps_per_second",
                  run_bench_step);
