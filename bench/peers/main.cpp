@@ -164,20 +164,19 @@ int main(int argc, char** argv) {
     struct set_def {
         std::string name;
         std::vector<point3> pts;
-        bool locate, general_position;
-        const char* target;  // "" or "yes": targets apply
+        bool locate, general_position, targeted;  // targeted: the targets apply to this set
     };
     std::vector<set_def> sets;
-    sets.push_back({"library68", loco_peers::library_shaped(), true, false, "yes"});
-    sets.push_back({"uniform1e3", loco_peers::random_cube(1000, 12345), true, true, "yes"});
-    sets.push_back({"uniform1e5", loco_peers::random_cube(100000, 12345), true, true, "yes"});
-    if (!o.skip_1e6) sets.push_back({"uniform1e6", loco_peers::random_cube(1000000, 12345), false, true, "yes"});
-    sets.push_back({"grid10", loco_peers::grid10(), true, false, ""});
+    sets.push_back({"library68", loco_peers::library_shaped(), true, false, true});
+    sets.push_back({"uniform1e3", loco_peers::random_cube(1000, 12345), true, true, true});
+    sets.push_back({"uniform1e5", loco_peers::random_cube(100000, 12345), true, true, true});
+    if (!o.skip_1e6) sets.push_back({"uniform1e6", loco_peers::random_cube(1000000, 12345), false, true, true});
+    sets.push_back({"grid10", loco_peers::grid10(), true, false, false});
 
     std::vector<row> rows;
     double sink = 0;
     for (const auto& s : sets) {
-        const bool targeted = *s.target != 0;
+        const bool targeted = s.targeted;
         row b{"build", s.name, "-", targeted ? "x1" : "", s.pts.size(), {}, {}};
         time_build(b, *lo, *cg, s.pts, o);
         if (lo->cell_count() != cg->cell_count() && s.general_position) {
