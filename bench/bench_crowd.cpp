@@ -1,6 +1,7 @@
 // Crowd throughput: N agents sharing one library stepped by loco::crowd, drifting inputs, on 1 or 2 threads (the
 // agents split by crowd::partition, one part per thread of the crowd example's std::thread pool, one fork-join per
-// frame). Items per second = agent-steps per second of wall time (UseRealTime: the workers' time counts).
+// frame). Items per second = agent-steps per second of wall time (UseRealTime); the CPU time is that of the whole
+// process (MeasureProcessCPUTime: every thread), so CPU time / agents is the cost of an agent-step per busy core.
 // Arguments: agents, DOFs, K, pose interval (1 = every agent's full pose every step; 4 = joint channels every 4th
 // step per agent, root every step), threads; the speed-up on 2 threads is the items/s of
 // bm_crowd/agents:10000/dofs:60/k:8/interval:1/threads:2 over those of .../threads:1.
@@ -47,4 +48,4 @@ BENCHMARK(bm_crowd)
     ->Args({10000, 20, 8, 1, 1})->Args({10000, 20, 8, 1, 2})
     ->Args({10000, 60, 8, 1, 1})->Args({10000, 60, 8, 1, 2})
     ->Args({10000, 20, 8, 4, 1})->Args({10000, 60, 8, 4, 1})
-    ->UseRealTime()->Unit(benchmark::kMillisecond);
+    ->MeasureProcessCPUTime()->UseRealTime()->Unit(benchmark::kMillisecond);

@@ -140,6 +140,8 @@ def collect(args):
     os.makedirs(args.results, exist_ok=True)
     info = {"machine": machine_info(), "builds": {os.path.basename(os.path.normpath(b)): build_info(b) for b in args.build},
             "rounds": args.rounds, "jobs": [], "loads": []}
+    old_path = os.path.join(args.results, "machine.json")
+    old = json.loads(read_text(old_path)) if args.update and os.path.exists(old_path) else None
     for r in range(1, args.rounds + 1):
         out_dir = os.path.join(args.results, "round%d" % r)
         os.makedirs(out_dir, exist_ok=True)
@@ -167,6 +169,13 @@ def collect(args):
                                   "seconds": round(time.time() - t0, 1)})
     info["jobs"] = [{"name": j["name"], "kind": j["kind"], "build": os.path.basename(os.path.normpath(j["build"])),
                      "command": " ".join(j["cmd"])} for j in jobs]
+    if old:  # --update: these jobs replace their earlier results, the others stay
+        names = {j["name"] for j in info["jobs"]}
+        info["jobs"] = [j for j in old["jobs"] if j["name"] not in names] + info["jobs"]
+        info["loads"] = [x for x in old["loads"] if x["job"] not in names] + info["loads"]
+        info["builds"] = dict(old["builds"], **info["builds"])
+        info["machine"]["date"] = old["machine"]["date"] + " and " + info["machine"]["date"]
+        info["rounds"] = min(old["rounds"], args.rounds)
     with open(os.path.join(args.results, "machine.json"), "w", encoding="utf-8") as f:
         json.dump(info, f, indent=1)
     print("wrote", args.results)
@@ -308,18 +317,18 @@ def crowd_table(rows):
         if "threads" not in args:
             continue
         key = (int(args["agents"]), int(args["dofs"]), int(args["k"]), int(args["interval"]))
-        parsed.setdefault(key, {})[int(args["threads"])] = items
-    lines = ["| agents | DOFs | K | pose interval | threads | agent-steps/s (wall) | per thread | speed-up over 1 thread |",
-             "|---|---|---|---|---|---|---|---|"]
+        parsed.setdefault(key, {})[int(args["threads"])] = (items, cpu / key[0])
+    lines = ["| agents | DOFs | K | pose interval | threads | agent-steps/s (wall) | speed-up over 1 thread (wall) | CPU per agent-step | per core |",
+             "|---|---|---|---|---|---|---|---|---|"]
     speedups = []
     for key in parsed:
         for t in sorted(parsed[key]):
-            rate = parsed[key][t]
-            one = parsed[key].get(1)
+            rate, cpu_ns = parsed[key][t]
+            one = parsed[key].get(1, (None,))[0]
             sp = "×%.2f" % (rate / one) if one and t > 1 else "—"
             if one and t > 1:
                 speedups.append((key, t, rate / one))
-            lines.append("| %d | %d | %d | %d | %d | %s | %s | %s |" % (key + (t, fmt_rate(rate), fmt_rate(rate / t), sp)))
+            lines.append("| %d | %d | %d | %d | %d | %s | %s | %s | %s |" % (key + (t, fmt_rate(rate), sp, fmt_ns(cpu_ns), fmt_rate(1e9 / cpu_ns))))
     return lines, speedups
 
 
@@ -339,9 +348,9 @@ def render(args):
     w("Figures of the code as it is, written by `bench/make_performance_md.py` from the benchmarks' JSON output. Every")
     w("benchmark ran %d times in alternating rounds (round 1: every program once, round 2: every program again, ...);" % rounds)
     w("a figure is the median over the rounds of the program's own figure (Google Benchmark: its CPU time, or wall time")
-    w("where threads are involved; the peer benchmark: the median of its own alternating repetitions). The machine is")
-    w("shared with other work, so figures move with its load: compare figures within a table, and rerun the commands")
-    w("on your machine for yours.")
+    w("where threads are involved; the peer benchmark: the median of its own alternating repetitions, CPU time of its")
+    w("thread). The machine is shared with other work, so figures move with its load (below): compare figures within")
+    w("a table, and rerun the commands on your machine for yours.")
     w("")
     w("## Building and running the benchmarks")
     w("")
@@ -442,10 +451,12 @@ def render(args):
                 w("")
     steps = [j for j in jobs if j["kind"] == "step"]
     if steps:
-        w("`loco bench-step` on real libraries (one JSON line per run; agent-steps per second of wall time):")
+        w("`loco bench-step` on real libraries, float, foot lock off: agent-steps per second of wall time (the speed-up")
+        w("needs as many idle cores as threads) and the CPU time of all threads per agent-step, which gives the")
+        w("throughput per busy core whatever the load:")
         w("")
-        w("| library | build | flags | DOFs | K | agents | threads | agent-steps/s | per thread | speed-up |")
-        w("|---|---|---|---|---|---|---|---|---|---|")
+        w("| library | build | flags | DOFs | K | agents | threads | agent-steps/s (wall) | speed-up (wall) | CPU per agent-step | per core |")
+        w("|---|---|---|---|---|---|---|---|---|---|---|")
         single = {}
         for j in steps:
             runs = load_rounds(args.results, j["name"])
@@ -457,9 +468,12 @@ def render(args):
             if r0["threads"] == 1:
                 single[key] = rate
             sp = "×%.2f" % (rate / single[key]) if r0["threads"] > 1 and key in single else "—"
-            w("| %s | `%s` | `%s` | %d | %d | %d | %d | %s | %s | %s |" % (
+            cpu = [r["cpu_ns_per_agent_step_median"] for r in runs if "cpu_ns_per_agent_step_median" in r]
+            cpu_ns = median(cpu) if cpu else None
+            w("| %s | `%s` | `%s` | %d | %d | %d | %d | %s | %s | %s | %s |" % (
                 os.path.basename(r0["library"]), j["build"], info["builds"].get(j["build"], {}).get("flags", ""), r0["dofs"],
-                r0["harmonics"], r0["agents"], r0["threads"], fmt_rate(rate), fmt_rate(rate / r0["threads"]), sp))
+                r0["harmonics"], r0["agents"], r0["threads"], fmt_rate(rate), sp, fmt_ns(cpu_ns) if cpu_ns else "—",
+                fmt_rate(1e9 / cpu_ns) if cpu_ns else "—"))
         w("")
 
     offline = [j for j in jobs if j["kind"] == "offline"]
@@ -536,6 +550,7 @@ def main():
     c.add_argument("--build", action="append", required=True, help="a build tree (repeatable; the first one runs bench/peers)")
     c.add_argument("--results", required=True, help="folder for the JSON")
     c.add_argument("--rounds", type=int, default=5)
+    c.add_argument("--update", action="store_true", help="keep the results of the jobs not run this time")
     c.add_argument("--jobs", default="peers,gbench,step,offline", help="comma-separated subset of peers,gbench,step,offline")
     c.add_argument("--gbench-filter", default="", help="regular expression on the loco_bench_* program names")
     c.add_argument("--min-time", type=float, default=0.2, help="Google Benchmark --benchmark_min_time")

@@ -11,7 +11,6 @@
 #include <CGAL/version.h>
 
 #include <algorithm>
-#include <chrono>
 #include <utility>
 
 namespace loco_peers {
@@ -53,13 +52,13 @@ public:
         std::vector<std::pair<point, int>> in;  // converted outside the timed region
         in.reserve(pts.size());
         for (std::size_t i = 0; i < pts.size(); ++i) in.emplace_back(point(pts[i][0], pts[i][1], pts[i][2]), static_cast<int>(i));
-        const auto t0 = std::chrono::steady_clock::now();
+        const double t0 = thread_seconds();
         for (int i = 0; i < times; ++i) {
             m_dt.clear();
             m_dt.insert(in.begin(), in.end());
         }
-        const auto t1 = std::chrono::steady_clock::now();
-        return std::chrono::duration<double>(t1 - t0).count() / times;
+        const double t1 = thread_seconds();
+        return (t1 - t0) / times;
     }
 
     std::size_t cell_count() const override { return m_dt.number_of_finite_cells(); }
@@ -83,7 +82,7 @@ public:
     double locate(const std::vector<point3>& qs, bool hinted, int passes, double& sink) const override {
         double acc = 0;
         delaunay::Cell_handle hint;
-        const auto t0 = std::chrono::steady_clock::now();
+        const double t0 = thread_seconds();
         for (int p = 0; p < passes; ++p)
             for (const point3& q : qs) {
                 const point pq(q[0], q[1], q[2]);
@@ -91,9 +90,9 @@ public:
                 hint = c;
                 acc += weights(c->vertex(0)->point(), c->vertex(1)->point(), c->vertex(2)->point(), c->vertex(3)->point(), q, nullptr);
             }
-        const auto t1 = std::chrono::steady_clock::now();
+        const double t1 = thread_seconds();
         sink += acc;
-        return std::chrono::duration<double, std::nano>(t1 - t0).count() / (static_cast<double>(qs.size()) * passes);
+        return (t1 - t0) * 1e9 / (static_cast<double>(qs.size()) * passes);
     }
 
 private:

@@ -6,7 +6,6 @@
 #include <loco/geometry/triangulation.hpp>
 
 #include <algorithm>
-#include <chrono>
 #include <utility>
 
 namespace loco_peers {
@@ -21,13 +20,13 @@ public:
 
     double build(const std::vector<point3>& pts, int times) override {
         const loco::span<const point3> in(pts.data(), pts.size());
-        const auto t0 = std::chrono::steady_clock::now();
+        const double t0 = thread_seconds();
         for (int i = 0; i < times; ++i) {
             auto t = tri_type::build(in);
             if (i + 1 == times) m_tri = std::move(t).value();
         }
-        const auto t1 = std::chrono::steady_clock::now();
-        return std::chrono::duration<double>(t1 - t0).count() / times;
+        const double t1 = thread_seconds();
+        return (t1 - t0) / times;
     }
 
     std::size_t cell_count() const override { return m_tri.cell_count(); }
@@ -46,16 +45,16 @@ public:
     double locate(const std::vector<point3>& qs, bool hinted, int passes, double& sink) const override {
         double acc = 0;
         int hint = -1;
-        const auto t0 = std::chrono::steady_clock::now();
+        const double t0 = thread_seconds();
         for (int p = 0; p < passes; ++p)
             for (const point3& q : qs) {
                 const auto loc = m_tri.locate(q, hinted ? hint : -1);
                 hint = loc.cell;
                 acc += loc.weights[0] + loc.weights[3];
             }
-        const auto t1 = std::chrono::steady_clock::now();
+        const double t1 = thread_seconds();
         sink += acc;
-        return std::chrono::duration<double, std::nano>(t1 - t0).count() / (static_cast<double>(qs.size()) * passes);
+        return (t1 - t0) * 1e9 / (static_cast<double>(qs.size()) * passes);
     }
 
 private:

@@ -8,7 +8,8 @@
 //   random  uniform in the bounding box, rejected outside the hull.
 // Cases: build (every set); locate with weights, hinted by the previous query's cell, on drift and on random;
 // cold locate (no hint: each peer's own default start) on random. Each case runs loco, CGAL, loco, CGAL, ...
-// (--reps rounds, default 7; each round at least --min-ms of work) and reports medians; the ratio is
+// (--reps rounds, default 7; each round at least --min-ms of work) and reports medians of the CPU time of the
+// benchmark's thread (peer.hpp thread_seconds: robust to other processes on the machine); the ratio is
 // CGAL time / loco time (> 1: loco faster). Before timing, every query's cell and weights are cross-checked: both
 // peers must find it inside, with weights that sum to 1 and reconstruct the query, and on sets in general position
 // (random) the same cell.

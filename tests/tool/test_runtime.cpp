@@ -193,6 +193,7 @@ TEST_CASE("loco follow, bench-step and usage errors") {
     REQUIRE(run("bench-step \"" + lib + "\" --agents 50 --steps 70 --threads 3", &out) == 0);  // a crowd on 3 threads
     CHECK(json_number(out, "threads") == 3);
     CHECK(json_number(out, "agent_steps_per_second") > 0);
+    CHECK(json_number(out, "cpu_ns_per_agent_step_median") > 0);
     CHECK(run("bench-step \"" + lib + "\" --threads 0") == 2);
     CHECK(run("synth \"" + lib + "\" -o x.bvh") == 2);                            // no --commands
     CHECK(run("bench-step \"" + lib + "\" --scalar half") == 2);                  // bad scalar

@@ -18,6 +18,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <fstream>
 #include <memory>
 #include <sstream>
@@ -419,12 +420,13 @@ int bench_step(const loco::motion_library<Scalar>& lib, std::size_t agents, std:
         interior(b[i]);
     }
     const Scalar dt = Scalar(1) / Scalar(60);
-    std::vector<double> per_round;
+    std::vector<double> per_round, cpu_per_round;  // wall, and CPU time of the whole process (all threads)
     const std::size_t rounds = 7, per = std::max<std::size_t>(1, steps / rounds);
     std::size_t step_no = 0;
     loco_example::frame_pool pool(threads);  // part 0 on this thread, one worker per further thread
     for (std::size_t r = 0; r < rounds; ++r) {
         const auto t0 = std::chrono::steady_clock::now();
+        const std::clock_t c0 = std::clock();
         for (std::size_t s = 0; s < per; ++s, ++step_no) {
             const Scalar w = Scalar(0.5) - Scalar(0.5) * std::cos(Scalar(0.01) * static_cast<Scalar>(step_no));
             for (std::size_t i = 0; i < agents; ++i)
@@ -434,9 +436,12 @@ int bench_step(const loco::motion_library<Scalar>& lib, std::size_t agents, std:
             });
         }
         const auto t1 = std::chrono::steady_clock::now();
+        const std::clock_t c1 = std::clock();
         per_round.push_back(std::chrono::duration<double, std::nano>(t1 - t0).count() / static_cast<double>(per * agents));
+        cpu_per_round.push_back(1e9 * static_cast<double>(c1 - c0) / CLOCKS_PER_SEC / static_cast<double>(per * agents));
     }
     std::sort(per_round.begin(), per_round.end());
+    std::sort(cpu_per_round.begin(), cpu_per_round.end());
     loco_cli::json_object j;
     j.add("library", file).add("scalar", scalar_name).add("foot_lock", foot_lock ? "on" : "off");
     j.add("agents", static_cast<unsigned long>(agents)).add("threads", static_cast<unsigned long>(threads));
@@ -444,6 +449,7 @@ int bench_step(const loco::motion_library<Scalar>& lib, std::size_t agents, std:
     j.add("dofs", static_cast<unsigned long>(lib.dof_count())).add("harmonics", lib.harmonics());
     j.add("ns_per_agent_step_median", per_round[rounds / 2]).add("ns_per_agent_step_min", per_round.front());
     j.add("agent_steps_per_second", 1e9 / per_round[rounds / 2]);
+    j.add("cpu_ns_per_agent_step_median", cpu_per_round[rounds / 2]);
     j.print();
     return loco_cli::exit_ok;
 }
@@ -513,5 +519,6 @@ LOCO_CLI_COMMAND("bench-step", "bench-step LIB [--agents N] [--steps M] [--threa
                  "time controller steps of N agents (default 1000) for M steps (default 700) with smoothly drifting inputs\n"
                  "  inside the hull; --foot-lock on times the steps with controller_options::foot_lock (default off);\n"
                  "  --threads T splits each step's agents into T ranges (crowd::partition) on T threads (default 1);\n"
-                 "  prints one JSON line with ns_per_agent_step_median (wall time, 7 rounds) and agent_steps_per_second",
+                 "  prints one JSON line with ns_per_agent_step_median (wall time, 7 rounds), agent_steps_per_second and\n"
+                 "  cpu_ns_per_agent_step_median (CPU time of all threads per agent-step: the cost per core)",
                  run_bench_step);
