@@ -335,7 +335,8 @@ def crowd_table(rows):
 def render(args):
     info = json.loads(read_text(os.path.join(args.results, "machine.json")))
     m = info["machine"]
-    jobs = info["jobs"]
+    order = list(info["builds"])
+    jobs = sorted(info["jobs"], key=lambda j: order.index(j["build"]) if j["build"] in order else len(order))
     rounds = info["rounds"]
     loads = [x["before"][0] for x in info["loads"]] + [x["after"][0] for x in info["loads"]]
     out = []
@@ -392,7 +393,7 @@ def render(args):
             continue
         w("### %s, `%s`" % ("-O2, generic x86-64" if runs[0]["variant"] == "o2" else "-O3 -march=native (bench preset)", runs[0]["flags"]))
         w("")
-        w("%s and %s, both built with these flags by %s." % ("loco", runs[0]["peer"], runs[0]["compiler"].split(" (")[0] if "(" in runs[0]["compiler"] else runs[0]["compiler"]))
+        w("loco and %s, both built with these flags by %s." % (runs[0]["peer"], ("GCC " if runs[0]["compiler"][:1].isdigit() else "") + runs[0]["compiler"].split(" (")[0]))
         w("")
         lines, missed = peers_table(runs)
         out.extend(lines)
