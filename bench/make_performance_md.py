@@ -368,7 +368,8 @@ def render(args):
     w("|---|---|")
     w("| CPU | %s (%s logical CPUs; %s) |" % (m["cpu"], m["logical_cpus"], ", ".join(m["isa"]) or "—"))
     w("| memory, kernel | %s, %s |" % (m["memory"], m["kernel"]))
-    w("| measured | %s |" % m["date"])
+    dates = m["date"].split(" and ")
+    w("| measured | %s |" % (dates[0] if len(dates) == 1 else "%s to %s" % (dates[0], dates[-1].split(" ", 1)[1])))
     if loads:
         w("| 1-minute load average around the runs | median %.2f, range %.2f–%.2f |" % (median(loads), min(loads), max(loads)))
     for tag, b in info["builds"].items():
@@ -454,7 +455,7 @@ def render(args):
     if steps:
         w("`loco bench-step` on real libraries, float, foot lock off: agent-steps per second of wall time (the speed-up")
         w("needs as many idle cores as threads) and the CPU time of all threads per agent-step, which gives the")
-        w("throughput per busy core whatever the load:")
+        w("throughput per busy core whatever the load%s:" % ((" (" + args.library_note + ")") if args.library_note else ""))
         w("")
         w("| library | build | flags | DOFs | K | agents | threads | agent-steps/s (wall) | speed-up (wall) | CPU per agent-step | per core |")
         w("|---|---|---|---|---|---|---|---|---|---|---|")
@@ -564,6 +565,7 @@ def main():
     r = sub.add_parser("render", help="write the page from stored JSON")
     r.add_argument("--results", required=True)
     r.add_argument("-o", "--output", default="docs/performance.md")
+    r.add_argument("--library-note", default="", help="how the libraries given to bench-step were made (one sentence)")
     args = ap.parse_args()
     if args.command == "collect":
         args.jobs = set(args.jobs.split(","))
