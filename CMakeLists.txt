@@ -66,6 +66,8 @@ if(LOCO_BUILD_BENCHMARKS)
   else()
     message(STATUS "loco: Google Benchmark not found, the benchmarks are not built (Debian: libbenchmark-dev)")
   endif()
+  # loco against CGAL (bench/peers/, its own programs; skipped with a message when CGAL is not installed).
+  add_subdirectory(bench/peers)
 endif()
 
 if(LOCO_INSTALL)

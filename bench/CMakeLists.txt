@@ -9,5 +9,3 @@ foreach(_src IN LISTS _loco_bench_sources)
   target_include_directories(loco_bench_${_name} PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
 endforeach()
 
-# loco against CGAL (bench/peers/; skipped with a message when CGAL is not installed).
-add_subdirectory(peers)
