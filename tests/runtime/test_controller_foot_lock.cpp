@@ -89,7 +89,8 @@ TEST_CASE_TEMPLATE("controller foot lock: step() with the option gives the bits 
     CHECK(cb.foot_lock().started);
 }
 
-#if defined(__SSE2__)
+#if defined(__SSE2__) && defined(LOCO_LANE_VECTORS)
+// The fast path's property (runtime/detail/): the plain reference path (LOCO_NO_LANE_VECTORS) makes no such promise.
 TEST_CASE_TEMPLATE("controller foot lock: the per-frame path computes no subnormal number (x86 MXCSR flags)", Scalar, float,
                    double) {
     // A subnormal result or operand costs a microcode assist of ~100 cycles on x86 (without flush-to-zero); the
