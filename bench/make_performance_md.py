@@ -2,8 +2,8 @@
 """Writes docs/performance.md from the benchmarks' JSON output (Python 3 standard library only).
 
 Two steps:
-  collect  runs the benchmarks of one or more build trees in alternating rounds (round 1: every job once, round 2:
-           every job again, ...) and stores each job's JSON output under RESULTS/round<N>/, with RESULTS/machine.json
+  collect  runs the benchmarks of one or more build trees in alternating rounds (every job once, then every job
+           again, and so on) and stores each job's JSON output under RESULTS/round<N>/, with RESULTS/machine.json
            (CPU, cores, memory, kernel, compiler, each build's flags, the load average before and after every job).
   render   reads RESULTS and writes the page: medians over the rounds of each job's figures, the ratios to CGAL and
            the targets. The page holds nothing typed by hand but the prose in this script.
@@ -347,7 +347,7 @@ def render(args):
     w("     hand: rerun the two commands at the end of this page. -->")
     w("")
     w("Figures of the code as it is, written by `bench/make_performance_md.py` from the benchmarks' JSON output. Every")
-    w("benchmark ran %d times in alternating rounds (round 1: every program once, round 2: every program again, ...);" % rounds)
+    w("benchmark ran %d times in alternating rounds (every program once, then every program again, and so on);" % rounds)
     w("a figure is the median over the rounds of the program's own figure (Google Benchmark: its CPU time, or wall time")
     w("where threads are involved; the peer benchmark: the median of its own alternating repetitions, CPU time of its")
     w("thread). The machine is shared with other work, so figures move with its load (below): compare figures within")

@@ -104,7 +104,7 @@ inline std::vector<int> brio_order(const std::vector<std::array<double, 3>>& pts
     }
     // BRIO: each point joins round `level` = floor(ctz(r) / 2) of a SplitMix64 word r, i.e. with probability
     // (3/4) 4^-level, the last round (level 0) holding about 3/4 of the points, each earlier one 3/4 of the rest,
-    // the first (level R, ctz capped at 2R) the rest, where R makes the first round 64 to 256 points (rounds
+    // the first (level R, ctz capped at 2R) the rest, where R gives the first round between 64 and 256 points (rounds
     // growing by 4x rather than 2x: fewer, longer Hilbert runs); rounds are inserted from level R down to 0, each in
     // Hilbert order. One sort of (round << 48 | Hilbert key, vertex) pairs (Hilbert keys have 16 D <= 48 bits), keys
     // computed in vertex order.
