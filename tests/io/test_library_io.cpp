@@ -5,6 +5,7 @@
 #include "io/test_library_io_fixture.hpp"
 #include "support/test_support.hpp"
 
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <string>
@@ -176,4 +177,31 @@ TEST_CASE("a payload that lies about its counts is rejected before allocating") 
         else CHECK(x->validate().ok());
     }
     CHECK(rejected > 0);
+}
+
+TEST_CASE("a file_to_world whose orthonormality check overflows to NaN is rejected") {
+    // Finite entries near 1e300: R R^T holds inf - inf = NaN, so a test written as "error > tolerance" would pass it;
+    // its determinant is +inf. Found by the library fuzzer.
+    const auto lib = loco_test::tiny_library<double>();
+    std::string bytes = loco::serialize_library(lib);
+    const Eigen::Matrix3d& f = lib.data().skeleton.hierarchy.file_to_world();
+    double row_major[9];
+    for (int i = 0; i < 3; ++i)
+        for (int c = 0; c < 3; ++c) row_major[3 * i + c] = f(i, c);
+    const std::string needle(reinterpret_cast<const char*>(row_major), sizeof row_major);
+    const std::size_t at = bytes.find(needle, loco::library_header_size);
+    REQUIRE(at != std::string::npos);
+    REQUIRE(bytes.find(needle, at + 1) == std::string::npos);
+    const double huge[9] = {1e300, 1e300, 0, -1e300, 1e300, 0, 0, 0, 1};
+    Eigen::Matrix3d m;
+    for (int i = 0; i < 3; ++i)
+        for (int c = 0; c < 3; ++c) m(i, c) = huge[3 * i + c];
+    REQUIRE(std::isnan((m * m.transpose() - Eigen::Matrix3d::Identity()).norm()));
+    REQUIRE(m.determinant() > 0);
+    CHECK(!loco::is_proper_rotation(m));
+    std::memcpy(&bytes[at], huge, sizeof huge);
+    fix_checksum(bytes);
+    auto r = loco::deserialize_library<double>(bytes, "nan.lib");
+    REQUIRE(!r.ok());
+    CHECK(r.err().message.find("file_to_world is not a proper rotation") != std::string::npos);
 }

@@ -240,7 +240,7 @@ inline bool read_hierarchy(byte_reader& r, const std::vector<std::string>& names
         for (int c = 0; c < 3; ++c) m(i, c) = r.scalar<double>("file_to_world");
     const double unit = r.scalar<double>("unit scale");
     if (!r.ok()) return false;
-    if (!m.allFinite() || (m * m.transpose() - Eigen::Matrix3d::Identity()).norm() > 1e-9 || m.determinant() <= 0) {
+    if (!is_proper_rotation(m)) {
         r.fail("corrupt library: hierarchy file_to_world is not a proper rotation");
         return false;
     }

@@ -37,6 +37,12 @@ enum class channel_type : std::uint8_t { x_position, y_position, z_position, x_r
 
 constexpr bool is_position(channel_type c) noexcept { return static_cast<int>(c) < 3; }
 constexpr bool is_rotation(channel_type c) noexcept { return static_cast<int>(c) >= 3; }
+
+// The test set_file_to_world asserts and readers check before calling it: finite, orthonormal within 1e-9
+// (Frobenius norm of R R^T - I) and det R > 0.
+inline bool is_proper_rotation(const Eigen::Matrix3d& r) noexcept {
+    return r.allFinite() && (r * r.transpose() - Eigen::Matrix3d::Identity()).norm() <= 1e-9 && r.determinant() > 0;
+}
 // Axis 0 (x), 1 (y) or 2 (z) of a channel.
 constexpr int channel_axis(channel_type c) noexcept { return static_cast<int>(c) % 3; }
 
@@ -156,8 +162,7 @@ public:
     // Proper rotation from file axes to loco world axes (z up). Asserts det = +1 (never a mirror).
     const Eigen::Matrix3d& file_to_world() const noexcept { return m_file_to_world; }
     void set_file_to_world(const Eigen::Matrix3d& r) {
-        LOCO_ASSERT((r * r.transpose() - Eigen::Matrix3d::Identity()).norm() < 1e-9 && r.determinant() > 0,
-                    "skeleton::set_file_to_world needs a proper rotation (orthonormal, det +1)");
+        LOCO_ASSERT(is_proper_rotation(r), "skeleton::set_file_to_world needs a proper rotation (orthonormal, det +1)");
         m_file_to_world = r;
     }
     // File length unit in metres (what the reader multiplied offsets and position channels by).
