@@ -19,6 +19,13 @@ if(NOT TARGET loco_tool)
   list(FILTER _loco_test_sources EXCLUDE REGEX "/tool/test_[^/]*\\.cpp$")
   message(STATUS "loco: the tool is not built (LOCO_BUILD_TOOLS=OFF): the tests in tests/tool are left out")
 endif()
+# Files named test_<name>_alloc.cpp only count allocations (the real-time path allocates nothing); a sanitizer
+# build, whose allocator is the sanitizer's, can leave them out.
+option(LOCO_TEST_ALLOCATION_COUNTS "Build the allocation-counting tests (tests/<part>/test_*_alloc.cpp)" ON)
+if(NOT LOCO_TEST_ALLOCATION_COUNTS)
+  list(FILTER _loco_test_sources EXCLUDE REGEX "/test_[^/]*_alloc\\.cpp$")
+  message(STATUS "loco: LOCO_TEST_ALLOCATION_COUNTS=OFF: the allocation-counting tests are left out")
+endif()
 set(LOCO_TEST_TARGETS "" CACHE INTERNAL "")
 
 function(loco_add_test_executable _target)
@@ -121,7 +128,7 @@ endif()
 option(LOCO_HEADER_CHECK "Compile every public header alone (and count them)" ON)
 if(LOCO_HEADER_CHECK)
   # Every public header compiles on its own (twice included, to check the guard), counted so that the check cannot
-  # silently check nothing. LOCO_HEADER_CHECK_FLAGS adds flags, e.g. "-fno-exceptions;-fno-rtti" in .ci/run.
+  # silently check nothing. LOCO_HEADER_CHECK_FLAGS adds flags, e.g. "-fno-exceptions;-fno-rtti" (the test preset).
   set(LOCO_HEADER_CHECK_FLAGS "" CACHE STRING "Extra compile flags for the compile-every-header-alone check")
   file(GLOB_RECURSE _loco_headers CONFIGURE_DEPENDS RELATIVE "${PROJECT_SOURCE_DIR}/include"
     "${PROJECT_SOURCE_DIR}/include/loco/*.hpp")
