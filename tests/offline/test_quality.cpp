@@ -57,16 +57,19 @@ std::vector<std::string> bvh_files(const std::string& dir) {
     return out;
 }
 
-// A one-joint library: root (6 DOFs) + joint "j" (3 rotation channels); samples on the line v = 0.5, 1, 1.5, 2 with
-// channel j.x = v (rad, constant) and j.y = 0.2 v sin(2 pi phi): linear in the velocity, so that blending neighbours
-// reproduces a sample exactly.
+// A one-joint library: root (6 DOFs, the pelvis: identity base rotation, height 0.95 m) + joint "j" at (0, 0.5, 0)
+// (3 rotation channels X, Y, Z, so R_j = Rx(j.x) Ry(j.y) Rz(j.z)) with an end site at k_line_end_site; samples on the
+// line v = 0.5, 1, 1.5, 2 with channel j.x = v (rad, constant) and j.y = 0.2 v sin(2 pi u): linear in the velocity,
+// so that blending neighbours reproduces a sample exactly. Pelvis-relative points: j at (0, 0.5, 0) and the end site
+// at (0, 0.5, 0) + R_j k_line_end_site.
+const Eigen::Vector3d k_line_end_site(0.1, 0.2, 0.3);
 loco::motion_library<double> line_library() {
     using ct = loco::channel_type;
     loco::skeleton s;
     const int root = *s.add_joint("root", -1, Eigen::Vector3d::Zero(),
                                   {ct::x_position, ct::y_position, ct::z_position, ct::z_rotation, ct::x_rotation, ct::y_rotation});
     const int j = *s.add_joint("j", root, Eigen::Vector3d(0, 0.5, 0), {ct::x_rotation, ct::y_rotation, ct::z_rotation});
-    static_cast<void>(j);
+    s.set_end_site(j, k_line_end_site);
     loco::motion_library_data<double> d;
     d.skeleton = loco::library_skeleton::from(s);
     const char* rn[6] = {"residual.forward", "residual.left", "residual.up", "residual.yaw", "residual.pitch", "residual.roll"};
@@ -280,30 +283,66 @@ TEST_CASE("the raw clips pass the measures that have a fixed target") {
     CHECK(clips > 0);
 }
 
-TEST_CASE("fidelity: a cycle against itself gives 0, a shift by delta gives delta") {
+namespace {
+
+constexpr double k_loo_pi = 3.14159265358979323846;
+
+// The pelvis-relative points of line_library()'s pose at v and registered phase u, by hand (header comment).
+std::vector<Eigen::Vector3d> loo_line_points(double v, double u) {
+    const Eigen::Vector3d j(0, 0.5, 0);
+    const Eigen::Matrix3d r = (Eigen::AngleAxisd(v, Eigen::Vector3d::UnitX()) *
+                               Eigen::AngleAxisd(0.2 * v * std::sin(2 * k_loo_pi * u), Eigen::Vector3d::UnitY()))
+                                  .toRotationMatrix();
+    return {j, j + r * k_line_end_site};
+}
+
+// sqrt(mean over 64 phases and both points of |a - b|^2) in cm, with b optionally turned by yaw about the vertical.
+double loo_line_rms_cm(double va, double vb, double yaw_b = 0) {
+    double ss = 0;
+    for (int k = 0; k < 64; ++k) {
+        const auto a = loo_line_points(va, k / 64.0), b = loo_line_points(vb, k / 64.0);
+        for (std::size_t q = 0; q < 2; ++q) ss += (a[q] - Eigen::AngleAxisd(yaw_b, Eigen::Vector3d::UnitZ()) * b[q]).squaredNorm();
+    }
+    return 100 * std::sqrt(ss / 128);
+}
+
+loco::motion_library<double> loo_relabelled(const loco::motion_library<double>& lib, const std::vector<std::string>& names) {
+    auto d = lib.data();
+    for (std::size_t i = 0; i < names.size(); ++i) d.samples[i].name = names[i];
+    auto r = loco::motion_library<double>::create(d);
+    REQUIRE_MESSAGE(r.ok(), r.err().to_string());
+    return std::move(r).value();
+}
+
+double& loo_coefficient(loco::motion_library_data<double>& d, std::size_t rows, std::size_t sample, std::size_t row, std::size_t col) {
+    return d.coefficients[(sample * rows + row) * d.channels.size() + col];
+}
+
+}  // namespace
+
+TEST_CASE("fidelity: pelvis-relative points of a cycle, against forward kinematics by hand") {
     using namespace loco::offline;
     const auto lib = line_library();
-    const auto cols = joint_rotation_columns(lib);
-    REQUIRE(cols.size() == 3);
     loco::blend_weights<double> b;
     b.count = 1;
     b.weights[0] = 1;
-    for (int i = 0; i < 4; ++i) {
-        b.samples[0] = i;
-        CHECK(cycle_rms_deg(lib, b, lib, b, cols) == 0.0);
-    }
-    // Every joint rotation channel shifted by delta: the RMS error is delta.
-    const double delta = 0.0123;
-    auto d = lib.data();
-    for (std::size_t s = 0; s < d.samples.size(); ++s)
-        for (int c : cols) d.coefficients[(s * lib.rows() + 0) * lib.channel_count() + static_cast<std::size_t>(c)] += delta;
-    auto shifted = loco::motion_library<double>::create(d);
-    REQUIRE(shifted.ok());
-    b.samples[0] = 2;
-    CHECK(cycle_rms_deg(lib, b, *shifted, b, cols) == doctest::Approx(delta * k_deg).epsilon(1e-12));
+    std::vector<Eigen::Vector3d> p;
+    for (int i = 0; i < 4; ++i)
+        for (double u : {0.0, 0.1, 0.37, 0.9}) {
+            b.samples[0] = i;
+            pelvis_relative_points(lib, b, u, p);
+            const auto ref = loo_line_points(0.5 * (i + 1), u);
+            REQUIRE(p.size() == 2);
+            for (std::size_t q = 0; q < 2; ++q) CHECK((p[q] - ref[q]).norm() < 1e-12);
+        }
+    b.samples[0] = 1;
+    CHECK(pose_rms_cm(lib, b, lib, b) == 0.0);
+    loco::blend_weights<double> c = b;
+    c.samples[0] = 3;
+    CHECK(pose_rms_cm(lib, b, lib, c) == doctest::Approx(loo_line_rms_cm(1.0, 2.0)).epsilon(1e-12));
 }
 
-TEST_CASE("fidelity: leave-one-out on a library linear in the velocity") {
+TEST_CASE("fidelity: leave-one-out on a library linear in the velocity, against the nearest sample's pose in cm") {
     using namespace loco::offline;
     const auto lib = line_library();
     auto r = leave_one_out(lib);
@@ -312,16 +351,177 @@ TEST_CASE("fidelity: leave-one-out on a library linear in the velocity") {
     // The ends are outside the hull of the others; the middle samples are reproduced exactly by their neighbours.
     CHECK_FALSE(r->samples[0].inside);
     CHECK_FALSE(r->samples[3].inside);
+    CHECK(std::isnan(r->samples[0].error_cm));
     CHECK(r->inside == 2);
-    // Nearest other sample: 0.5 away in v, so j.x is off by 0.5 rad and j.y by 0.1 sin(2 pi phi) (mean square 0.005).
-    const double baseline = std::sqrt((0.25 + 0.005) / 3) * k_deg;
+    double base = 0;
     for (std::size_t i : {std::size_t(1), std::size_t(2)}) {
-        CHECK(r->samples[i].inside);
-        CHECK(r->samples[i].rms_deg < 1e-9);
-        CHECK(r->samples[i].baseline_rms_deg == doctest::Approx(baseline).epsilon(1e-12));
+        const auto& x = r->samples[i];
+        CHECK(x.inside);
+        CHECK(x.left_out == 1);
+        CHECK(x.error_cm < 1e-9);
+        // The nearest remaining sample is 0.5 away in v, on one side or the other.
+        const double v = 0.5 * static_cast<double>(i + 1);
+        const double vn = x.nearest == lib.sample(i - 1).name ? v - 0.5 : v + 0.5;
+        CHECK((x.nearest == lib.sample(i - 1).name || x.nearest == lib.sample(i + 1).name));
+        CHECK(x.baseline_cm == doctest::Approx(loo_line_rms_cm(v, vn)).epsilon(1e-12));
+        CHECK(x.baseline_cm > 1);
+        base += x.baseline_cm / 2;
     }
-    CHECK(r->mean_baseline_rms_deg == doctest::Approx(baseline).epsilon(1e-12));
+    CHECK(r->mean_baseline_cm == doctest::Approx(base).epsilon(1e-12));
     CHECK(r->improvement == doctest::Approx(1.0).epsilon(1e-9));
+}
+
+TEST_CASE("fidelity: a sample's own clip and its mirror are left out with it") {
+    using namespace loco::offline;
+    CHECK(loo_clip_of("walk") == "walk");
+    CHECK(loo_clip_of("walk#3") == "walk");
+    CHECK(loo_clip_of("walk (mirror)") == "walk");
+    CHECK(loo_clip_of("walk (mirror)#12") == "walk");
+    CHECK(loo_clip_of("a/b/turn_left.bvh (mirror)#1") == "a/b/turn_left.bvh");
+    CHECK(loo_clip_of("walk#x") == "walk#x");
+    CHECK(loo_clip_of("walk#") == "walk#");
+    CHECK(loo_clip_of("walk (mirror) 2") == "walk (mirror) 2");
+    // v = 1.5 and 2 are a cycle of one clip and a cycle of its mirror: v = 1.5 is no longer inside the others' hull.
+    const auto plain = line_library();
+    const auto lib = loo_relabelled(plain, {"slow", "mid", "walk.bvh#2", "walk.bvh (mirror)#1"});
+    auto r = leave_one_out(lib);
+    REQUIRE_MESSAGE(r.ok(), r.err().to_string());
+    CHECK(r->samples[1].inside);
+    CHECK(r->samples[1].left_out == 1);
+    CHECK_FALSE(r->samples[2].inside);
+    CHECK(r->samples[2].left_out == 2);
+    CHECK(r->samples[2].clip == "walk.bvh");
+    CHECK(r->samples[2].nearest == "mid");
+    CHECK(r->samples[2].baseline_cm == doctest::Approx(loo_line_rms_cm(1.5, 1.0)).epsilon(1e-12));
+    CHECK(r->samples[3].left_out == 2);
+    CHECK(r->samples[3].nearest == "mid");
+    CHECK(r->inside == 1);
+    // With other names the same sample is inside and reproduced.
+    auto q = leave_one_out(plain);
+    REQUIRE(q.ok());
+    CHECK(q->samples[2].inside);
+    CHECK(q->samples[2].error_cm < 1e-9);
+}
+
+TEST_CASE("fidelity: the same pose written with other Euler angles gives the same figures") {
+    using namespace loco::offline;
+    const auto lib = line_library();
+    auto d = lib.data();
+    const std::size_t rows = lib.rows();
+    // Sample 1's joint j rewritten as (a + pi, pi - b, c + pi): the same rotation Rx(a) Ry(b) Rz(c), other angles.
+    loo_coefficient(d, rows, 1, 0, 6) += k_loo_pi;
+    for (std::size_t row = 0; row < rows; ++row) loo_coefficient(d, rows, 1, row, 7) = -loo_coefficient(d, rows, 1, row, 7);
+    loo_coefficient(d, rows, 1, 0, 7) += k_loo_pi;
+    loo_coefficient(d, rows, 1, 0, 8) += k_loo_pi;
+    auto re = loco::motion_library<double>::create(d);
+    REQUIRE_MESSAGE(re.ok(), re.err().to_string());
+    loco::blend_weights<double> b;
+    b.count = 1;
+    b.weights[0] = 1;
+    b.samples[0] = 1;
+    std::vector<double> ch(lib.stride()), cr(lib.stride());
+    loco::evaluate_blend(lib, b, 0.3, ch.data());
+    loco::evaluate_blend(*re, b, 0.3, cr.data());
+    CHECK(std::abs(cr[6] - ch[6]) == doctest::Approx(k_loo_pi));  // the channels differ by half turns
+    auto r0 = leave_one_out(lib);
+    auto r1 = leave_one_out(*re);
+    REQUIRE(r0.ok());
+    REQUIRE(r1.ok());
+    CHECK(r1->samples[1].inside);
+    CHECK(r1->samples[1].error_cm < 1e-9);
+    CHECK(r1->samples[1].nearest == r0->samples[1].nearest);
+    CHECK(r1->samples[1].baseline_cm == doctest::Approx(r0->samples[1].baseline_cm).epsilon(1e-12));
+}
+
+TEST_CASE("fidelity: pelvis-relative (its translation does not count), heading-aligned (its yaw does)") {
+    using namespace loco::offline;
+    const auto lib = line_library();
+    const std::size_t rows = lib.rows();
+    {
+        auto d = lib.data();
+        loo_coefficient(d, rows, 1, 0, 0) += 0.2;   // forward
+        loo_coefficient(d, rows, 1, 2, 1) += 0.05;  // left, b1: a sway
+        loo_coefficient(d, rows, 1, 0, 2) -= 0.1;   // up
+        auto moved = loco::motion_library<double>::create(d);
+        REQUIRE(moved.ok());
+        auto r = leave_one_out(*moved);
+        REQUIRE(r.ok());
+        CHECK(r->samples[1].inside);
+        CHECK(r->samples[1].error_cm < 1e-9);
+    }
+    {
+        const double yaw = 0.1;
+        auto d = lib.data();
+        loo_coefficient(d, rows, 1, 0, 3) += yaw;
+        auto turned = loco::motion_library<double>::create(d);
+        REQUIRE(turned.ok());
+        auto r = leave_one_out(*turned);
+        REQUIRE(r.ok());
+        CHECK(r->samples[1].inside);
+        // The blend of v = 0.5 and 1.5 (unchanged) against v = 1 turned by 0.1 rad about the vertical.
+        CHECK(r->samples[1].error_cm == doctest::Approx(loo_line_rms_cm(1.0, 1.0, yaw)).epsilon(1e-9));
+        CHECK(r->samples[1].error_cm > 1);
+    }
+}
+
+TEST_CASE("fidelity: pelvis-relative points agree with the controller's pose and forward kinematics") {
+    using namespace loco::offline;
+    loco::controller_options<double> co;
+    co.fill_root_channels = true;
+    co.foot_lock.enabled = false;
+    loco_test::quality_fixture<double> fx(co);
+    const loco::skeleton& h = fx.lib.skeleton().hierarchy;
+    loco::controller_context<double> ctx;
+    REQUIRE(fx.ctrl->resize(ctx));
+    std::vector<double> row(fx.lib.dof_count(), 0.0);
+    std::vector<loco::scalar_traits<double>::isometry3> w(static_cast<std::size_t>(h.joint_count()));
+    std::vector<Eigen::Vector3d> p;
+    const int pelvis = fx.lib.data().root_joint;
+    std::size_t checked = 0;
+    for (int f = 0; f < 150; ++f) {
+        loco::root_transform<double> root;
+        const auto rep = fx.ctrl->step(ctx, 1.0 / 60, {{1.1, 0.3, 0.1}}, loco::span<double>(row.data(), row.size()), root);
+        if (f % 10 != 9) continue;
+        REQUIRE(loco::forward_kinematics<double>(h, loco::span<const double>(row.data(), row.size()),
+                                                 loco::span<loco::scalar_traits<double>::isometry3>(w.data(), w.size())));
+        pelvis_relative_points(fx.lib, rep.blend, rep.registered_phase, p);
+        // The controller's world pose, pelvis-relative, turned into the moving frame by the ground heading.
+        const Eigen::Matrix3d to_frame = Eigen::AngleAxisd(-ctx.ground().theta, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+        const Eigen::Vector3d p0 = w[static_cast<std::size_t>(pelvis)].translation();
+        std::size_t q = 0;
+        for (int j = 0; j < h.joint_count(); ++j) {
+            if (j == pelvis) {
+                if (h.has_end_site(j)) ++q;
+                continue;
+            }
+            REQUIRE(q < p.size());
+            CHECK((to_frame * (w[static_cast<std::size_t>(j)].translation() - p0) - p[q]).norm() < 1e-9);
+            ++q;
+            if (h.has_end_site(j)) {
+                CHECK((to_frame * (loco::end_site_position<double>(h, w, j) - p0) - p[q]).norm() < 1e-9);
+                ++q;
+            }
+        }
+        CHECK(q == p.size());
+        ++checked;
+    }
+    CHECK(checked == 15);
+}
+
+TEST_CASE("fidelity: leave-one-out on a small synthetic library beats the nearest sample") {
+    using namespace loco::offline;
+    const auto lib = loco_test::quality_library<double>();
+    auto r = leave_one_out(lib);
+    REQUIRE_MESSAGE(r.ok(), r.err().to_string());
+    MESSAGE("synthetic: " << r->inside << " of " << r->samples.size() << " inside, blend " << r->mean_error_cm << " cm, nearest "
+                          << r->mean_baseline_cm << " cm");
+    CHECK(r->inside >= 2);
+    for (const auto& x : r->samples) {
+        CHECK(x.left_out == 1);
+        CHECK(x.baseline_cm > 0);
+        if (x.inside) CHECK(x.error_cm < x.baseline_cm);
+    }
+    CHECK(r->improvement > 0.25);
 }
 
 TEST_CASE("the rules on a small synthetic library's output, foot lock off and on") {

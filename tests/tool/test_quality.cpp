@@ -1,6 +1,7 @@
 // `loco quality` end to end on the built-in synthetic library, with raw clips made by `loco synth` (lock off: the
 // baseline a locked output beats; lock on: the baseline an unlocked output misses): the tables go to stdout and no
-// file is written unless --table says where; --check exits 1 exactly when a rule fails; bad usage exits 2.
+// file is written unless --table says where; --check exits 1 exactly when a rule fails; --loo prints leave-one-out
+// fidelity (each sample left out with its mirror); bad usage exits 2.
 #include "support/test_support.hpp"
 
 #include <doctest/doctest.h>
@@ -118,6 +119,34 @@ TEST_CASE("loco quality: raw baseline beside the output, files only where asked,
         CHECK(j.status == 0);
         CHECK(j.lines.size() == 4);
         CHECK(quality_count(j, "{\"measure\":") == 4);
+        CHECK(quality_dir_entries(work).empty());
+    }
+    SUBCASE("--loo: each sample left out with its clip's mirror, one JSON line per sample") {
+        const auto r = quality_run_in(work, "quality '" + tmp + "/synthetic.loco' --scripts straight_1.0 --loo --json");
+        CHECK(r.status == 0);
+        REQUIRE(quality_count(r, "{\"measure\":\"leave_one_out\",") == 1);
+        std::size_t samples = 0, inside = 0;
+        double error = -1, baseline = -1;
+        for (const auto& l : r.lines)
+            if (l.rfind("{\"measure\":\"leave_one_out\",", 0) == 0) {
+                samples = std::strtoul(l.c_str() + l.find("\"samples\":") + 10, nullptr, 10);
+                inside = std::strtoul(l.c_str() + l.find("\"inside\":") + 9, nullptr, 10);
+                error = std::strtod(l.c_str() + l.find("\"error_cm\":") + 11, nullptr);
+                baseline = std::strtod(l.c_str() + l.find("\"baseline_cm\":") + 14, nullptr);
+            }
+        // `build --synthetic` keeps one cycle per clip and adds each clip's mirror: every sample goes with one other.
+        CHECK(samples > 100);
+        CHECK(quality_count(r, "{\"measure\":\"leave_one_out_sample\",") == samples);
+        CHECK(quality_count(r, "\"left_out\":2,") == samples);
+        CHECK(quality_count(r, "\"name\":\"synthetic_straight_v1.00 (mirror)\",\"clip\":\"synthetic_straight_v1.00\",") == 1);
+        CHECK(quality_count(r, "\"inside\":true,") == inside);
+        CHECK(quality_count(r, "\"blend\":[") == inside);
+        CHECK(inside > samples / 2);
+        CHECK(error > 0);
+        CHECK(error < baseline);
+        const auto t = quality_run_in(work, "quality '" + tmp + "/synthetic.loco' --scripts straight_1.0 --loo");
+        CHECK(t.status == 0);
+        CHECK(quality_count(t, "| samples | inside the others' hull | blend error cm | nearest sample cm | improvement |") == 1);
         CHECK(quality_dir_entries(work).empty());
     }
     SUBCASE("clips alone: the baseline only") {

@@ -37,7 +37,8 @@ const char* const k_quality_help =
     "  --fps F          controller steps per second (default 60)\n"
     "  --foot-lock on|off  hold the stance feet with the foot lock (default on)\n"
     "  --per-clip       a row per raw clip (default: the clips' summary only)\n"
-    "  --loo            also leave-one-out fidelity (each sample rebuilt from the others vs the nearest sample)\n"
+    "  --loo            also leave-one-out fidelity: each sample rebuilt from the others (its own clip and mirror\n"
+    "                   left out) vs the nearest remaining sample; RMS of pelvis-relative joint positions, cm\n"
     "  --table OUT.md   write the Markdown tables to OUT.md and print JSON lines on stdout (default: the tables\n"
     "                   on stdout, nothing written)\n"
     "  --json           JSON lines on stdout instead of the tables\n"
@@ -47,12 +48,15 @@ const char* const k_quality_help =
     "  (deg), ankle reach max (leg lengths), pop frames, velocity tracking (cycles within target of the command)\n"
     "rules (offline/quality.hpp): stances 1 per cycle +-1 per foot; duty 0.5-0.8; tilt p99 <= raw max + 3 deg;\n"
     "  reach <= raw max + 0.05; skating <= raw median; tracking within 5 % or 0.05 (commands inside the hull); 0 pops\n"
-    "JSON keys: measure (baseline, targets, motion, leave_one_out), kind (raw or output), name, script, agent,\n"
+    "JSON keys: measure (baseline, targets, motion, leave_one_out, leave_one_out_sample), kind (raw or output),\n"
+    "  name, script, agent,\n"
     "  foot_lock, skating_cm_s, skating_left_cm_s, skating_right_cm_s, cycles, stances_left, stances_right,\n"
     "  stances_per_cycle_left/right, duty_left/right, walking_s, standstill_s, tilt_p99_deg, tilt_max_deg,\n"
     "  reach_max, reach_p99, pop_frames, max_turn_deg (largest joint turn between frames), max_turn_joint,\n"
     "  max_turn_frame, tracked_cycles, tracked_inside (command inside the hull), tracked_passed (of those),\n"
-    "  worst_v, worst_omega, worst_v_lateral (largest |error| inside the hull), pass, failed (rule names)\n";
+    "  worst_v, worst_omega, worst_v_lateral (largest |error| inside the hull), pass, failed (rule names);\n"
+    "  leave-one-out: samples, inside, phases, error_cm, baseline_cm, improvement, outside; per sample: name, clip,\n"
+    "  left_out, inside, nearest, error_cm, baseline_cm, blend (the samples blended), weights\n";
 
 std::string num(double v, int digits = 2) {
     char b[48];
@@ -339,13 +343,32 @@ int run_measures(const loco::motion_library<Scalar>* lib, const run_setup& s) {
                 if (!x.inside) outside.push_back(x.name);
             loco_cli::json_object o;
             o.add("measure", "leave_one_out").add("samples", static_cast<unsigned long>(loo->samples.size()))
-                .add("inside", static_cast<unsigned long>(loo->inside)).add("rms_deg", loo->mean_rms_deg)
-                .add("baseline_rms_deg", loo->mean_baseline_rms_deg).add("improvement", loo->improvement).add("outside", outside);
+                .add("inside", static_cast<unsigned long>(loo->inside)).add("phases", loo->phases)
+                .add("error_cm", loo->mean_error_cm).add("baseline_cm", loo->mean_baseline_cm).add("improvement", loo->improvement)
+                .add("outside", outside);
             json.push_back(o.str());
-            md += "\n## Leave-one-out fidelity\n\n| samples | inside the others' hull | RMS deg (blend) | RMS deg (nearest sample) | "
+            for (const auto& x : loo->samples) {
+                loco_cli::json_object p;
+                p.add("measure", "leave_one_out_sample").add("name", x.name).add("clip", x.clip)
+                    .add("left_out", static_cast<unsigned long>(x.left_out)).add("inside", x.inside).add("nearest", x.nearest)
+                    .add("baseline_cm", x.baseline_cm);
+                if (x.inside) {
+                    p.add("error_cm", x.error_cm);
+                    std::vector<std::string> names;
+                    std::vector<double> weights;
+                    for (const auto& bw : x.blend) {
+                        names.push_back(bw.first);
+                        weights.push_back(bw.second);
+                    }
+                    p.add("blend", names).add("weights", weights);
+                }
+                if (!x.error.empty()) p.add("error", x.error);
+                json.push_back(p.str());
+            }
+            md += "\n## Leave-one-out fidelity\n\n| samples | inside the others' hull | blend error cm | nearest sample cm | "
                   "improvement |\n|---|---|---|---|---|\n| " +
-                  std::to_string(loo->samples.size()) + " | " + std::to_string(loo->inside) + " | " + num(loo->mean_rms_deg, 3) +
-                  " | " + num(loo->mean_baseline_rms_deg, 3) + " | " + num(loo->improvement * 100, 1) + " % |\n";
+                  std::to_string(loo->samples.size()) + " | " + std::to_string(loo->inside) + " | " + num(loo->mean_error_cm, 3) +
+                  " | " + num(loo->mean_baseline_cm, 3) + " | " + num(loo->improvement * 100, 1) + " % |\n";
         }
         if (lib->data().description.find("SYNTHETIC") != std::string::npos)
             md += "\nThe library is the SYNTHETIC walker's (procedural motion, not motion capture).\n";

@@ -17,14 +17,18 @@
 //   pops      no frame pops (max_pop_frames = 0).
 // A rule that has nothing to check (no walking, no tracked cycle, no raw clip) does not apply and does not fail.
 //
-// Leave-one-out fidelity. For each sample i: the library without i (same channels, same K), its control space
-//   (same parametrization and per-axis scale policy), a query at i's own velocities. Outside the reduced hull
-//   (status clamped) the sample is reported as outside and left out of the averages. Inside, the blended cycle
-//   sum_j w_j C_j . basis(phi) (+ trends) is compared with sample i's own cycle C_i . basis(phi) at `phases` uniform
-//   phases over [0, 1) (both cycles start at left toe-off), over the JOINT ROTATION channels (every skeleton
-//   rotation DOF except the root's; residual and position channels excluded): RMS error in degrees. Baseline: the
-//   nearest other sample (Euclidean distance in the reduced space's scaled coordinates) played alone, same error.
-//   improvement = 1 - mean(rms) / mean(baseline rms) over the inside samples.
+// Leave-one-out fidelity (docs/quality.md). For each sample i: its clip's group G (loo_clip_of: the clip's
+//   other cycles and its mirror's cycles; the builder names them "clip#k" and "clip (mirror)#k"); the library
+//   without G (same channels, same K), its control space (same parametrization and per-axis scale policy), a query
+//   at i's own velocities. Outside the reduced hull (status clamped) the sample is reported as outside and left out
+//   of the averages. Inside, the blended cycle is compared with sample i's own cycle at `phases` uniform REGISTERED
+//   phases u (the same u for both: the same moment of the gait), by the positions of every joint below the pelvis
+//   and of their end sites, relative to the pelvis, in the moving frame of eq. (2) (pelvis_relative_points: the
+//   ground frame's heading, so the pelvis's own yaw, pitch and roll wobble count; its translation does not):
+//   error = sqrt(mean over phases and points of |p_blend - p_i|^2), in cm. Forward kinematics makes it
+//   independent of how the rotations are written (rotation order, Euler branch). Baseline: the nearest remaining
+//   sample (Euclidean distance in the reduced space's scaled coordinates) played alone, same error.
+//   improvement = 1 - mean(error) / mean(baseline) over the inside samples.
 #ifndef LOCO_OFFLINE_QUALITY_HPP
 #define LOCO_OFFLINE_QUALITY_HPP
 
@@ -40,7 +44,12 @@
 #include <loco/runtime/controller.hpp>
 #include <loco/runtime/foot_lock.hpp>
 #include <loco/runtime/motion_library.hpp>
+#include <loco/runtime/root_motion.hpp>
+#include <loco/skeleton/kinematics.hpp>
 #include <loco/skeleton/skeleton.hpp>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
 
 #include <algorithm>
 #include <array>
@@ -388,107 +397,193 @@ foot_lock_state<Scalar> apply_foot_lock(const foot_lock<Scalar>& fl, motion_reco
 
 // ------------------------------------------------------------------------------------------------ fidelity
 
-// RMS difference in degrees between two blended cycles over the given library columns, at `phases` uniform phases.
-// Both libraries must have the same channel layout. Trends (sum_i w_i trend_i phi) are included.
+// The clip a sample was cut from (the leave-one-out group): the sample's name without a trailing "#<cycle>" (the
+// builder's suffix when a clip gives several cycles) and then without a trailing " (mirror)" (the suffix of the
+// mirrored clip's samples), so that "walk#3", "walk (mirror)#1" and "walk" all name the clip "walk".
+inline std::string loo_clip_of(const std::string& sample_name) {
+    std::string s = sample_name;
+    const std::size_t hash = s.rfind('#');
+    if (hash != std::string::npos && hash + 1 < s.size() &&
+        s.find_first_not_of("0123456789", hash + 1) == std::string::npos)
+        s.erase(hash);
+    const std::string mirror = " (mirror)";
+    if (s.size() >= mirror.size() && s.compare(s.size() - mirror.size(), mirror.size(), mirror) == 0)
+        s.erase(s.size() - mirror.size());
+    return s;
+}
+
+// The pose of a blend at registered phase u in [0, 1), as points relative to the pelvis in the moving frame:
+// the library's channels sum_i w_i C_i . basis(u) + (sum_i w_i trend_i) u, the pelvis placed by the residual on the
+// ground pose (0, 0, 0) (compose_root: world axes = the moving frame's, x forward, y left, z up), then forward
+// kinematics down the hierarchy below the pelvis. Points, in skeleton order: every joint below the pelvis, then
+// its end site when it has one, each minus the pelvis position (metres). The carriers above the pelvis play no part.
+// The library needs its skeleton hierarchy (empty output otherwise).
 template <class Scalar>
-double cycle_rms_deg(const motion_library<Scalar>& la, const blend_weights<Scalar>& ba, const motion_library<Scalar>& lb,
-                     const blend_weights<Scalar>& bb, const std::vector<int>& columns, int phases = 64) {
-    std::vector<Scalar> oa(la.stride()), ob(lb.stride()), ta(la.stride(), Scalar(0)), tb(lb.stride(), Scalar(0));
-    accumulate_trend(la, ba, Scalar(1), ta.data());
-    accumulate_trend(lb, bb, Scalar(1), tb.data());
+void pelvis_relative_points(const motion_library<Scalar>& lib, const blend_weights<Scalar>& b, Scalar u,
+                            std::vector<Eigen::Vector3d>& out) {
+    using T = scalar_traits<Scalar>;
+    out.clear();
+    const skeleton& h = lib.skeleton().hierarchy;
+    const int n = h.joint_count();
+    if (n == 0) return;
+    std::vector<Scalar> val(lib.stride(), Scalar(0)), trend(lib.stride(), Scalar(0));
+    evaluate_blend(lib, b, u, val.data());
+    accumulate_trend(lib, b, Scalar(1), trend.data());
+    for (std::size_t c = 0; c < lib.channel_count(); ++c) val[c] += trend[c] * u;
+    std::vector<Scalar> dofs(lib.dof_count(), Scalar(0));
+    const auto map = lib.joint_dof_map();
+    for (std::size_t j = 0; j < map.size(); ++j) dofs[static_cast<std::size_t>(map[j])] = val[root_residual_channels + j];
+    const auto& bq = lib.data().base_rotation;
+    const typename T::quat base(bq[0], bq[1], bq[2], bq[3]);
+    const root_transform<Scalar> root = compose_root(ground_pose<Scalar>{}, val.data(), base);
+    const int pelvis = lib.data().root_joint;
+    std::vector<Eigen::Matrix3d> wr(static_cast<std::size_t>(n));
+    std::vector<Eigen::Vector3d> wt(static_cast<std::size_t>(n));
+    std::vector<char> below(static_cast<std::size_t>(n), 0);
+    const Eigen::Vector3d p0 = root.position.template cast<double>();
+    const span<const Scalar> row(dofs.data(), dofs.size());
+    for (int j = 0; j < n; ++j) {
+        const auto ju = static_cast<std::size_t>(j);
+        const int p = h.parent(j);
+        if (j == pelvis) {
+            wr[ju] = root.rotation.normalized().toRotationMatrix().template cast<double>();
+            wt[ju] = p0;
+            below[ju] = 1;
+        } else if (p >= 0 && below[static_cast<std::size_t>(p)]) {
+            const auto pu = static_cast<std::size_t>(p);
+            wt[ju] = wt[pu] + wr[pu] * joint_local_translation<Scalar>(h, j, row).template cast<double>();
+            wr[ju] = wr[pu] * joint_local_rotation<Scalar>(h, j, row).template cast<double>();
+            below[ju] = 1;
+            out.push_back(wt[ju] - p0);
+        } else {
+            continue;
+        }
+        if (h.has_end_site(j)) out.push_back(wt[ju] + wr[ju] * h.end_site(j) - p0);
+    }
+}
+
+// RMS distance in cm between the pelvis-relative points (pelvis_relative_points) of two blends, over `phases`
+// uniform registered phases u = k / phases, k = 0 .. phases - 1 (the same u for both: the same moment of the gait
+// under keytime registration): sqrt(mean over phases and points of |p_a - p_b|^2) x 100. Both libraries must have
+// the same skeleton.
+template <class Scalar>
+double pose_rms_cm(const motion_library<Scalar>& la, const blend_weights<Scalar>& ba, const motion_library<Scalar>& lb,
+                   const blend_weights<Scalar>& bb, int phases = 64) {
+    std::vector<Eigen::Vector3d> pa, pb;
     double ss = 0;
     std::size_t n = 0;
     for (int k = 0; k < phases; ++k) {
-        const Scalar phi = static_cast<Scalar>(static_cast<double>(k) / phases);
-        evaluate_blend(la, ba, phi, oa.data());
-        evaluate_blend(lb, bb, phi, ob.data());
-        for (int c : columns) {
-            const auto cu = static_cast<std::size_t>(c);
-            const double e = static_cast<double>((oa[cu] + ta[cu] * phi) - (ob[cu] + tb[cu] * phi));
-            ss += e * e;
+        const Scalar u = static_cast<Scalar>(static_cast<double>(k) / phases);
+        pelvis_relative_points(la, ba, u, pa);
+        pelvis_relative_points(lb, bb, u, pb);
+        for (std::size_t q = 0; q < std::min(pa.size(), pb.size()); ++q) {
+            ss += (pa[q] - pb[q]).squaredNorm();
             ++n;
         }
     }
-    return n ? std::sqrt(ss / static_cast<double>(n)) * 180.0 / 3.14159265358979323846 : 0.0;
+    return n ? 100 * std::sqrt(ss / static_cast<double>(n)) : 0.0;
 }
 
-// Library columns of the joint rotation channels (every skeleton rotation DOF but the root's). Needs the hierarchy;
-// without it, every joint column.
+// The library without the samples flagged in `drop` (same channels, K, skeleton).
 template <class Scalar>
-std::vector<int> joint_rotation_columns(const motion_library<Scalar>& lib) {
-    std::vector<int> out;
-    const skeleton& h = lib.skeleton().hierarchy;
-    std::vector<char> rot(lib.dof_count(), h.joint_count() == 0 ? 1 : 0);
-    for (int j = 0; j < h.joint_count(); ++j)
-        for (int i = 0; i < h.rotation_count(j); ++i) rot[static_cast<std::size_t>(h.rotation_dof(j, i))] = 1;
-    for (std::size_t c = root_residual_channels; c < lib.channel_count(); ++c) {
-        const int d = lib.channel(c).skeleton_dof;
-        if (d >= 0 && rot[static_cast<std::size_t>(d)]) out.push_back(static_cast<int>(c));
+result<motion_library<Scalar>> library_without(const motion_library<Scalar>& lib, const std::vector<char>& drop) {
+    if (drop.size() != lib.sample_count()) return make_error(error_code::invalid_argument, "one flag per sample expected");
+    const motion_library_data<Scalar>& src = lib.data();
+    motion_library_data<Scalar> d = src;
+    const std::size_t c = lib.channel_count(), rows = lib.rows();
+    d.samples.clear();
+    d.coefficients.clear();
+    d.trends.clear();
+    for (std::size_t i = 0; i < drop.size(); ++i) {
+        if (drop[i]) continue;
+        d.samples.push_back(src.samples[i]);
+        d.coefficients.insert(d.coefficients.end(), src.coefficients.begin() + static_cast<std::ptrdiff_t>(i * rows * c),
+                              src.coefficients.begin() + static_cast<std::ptrdiff_t>((i + 1) * rows * c));
+        d.trends.insert(d.trends.end(), src.trends.begin() + static_cast<std::ptrdiff_t>(i * c),
+                        src.trends.begin() + static_cast<std::ptrdiff_t>((i + 1) * c));
     }
-    return out;
+    if (d.samples.empty()) return make_error(error_code::invalid_argument, "no sample left");
+    return motion_library<Scalar>::create(std::move(d));
 }
 
-// The library without sample i (same channels, K, skeleton).
+// The library without sample i.
 template <class Scalar>
 result<motion_library<Scalar>> library_without(const motion_library<Scalar>& lib, std::size_t i) {
-    motion_library_data<Scalar> d = lib.data();
-    const std::size_t c = lib.channel_count(), rows = lib.rows();
-    if (i >= d.samples.size()) return make_error(error_code::invalid_argument, "sample index out of range");
-    d.samples.erase(d.samples.begin() + static_cast<std::ptrdiff_t>(i));
-    d.coefficients.erase(d.coefficients.begin() + static_cast<std::ptrdiff_t>(i * rows * c),
-                         d.coefficients.begin() + static_cast<std::ptrdiff_t>((i + 1) * rows * c));
-    d.trends.erase(d.trends.begin() + static_cast<std::ptrdiff_t>(i * c), d.trends.begin() + static_cast<std::ptrdiff_t>((i + 1) * c));
-    return motion_library<Scalar>::create(std::move(d));
+    if (i >= lib.sample_count()) return make_error(error_code::invalid_argument, "sample index out of range");
+    std::vector<char> drop(lib.sample_count(), 0);
+    drop[i] = 1;
+    return library_without(lib, drop);
 }
 
 struct loo_sample {
     std::string name;
+    std::string clip;             // loo_clip_of(name): every sample of this clip and of its mirror is left out
     std::size_t index = 0;
-    bool inside = false;          // inside the hull of the other samples
-    double rms_deg = 0;           // blended from the others vs the sample's own cycle (inside only; else NaN)
-    double baseline_rms_deg = 0;  // nearest other sample alone vs the sample's own cycle
+    std::size_t left_out = 0;     // samples removed with it (itself included)
+    bool inside = false;          // inside the hull of the remaining samples
+    double error_cm = 0;          // blend of the remaining samples vs the sample's own cycle (inside only; else NaN)
+    double baseline_cm = 0;       // nearest remaining sample alone vs the sample's own cycle
     std::string nearest;          // name of that nearest sample
-    std::string error;            // non-empty when the reduced control space could not be built
+    std::vector<std::pair<std::string, double>> blend;  // the remaining samples blended and their weights (inside)
+    std::string error;            // non-empty when the reduced library or control space could not be built
 };
 
 struct loo_summary {
     std::vector<loo_sample> samples;
     std::size_t inside = 0;
-    double mean_rms_deg = 0, mean_baseline_rms_deg = 0;  // over the inside samples
-    double improvement = 0;                              // 1 - mean_rms / mean_baseline
+    int phases = 0;
+    double mean_error_cm = 0, mean_baseline_cm = 0;  // over the inside samples
+    double improvement = 0;                          // 1 - mean_error / mean_baseline
 };
 
+// Leave-one-out fidelity (header comment). `phases` registered phases per comparison.
 template <class Scalar>
 result<loo_summary> leave_one_out(const motion_library<Scalar>& lib, const control_space_options<Scalar>& so = {},
                                   int phases = 64) {
     if (lib.sample_count() < 3) return make_error(error_code::invalid_argument, "leave-one-out needs at least 3 samples");
+    if (lib.skeleton().hierarchy.joint_count() == 0)
+        return make_error(error_code::invalid_argument, "leave-one-out needs the library's skeleton hierarchy");
+    if (phases < 1) return make_error(error_code::invalid_argument, "leave-one-out needs at least 1 phase");
     auto full = control_space<Scalar>::build(lib, so);
     if (!full) return full.err();
-    const std::vector<int> cols = joint_rotation_columns(lib);
+    std::vector<std::string> clip(lib.sample_count());
+    for (std::size_t i = 0; i < lib.sample_count(); ++i) clip[i] = loo_clip_of(lib.sample(i).name);
     loo_summary out;
+    out.phases = phases;
     double sum = 0, sum_b = 0;
     for (std::size_t i = 0; i < lib.sample_count(); ++i) {
         loo_sample r;
         r.index = i;
         r.name = lib.sample(i).name;
-        r.rms_deg = std::numeric_limits<double>::quiet_NaN();
-        auto li = library_without(lib, i);
-        if (!li) return li.err();
+        r.clip = clip[i];
+        r.error_cm = r.baseline_cm = std::numeric_limits<double>::quiet_NaN();
+        std::vector<char> drop(lib.sample_count(), 0);
+        std::vector<std::size_t> kept;  // full-library index of each remaining sample
+        for (std::size_t j = 0; j < lib.sample_count(); ++j) {
+            drop[j] = clip[j] == clip[i] ? 1 : 0;
+            r.left_out += drop[j] ? 1 : 0;
+            if (!drop[j]) kept.push_back(j);
+        }
+        auto li = library_without(lib, drop);
+        if (!li) {
+            r.error = li.err().message;
+            out.samples.push_back(std::move(r));
+            continue;
+        }
         auto cs = control_space<Scalar>::build(*li, so);
         blend_weights<Scalar> self;
         self.count = 1;
         self.samples = {{static_cast<int>(i), 0, 0, 0}};
         self.weights = {{Scalar(1), 0, 0, 0}};
         const std::array<Scalar, 3> x = full->coordinates(i);
-        // Nearest other sample, in the reduced space's scaled coordinates when it exists (else the full space's).
+        // Nearest remaining sample, in the reduced space's scaled coordinates when it exists (else the full space's).
         const std::array<Scalar, 3> sc = cs ? cs->scale() : full->scale();
         std::size_t best = 0;
         double bd = std::numeric_limits<double>::infinity();
-        for (std::size_t j = 0; j < li->sample_count(); ++j) {
-            const std::size_t jj = j < i ? j : j + 1;  // index in the full library
+        for (std::size_t j = 0; j < kept.size(); ++j) {
             double dd = 0;
             for (std::size_t a = 0; a < 3; ++a) {
-                const double e = static_cast<double>((full->coordinates(jj)[a] - x[a]) * sc[a]);
+                const double e = static_cast<double>((full->coordinates(kept[j])[a] - x[a]) * sc[a]);
                 dd += e * e;
             }
             if (dd < bd) {
@@ -501,25 +596,28 @@ result<loo_summary> leave_one_out(const motion_library<Scalar>& lib, const contr
         nb.samples = {{static_cast<int>(best), 0, 0, 0}};
         nb.weights = {{Scalar(1), 0, 0, 0}};
         r.nearest = li->sample(best).name;
-        r.baseline_rms_deg = cycle_rms_deg(*li, nb, lib, self, cols, phases);
+        r.baseline_cm = pose_rms_cm(*li, nb, lib, self, phases);
         if (!cs) {
             r.error = cs.err().message;
         } else {
             const control_query<Scalar> q = cs->query(x);
             r.inside = q.status == locate_status::inside;
             if (r.inside) {
-                r.rms_deg = cycle_rms_deg(*li, q.blend, lib, self, cols, phases);
-                sum += r.rms_deg;
-                sum_b += r.baseline_rms_deg;
+                r.error_cm = pose_rms_cm(*li, q.blend, lib, self, phases);
+                for (int k = 0; k < q.blend.count; ++k)
+                    r.blend.emplace_back(li->sample(static_cast<std::size_t>(q.blend.samples[static_cast<std::size_t>(k)])).name,
+                                         static_cast<double>(q.blend.weights[static_cast<std::size_t>(k)]));
+                sum += r.error_cm;
+                sum_b += r.baseline_cm;
                 ++out.inside;
             }
         }
         out.samples.push_back(std::move(r));
     }
     if (out.inside) {
-        out.mean_rms_deg = sum / static_cast<double>(out.inside);
-        out.mean_baseline_rms_deg = sum_b / static_cast<double>(out.inside);
-        out.improvement = out.mean_baseline_rms_deg > 0 ? 1 - out.mean_rms_deg / out.mean_baseline_rms_deg : 0;
+        out.mean_error_cm = sum / static_cast<double>(out.inside);
+        out.mean_baseline_cm = sum_b / static_cast<double>(out.inside);
+        out.improvement = out.mean_baseline_cm > 0 ? 1 - out.mean_error_cm / out.mean_baseline_cm : 0;
     }
     return out;
 }
