@@ -49,14 +49,13 @@ const char* const k_quality_help =
     "rules (offline/quality.hpp): stances 1 per cycle +-1 per foot; duty 0.5-0.8; tilt p99 <= raw max + 3 deg;\n"
     "  reach <= raw max + 0.05; skating <= raw median; tracking within 5 % or 0.05 (commands inside the hull); 0 pops\n"
     "JSON keys: measure (baseline, targets, motion, leave_one_out, leave_one_out_sample), kind (raw or output),\n"
-    "  name, script, agent,\n"
-    "  foot_lock, skating_cm_s, skating_left_cm_s, skating_right_cm_s, cycles, stances_left, stances_right,\n"
-    "  stances_per_cycle_left/right, duty_left/right, walking_s, standstill_s, tilt_p99_deg, tilt_max_deg,\n"
-    "  reach_max, reach_p99, pop_frames, max_turn_deg (largest joint turn between frames), max_turn_joint,\n"
-    "  max_turn_frame, tracked_cycles, tracked_inside (command inside the hull), tracked_passed (of those),\n"
-    "  worst_v, worst_omega, worst_v_lateral (largest |error| inside the hull), pass, failed (rule names);\n"
-    "  leave-one-out: samples, inside, phases, error_cm, baseline_cm, improvement, outside; per sample: name, clip,\n"
-    "  left_out, inside, nearest, error_cm, baseline_cm, blend (the samples blended), weights\n";
+    "  name, script, agent, foot_lock, skating_cm_s, skating_left_cm_s, skating_right_cm_s, cycles, stances_left,\n"
+    "  stances_right, stances_per_cycle_left/right, duty_left/right, walking_s, standstill_s, tilt_p99_deg,\n"
+    "  tilt_max_deg, reach_max, reach_p99, pop_frames, max_turn_deg (largest joint turn between frames),\n"
+    "  max_turn_joint, max_turn_frame, tracked_cycles, tracked_inside (command inside the hull), tracked_passed\n"
+    "  (of those), worst_v, worst_omega, worst_v_lateral (largest |error| inside the hull), pass, failed (rule\n"
+    "  names); leave-one-out: samples, inside, phases, error_cm, baseline_cm, improvement, outside; per sample:\n"
+    "  name, clip, left_out, inside, nearest, error_cm, baseline_cm, blend (the samples blended), weights\n";
 
 std::string num(double v, int digits = 2) {
     char b[48];
