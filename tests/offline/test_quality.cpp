@@ -464,40 +464,72 @@ TEST_CASE("fidelity: pelvis-relative (its translation does not count), heading-a
     }
 }
 
-TEST_CASE("fidelity: pelvis-relative points agree with the controller's pose and forward kinematics") {
-    using namespace loco::offline;
+namespace {
+
+// The quality fixture's clips written in skeleton convention `c` (offline/synthetic_walker.hpp), built into a library.
+loco::motion_library<double> loo_convention_library(const loco::offline::skeleton_convention& c) {
+    std::vector<loco::motion_clip> clips;
+    for (const auto& sp : loco_test::quality_clip_set()) {
+        auto w = loco::offline::synthesize_walk(sp.command, sp.name);
+        REQUIRE_MESSAGE(w.ok(), w.err().to_string());
+        auto r = loco::offline::write_in_convention(w->clip, c);
+        REQUIRE_MESSAGE(r.ok(), r.err().to_string());
+        clips.push_back(std::move(*r));
+    }
+    loco::offline::library_builder<double> b;
+    for (std::size_t i = 0; i < clips.size(); ++i) {
+        loco::offline::builder_clip in;
+        in.name = loco_test::quality_clip_set()[i].name;
+        in.clip = &clips[i];
+        auto r = b.add(in);
+        REQUIRE_MESSAGE(r.ok(), r.err().to_string());
+    }
+    auto lib = b.finish();
+    REQUIRE_MESSAGE(lib.ok(), lib.err().to_string());
+    return std::move(lib).value();
+}
+
+// pelvis_relative_points at each step's blend and registered phase against the controller's own pose: forward
+// kinematics of its channel row (carriers and pelvis written by fill_root_channels), pelvis-relative, turned into the
+// ground frame by the context's heading. Returns the number of frames compared.
+std::size_t loo_compare_with_controller(const loco::motion_library<double>& lib) {
+    auto space = loco::control_space<double>::build(lib);
+    REQUIRE_MESSAGE(space.ok(), space.err().to_string());
     loco::controller_options<double> co;
     co.fill_root_channels = true;
     co.foot_lock.enabled = false;
-    loco_test::quality_fixture<double> fx(co);
-    const loco::skeleton& h = fx.lib.skeleton().hierarchy;
+    auto ctrl = loco::controller<double>::create(lib, *space, co);
+    REQUIRE_MESSAGE(ctrl.ok(), ctrl.err().to_string());
+    const loco::skeleton& h = lib.skeleton().hierarchy;
     loco::controller_context<double> ctx;
-    REQUIRE(fx.ctrl->resize(ctx));
-    std::vector<double> row(fx.lib.dof_count(), 0.0);
+    REQUIRE(ctrl->resize(ctx));
+    std::vector<double> row(lib.dof_count(), 0.0);
     std::vector<loco::scalar_traits<double>::isometry3> w(static_cast<std::size_t>(h.joint_count()));
     std::vector<Eigen::Vector3d> p;
-    const int pelvis = fx.lib.data().root_joint;
+    const int pelvis = lib.data().root_joint;
     std::size_t checked = 0;
     for (int f = 0; f < 150; ++f) {
         loco::root_transform<double> root;
-        const auto rep = fx.ctrl->step(ctx, 1.0 / 60, {{1.1, 0.3, 0.1}}, loco::span<double>(row.data(), row.size()), root);
+        const auto rep = ctrl->step(ctx, 1.0 / 60, {{1.1, 0.3, 0.1}}, loco::span<double>(row.data(), row.size()), root);
         if (f % 10 != 9) continue;
         REQUIRE(loco::forward_kinematics<double>(h, loco::span<const double>(row.data(), row.size()),
                                                  loco::span<loco::scalar_traits<double>::isometry3>(w.data(), w.size())));
-        pelvis_relative_points(fx.lib, rep.blend, rep.registered_phase, p);
-        // The controller's world pose, pelvis-relative, turned into the moving frame by the ground heading.
+        loco::offline::pelvis_relative_points(lib, rep.blend, rep.registered_phase, p);
         const Eigen::Matrix3d to_frame = Eigen::AngleAxisd(-ctx.ground().theta, Eigen::Vector3d::UnitZ()).toRotationMatrix();
         const Eigen::Vector3d p0 = w[static_cast<std::size_t>(pelvis)].translation();
+        std::vector<char> below(static_cast<std::size_t>(h.joint_count()), 0);
         std::size_t q = 0;
         for (int j = 0; j < h.joint_count(); ++j) {
-            if (j == pelvis) {
-                if (h.has_end_site(j)) ++q;
-                continue;
+            const int par = h.parent(j);
+            below[static_cast<std::size_t>(j)] = j == pelvis || (par >= 0 && below[static_cast<std::size_t>(par)]);
+            if (!below[static_cast<std::size_t>(j)]) continue;  // a carrier above the pelvis
+            if (j != pelvis) {
+                REQUIRE(q < p.size());
+                CHECK((to_frame * (w[static_cast<std::size_t>(j)].translation() - p0) - p[q]).norm() < 1e-9);
+                ++q;
             }
-            REQUIRE(q < p.size());
-            CHECK((to_frame * (w[static_cast<std::size_t>(j)].translation() - p0) - p[q]).norm() < 1e-9);
-            ++q;
             if (h.has_end_site(j)) {
+                REQUIRE(q < p.size());
                 CHECK((to_frame * (loco::end_site_position<double>(h, w, j) - p0) - p[q]).norm() < 1e-9);
                 ++q;
             }
@@ -505,7 +537,27 @@ TEST_CASE("fidelity: pelvis-relative points agree with the controller's pose and
         CHECK(q == p.size());
         ++checked;
     }
-    CHECK(checked == 15);
+    return checked;
+}
+
+}  // namespace
+
+TEST_CASE("fidelity: pelvis-relative points agree with the controller's pose, in several skeleton conventions") {
+    using conv = loco::offline::skeleton_convention;
+    CHECK(loo_compare_with_controller(loco_test::quality_library<double>()) == 15);
+    conv bandai;  // a zero carrier above the pelvis, a pelvis rest roll of 90 degrees, position channels everywhere
+    bandai.carrier = conv::carrier_kind::identity;
+    bandai.carrier_name = "joint_Root";
+    bandai.pelvis_rest_roll = 1.5707963267948966;
+    bandai.position_channels_everywhere = true;
+    const auto lb = loo_convention_library(bandai);
+    REQUIRE(lb.data().carrier_dofs.size() == 6);
+    CHECK(loo_compare_with_controller(lb) == 15);
+    conv engine;  // a carrier on the ground under the pelvis, Z up, another rotation order
+    engine.carrier = conv::carrier_kind::ground;
+    engine.z_up = true;
+    engine.rotation_order = "XYZ";
+    CHECK(loo_compare_with_controller(loo_convention_library(engine)) == 15);
 }
 
 TEST_CASE("fidelity: leave-one-out on a small synthetic library beats the nearest sample") {
