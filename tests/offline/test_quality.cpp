@@ -19,7 +19,6 @@
 namespace {
 
 constexpr double k_pi = 3.14159265358979323846;
-constexpr double k_deg = 180 / k_pi;
 
 using loco::offline::motion_measures;
 using loco::offline::quality_rule;
