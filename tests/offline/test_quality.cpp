@@ -368,6 +368,33 @@ TEST_CASE("fidelity: leave-one-out on a library linear in the velocity, against 
     }
     CHECK(r->mean_baseline_cm == doctest::Approx(base).epsilon(1e-12));
     CHECK(r->improvement == doctest::Approx(1.0).epsilon(1e-9));
+    // The middle samples are halfway between their neighbours: weights 1/2 and 1/2; nothing for a phase shift to fix.
+    for (std::size_t i : {std::size_t(1), std::size_t(2)}) {
+        CHECK(r->samples[i].weight_square == doctest::Approx(0.5).epsilon(1e-9));
+        CHECK(r->samples[i].best_shift == 0);
+        CHECK(r->samples[i].shifted_error_cm < 1e-9);
+    }
+    CHECK(r->mean_weight_square == doctest::Approx(0.5).epsilon(1e-9));
+}
+
+TEST_CASE("fidelity: a cycle registered two phase steps late is found by the phase-shift diagnostic") {
+    using namespace loco::offline;
+    const auto lib = line_library();
+    auto d = lib.data();
+    const std::size_t rows = lib.rows();
+    // Sample 1's j.y = 0.2 sin(2 pi (u + 2/64)): a1 = 0.2 sin(2 pi 2/64), b1 = 0.2 cos(2 pi 2/64).
+    const double a = 2 * k_loo_pi * 2 / 64;
+    loo_coefficient(d, rows, 1, 1, 7) = 0.2 * std::sin(a);
+    loo_coefficient(d, rows, 1, 2, 7) = 0.2 * std::cos(a);
+    auto late = loco::motion_library<double>::create(d);
+    REQUIRE(late.ok());
+    auto r = leave_one_out(*late);
+    REQUIRE(r.ok());
+    const auto& x = r->samples[1];
+    REQUIRE(x.inside);
+    CHECK(x.error_cm > 0.1);
+    CHECK(x.best_shift == -2);
+    CHECK(x.shifted_error_cm < 1e-9);
 }
 
 TEST_CASE("fidelity: a sample's own clip and its mirror are left out with it") {

@@ -54,8 +54,10 @@ const char* const k_quality_help =
     "  tilt_max_deg, reach_max, reach_p99, pop_frames, max_turn_deg (largest joint turn between frames),\n"
     "  max_turn_joint, max_turn_frame, tracked_cycles, tracked_inside (command inside the hull), tracked_passed\n"
     "  (of those), worst_v, worst_omega, worst_v_lateral (largest |error| inside the hull), pass, failed (rule\n"
-    "  names); leave-one-out: samples, inside, phases, error_cm, baseline_cm, improvement, outside; per sample:\n"
-    "  name, clip, left_out, inside, nearest, error_cm, baseline_cm, blend (the samples blended), weights\n";
+    "  names); leave-one-out: samples, inside, phases, error_cm, baseline_cm, improvement, shifted_error_cm\n"
+    "  (error_cm at the best phase shift within 1/8 cycle), weight_square (mean sum of squared weights), outside;\n"
+    "  per sample: name, clip, left_out, inside, nearest, error_cm, baseline_cm, shifted_error_cm, best_shift\n"
+    "  (in 1/phases), weight_square, blend (the samples blended), weights\n";
 
 std::string num(double v, int digits = 2) {
     char b[48];
@@ -344,6 +346,7 @@ int run_measures(const loco::motion_library<Scalar>* lib, const run_setup& s) {
             o.add("measure", "leave_one_out").add("samples", static_cast<unsigned long>(loo->samples.size()))
                 .add("inside", static_cast<unsigned long>(loo->inside)).add("phases", loo->phases)
                 .add("error_cm", loo->mean_error_cm).add("baseline_cm", loo->mean_baseline_cm).add("improvement", loo->improvement)
+                .add("shifted_error_cm", loo->mean_shifted_error_cm).add("weight_square", loo->mean_weight_square)
                 .add("outside", outside);
             json.push_back(o.str());
             for (const auto& x : loo->samples) {
@@ -352,7 +355,8 @@ int run_measures(const loco::motion_library<Scalar>* lib, const run_setup& s) {
                     .add("left_out", static_cast<unsigned long>(x.left_out)).add("inside", x.inside).add("nearest", x.nearest)
                     .add("baseline_cm", x.baseline_cm);
                 if (x.inside) {
-                    p.add("error_cm", x.error_cm);
+                    p.add("error_cm", x.error_cm).add("shifted_error_cm", x.shifted_error_cm).add("best_shift", x.best_shift)
+                        .add("weight_square", x.weight_square);
                     std::vector<std::string> names;
                     std::vector<double> weights;
                     for (const auto& bw : x.blend) {

@@ -28,7 +28,10 @@
 //   error = sqrt(mean over phases and points of |p_blend - p_i|^2), in cm. Forward kinematics makes it
 //   independent of how the rotations are written (rotation order, Euler branch). Baseline: the nearest remaining
 //   sample (Euclidean distance in the reduced space's scaled coordinates) played alone, same error.
-//   improvement = 1 - mean(error) / mean(baseline) over the inside samples.
+//   improvement = 1 - mean(error) / mean(baseline) over the inside samples. Diagnostics per inside sample: the
+//   error with the sample's cycle moved by the best whole number of phase steps within 1/8 cycle (what a phase
+//   misregistration could account for), and sum_j w_j^2 (if cycles differ by independent variation of the same
+//   size, error / baseline ~ sqrt((1 + sum_j w_j^2) / 2) for close neighbours: docs/quality.md).
 #ifndef LOCO_OFFLINE_QUALITY_HPP
 #define LOCO_OFFLINE_QUALITY_HPP
 
@@ -462,26 +465,42 @@ void pelvis_relative_points(const motion_library<Scalar>& lib, const blend_weigh
     }
 }
 
-// RMS distance in cm between the pelvis-relative points (pelvis_relative_points) of two blends, over `phases`
-// uniform registered phases u = k / phases, k = 0 .. phases - 1 (the same u for both: the same moment of the gait
-// under keytime registration): sqrt(mean over phases and points of |p_a - p_b|^2) x 100. Both libraries must have
-// the same skeleton.
+// The pelvis-relative points (pelvis_relative_points) of a blend at `phases` uniform registered phases
+// u = k / phases, k = 0 .. phases - 1: one vector of points per phase.
+template <class Scalar>
+std::vector<std::vector<Eigen::Vector3d>> cycle_points(const motion_library<Scalar>& lib, const blend_weights<Scalar>& b,
+                                                       int phases = 64) {
+    std::vector<std::vector<Eigen::Vector3d>> out(static_cast<std::size_t>(std::max(phases, 0)));
+    for (int k = 0; k < phases; ++k)
+        pelvis_relative_points(lib, b, static_cast<Scalar>(static_cast<double>(k) / phases), out[static_cast<std::size_t>(k)]);
+    return out;
+}
+
+// RMS distance in cm between two cycles of points (cycle_points, same phase count and skeleton), phase k of `a`
+// against phase (k + shift) mod phases of `b`: sqrt(mean over phases and points of |p_a - p_b|^2) x 100.
+inline double points_rms_cm(const std::vector<std::vector<Eigen::Vector3d>>& a, const std::vector<std::vector<Eigen::Vector3d>>& b,
+                            int shift = 0) {
+    const auto n = static_cast<long>(std::min(a.size(), b.size()));
+    double ss = 0;
+    std::size_t m = 0;
+    for (long k = 0; k < n; ++k) {
+        const auto& pa = a[static_cast<std::size_t>(k)];
+        const auto& pb = b[static_cast<std::size_t>(((k + shift) % n + n) % n)];
+        for (std::size_t q = 0; q < std::min(pa.size(), pb.size()); ++q) {
+            ss += (pa[q] - pb[q]).squaredNorm();
+            ++m;
+        }
+    }
+    return m ? 100 * std::sqrt(ss / static_cast<double>(m)) : 0.0;
+}
+
+// RMS distance in cm between the pelvis-relative points of two blends over `phases` uniform registered phases (the
+// same u for both: the same moment of the gait under keytime registration). Both libraries must have the same
+// skeleton.
 template <class Scalar>
 double pose_rms_cm(const motion_library<Scalar>& la, const blend_weights<Scalar>& ba, const motion_library<Scalar>& lb,
                    const blend_weights<Scalar>& bb, int phases = 64) {
-    std::vector<Eigen::Vector3d> pa, pb;
-    double ss = 0;
-    std::size_t n = 0;
-    for (int k = 0; k < phases; ++k) {
-        const Scalar u = static_cast<Scalar>(static_cast<double>(k) / phases);
-        pelvis_relative_points(la, ba, u, pa);
-        pelvis_relative_points(lb, bb, u, pb);
-        for (std::size_t q = 0; q < std::min(pa.size(), pb.size()); ++q) {
-            ss += (pa[q] - pb[q]).squaredNorm();
-            ++n;
-        }
-    }
-    return n ? 100 * std::sqrt(ss / static_cast<double>(n)) : 0.0;
+    return points_rms_cm(cycle_points(la, ba, phases), cycle_points(lb, bb, phases));
 }
 
 // The library without the samples flagged in `drop` (same channels, K, skeleton).
@@ -523,6 +542,10 @@ struct loo_sample {
     bool inside = false;          // inside the hull of the remaining samples
     double error_cm = 0;          // blend of the remaining samples vs the sample's own cycle (inside only; else NaN)
     double baseline_cm = 0;       // nearest remaining sample alone vs the sample's own cycle
+    double shifted_error_cm = 0;  // error_cm with the sample's cycle moved by the best of -phases/8 .. phases/8 phase
+                                  // steps (how much a phase misregistration could explain; inside only, else NaN)
+    int best_shift = 0;           // that shift, in steps of 1 / phases
+    double weight_square = 0;     // sum of the squared blend weights (inside only)
     std::string nearest;          // name of that nearest sample
     std::vector<std::pair<std::string, double>> blend;  // the remaining samples blended and their weights (inside)
     std::string error;            // non-empty when the reduced library or control space could not be built
@@ -534,6 +557,8 @@ struct loo_summary {
     int phases = 0;
     double mean_error_cm = 0, mean_baseline_cm = 0;  // over the inside samples
     double improvement = 0;                          // 1 - mean_error / mean_baseline
+    double mean_shifted_error_cm = 0;                // mean of shifted_error_cm over the inside samples
+    double mean_weight_square = 0;                   // mean of weight_square over the inside samples
 };
 
 // Leave-one-out fidelity (header comment). `phases` registered phases per comparison.
@@ -550,13 +575,13 @@ result<loo_summary> leave_one_out(const motion_library<Scalar>& lib, const contr
     for (std::size_t i = 0; i < lib.sample_count(); ++i) clip[i] = loo_clip_of(lib.sample(i).name);
     loo_summary out;
     out.phases = phases;
-    double sum = 0, sum_b = 0;
+    double sum = 0, sum_b = 0, sum_s = 0, sum_w = 0;
     for (std::size_t i = 0; i < lib.sample_count(); ++i) {
         loo_sample r;
         r.index = i;
         r.name = lib.sample(i).name;
         r.clip = clip[i];
-        r.error_cm = r.baseline_cm = std::numeric_limits<double>::quiet_NaN();
+        r.error_cm = r.baseline_cm = r.shifted_error_cm = std::numeric_limits<double>::quiet_NaN();
         std::vector<char> drop(lib.sample_count(), 0);
         std::vector<std::size_t> kept;  // full-library index of each remaining sample
         for (std::size_t j = 0; j < lib.sample_count(); ++j) {
@@ -596,18 +621,31 @@ result<loo_summary> leave_one_out(const motion_library<Scalar>& lib, const contr
         nb.samples = {{static_cast<int>(best), 0, 0, 0}};
         nb.weights = {{Scalar(1), 0, 0, 0}};
         r.nearest = li->sample(best).name;
-        r.baseline_cm = pose_rms_cm(*li, nb, lib, self, phases);
+        const auto own = cycle_points(lib, self, phases);
+        r.baseline_cm = points_rms_cm(cycle_points(*li, nb, phases), own);
         if (!cs) {
             r.error = cs.err().message;
         } else {
             const control_query<Scalar> q = cs->query(x);
             r.inside = q.status == locate_status::inside;
             if (r.inside) {
-                r.error_cm = pose_rms_cm(*li, q.blend, lib, self, phases);
-                for (int k = 0; k < q.blend.count; ++k)
-                    r.blend.emplace_back(li->sample(static_cast<std::size_t>(q.blend.samples[static_cast<std::size_t>(k)])).name,
-                                         static_cast<double>(q.blend.weights[static_cast<std::size_t>(k)]));
+                const auto blended = cycle_points(*li, q.blend, phases);
+                r.error_cm = r.shifted_error_cm = points_rms_cm(blended, own);
+                for (int s = -phases / 8; s <= phases / 8; ++s) {
+                    const double e = points_rms_cm(blended, own, s);
+                    if (e < r.shifted_error_cm) {
+                        r.shifted_error_cm = e;
+                        r.best_shift = s;
+                    }
+                }
+                for (int k = 0; k < q.blend.count; ++k) {
+                    const double w = static_cast<double>(q.blend.weights[static_cast<std::size_t>(k)]);
+                    r.blend.emplace_back(li->sample(static_cast<std::size_t>(q.blend.samples[static_cast<std::size_t>(k)])).name, w);
+                    r.weight_square += w * w;
+                }
                 sum += r.error_cm;
+                sum_s += r.shifted_error_cm;
+                sum_w += r.weight_square;
                 sum_b += r.baseline_cm;
                 ++out.inside;
             }
@@ -618,6 +656,8 @@ result<loo_summary> leave_one_out(const motion_library<Scalar>& lib, const contr
         out.mean_error_cm = sum / static_cast<double>(out.inside);
         out.mean_baseline_cm = sum_b / static_cast<double>(out.inside);
         out.improvement = out.mean_baseline_cm > 0 ? 1 - out.mean_error_cm / out.mean_baseline_cm : 0;
+        out.mean_shifted_error_cm = sum_s / static_cast<double>(out.inside);
+        out.mean_weight_square = sum_w / static_cast<double>(out.inside);
     }
     return out;
 }
