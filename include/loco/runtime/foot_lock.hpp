@@ -579,8 +579,9 @@ private:
         }
     }
     // The IK of the legs that solve: ankle target = animated ankle + (d_x, d_y, 0), pulled back within `reach` of the
-    // hip; the knee in the plane of its animated bend (the pole: the knee's offset from the hip-ankle line, with the
-    // foot's forward direction toe - ankle as a tie-breaker for a straight leg). New world rotations: thigh' =
+    // hip; the knee in the plane of its animated bend (the pole: the knee's offset from the hip-ankle line, its
+    // component behind the foot's forward direction toe - ankle reflected to the front, and that direction as a
+    // tie-breaker for a straight leg). New world rotations: thigh' =
     // D_hip R_thigh, shin' = D_knee D_hip R_shin, the foot's animated; the new local rotations' Euler angles nearest
     // the animated channels.
     void reference_solve(const reference_frame& fr, const int (&solve)[2], const Scalar (&d)[2][2],
@@ -595,7 +596,13 @@ private:
             const vec3 axis = p.ankle - p.hip;
             vec3 pole = p.knee - p.hip;
             if (axis.squaredNorm() > Scalar(0)) pole -= axis * (axis.dot(pole) / axis.squaredNorm());
-            pole += Scalar(1e-3) * (p.toe - p.ankle);
+            // A knee behind the hip-ankle line (a capture's slight hyperextension) bends forward: the pole's
+            // backward component along the foot's direction is reflected, so that the solution never flips to the
+            // back of the leg when the animated knee crosses straight.
+            const vec3 foot = p.toe - p.ankle;
+            const Scalar along = foot.dot(pole), ff = foot.squaredNorm();
+            if (along < Scalar(0) && ff > Scalar(0)) pole -= foot * (Scalar(2) * along / ff);
+            pole += Scalar(1e-3) * foot;
             const two_bone_ik_result<Scalar> ik = two_bone_ik<Scalar>(p.hip, p.knee, p.ankle, target, pole);
             const mat3 hip_delta = ik.root_delta.toRotationMatrix();
             const mat3 knee_delta = ik.mid_delta.toRotationMatrix();

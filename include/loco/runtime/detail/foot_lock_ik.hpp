@@ -188,7 +188,8 @@ two_bone_rotations<Scalar> two_bone_ik_rotations(const Eigen::Matrix<Scalar, 3, 
 
 // The foot lock's IK of one leg: ankle target = animated ankle + (d_x, d_y, 0), pulled back
 // within `reach` of the hip; the knee stays in the plane of its animated bend (the pole: the knee's offset from the
-// hip-ankle line, with the foot's forward direction toe - ankle as a tie-breaker for a straight leg).
+// hip-ankle line, its component behind the foot's forward direction toe - ankle reflected to the front, and that
+// direction as a tie-breaker for a straight leg), as reference_solve in runtime/foot_lock.hpp.
 template <class Scalar>
 EIGEN_ALWAYS_INLINE two_bone_rotations<Scalar> lock_leg_ik(const Eigen::Matrix<Scalar, 3, 1>& hip,
                                                            const Eigen::Matrix<Scalar, 3, 1>& knee,
@@ -207,7 +208,10 @@ EIGEN_ALWAYS_INLINE two_bone_rotations<Scalar> lock_leg_ik(const Eigen::Matrix<S
     const Scalar an2 = dot3(axis, axis);
     vec3 pole = knee - hip;
     if (an2 > Scalar(0)) pole -= axis * (dot3(axis, pole) / an2);
-    pole += Scalar(1e-3) * (toe - ankle);
+    const vec3 foot = toe - ankle;
+    const Scalar along = dot3(foot, pole), ff = dot3(foot, foot);
+    if (along < Scalar(0) && ff > Scalar(0)) pole -= foot * (Scalar(2) * along / ff);
+    pole += Scalar(1e-3) * foot;
     return two_bone_ik_rotations<Scalar>(hip, knee, ankle, target, pole, len);
 }
 
@@ -318,10 +322,18 @@ EIGEN_ALWAYS_INLINE void lock_leg_ik_pair(pair_mask<Scalar>& bad, const pair_v<S
     pair_dot<Scalar>(ap, axis, pole);
     const V q = ap / an2;
     const M has_axis = an2 > Scalar(0);
+    V foot[3];
     for (std::size_t i = 0; i < 3; ++i) {
         pole[i] = has_axis ? pole[i] - axis[i] * q : pole[i];
-        pole[i] += Scalar(1e-3) * (toe[i] - ank[i]);
+        foot[i] = toe[i] - ank[i];
     }
+    // A knee behind the hip-ankle line bends forward (see reference_solve).
+    V along, ff;
+    pair_dot<Scalar>(along, foot, pole);
+    pair_dot<Scalar>(ff, foot, foot);
+    const M behind = (along < Scalar(0)) & (ff > Scalar(0));
+    const V reflect = behind ? Scalar(2) * along / ff : V{};
+    for (std::size_t i = 0; i < 3; ++i) pole[i] = pole[i] - foot[i] * reflect + Scalar(1e-3) * foot[i];
     // two_bone_ik_rotations: place_two_bone, then the two deltas.
     V u1[3];
     for (std::size_t i = 0; i < 3; ++i) u1[i] = knee[i] - hip[i];
