@@ -895,3 +895,84 @@ TEST_CASE("foot lock: a controller with options.foot_lock steps without allocati
                loco::foot_lock_mode::locked;
     });
 }
+
+TEST_CASE_TEMPLATE("foot lock: a knee that hyperextends in the animation is solved bending forward", Scalar, float, double) {
+    // Captures' knees pass slightly behind the hip-ankle line at mid-stance. The walker's knees are made to do so by
+    // setting each knee's flexion channel (the one that varies most over the walk) to 2 degrees the other way from its
+    // usual bend; the lock must then bend the knee in front of the line, on the reference path and the fast one.
+    quality_fixture<Scalar> fx;
+    const auto r = run_locked(fx, k_mixed, 11.0);
+    const loco::skeleton& sk = fx.lib.skeleton().hierarchy;
+    const loco::semantic_map map = loco::auto_semantic_map(sk);
+    int flex[2] = {-1, -1};
+    double usual_sign[2] = {0, 0};
+    for (int side = 0; side < 2; ++side) {
+        const int knee = map.joint(side == 0 ? loco::semantic_role::left_knee : loco::semantic_role::right_knee);
+        REQUIRE(knee >= 0);
+        double widest = -1;
+        for (int i = 0; i < sk.rotation_count(knee); ++i) {
+            const auto d = static_cast<std::size_t>(sk.rotation_dof(knee, i));
+            double lo = 1e9, hi = -1e9, sum = 0;
+            for (const auto& row : r.off) {
+                lo = std::min(lo, static_cast<double>(row[d]));
+                hi = std::max(hi, static_cast<double>(row[d]));
+                sum += static_cast<double>(row[d]);
+            }
+            if (hi - lo > widest) {
+                widest = hi - lo;
+                flex[side] = static_cast<int>(d);
+                usual_sign[side] = sum >= 0 ? 1 : -1;
+            }
+        }
+    }
+    const Scalar hyper = Scalar(2 * 3.14159265358979323846 / 180);
+    using access = loco::detail::foot_lock_access;
+    using path = loco::detail::foot_lock_path;
+    loco::controller_context<Scalar> ctx;
+    REQUIRE(fx.ctrl->resize(ctx));
+    loco::foot_lock_state<Scalar> st_ref, st_fast;
+    std::vector<Scalar> ch(fx.lib.dof_count(), Scalar(0));
+    loco::root_transform<Scalar> root;
+    const Scalar dt = Scalar(1) / 60;
+    int solved = 0, behind_animated = 0, behind_ref = 0, behind_fast = 0;
+    for (std::size_t f = 0; f < 11 * 60; ++f) {
+        const double t = static_cast<double>(f) / 60;
+        segment c = k_mixed.front();
+        for (const auto& s : k_mixed)
+            if (s.t <= t) c = s;
+        const auto rep = fx.ctrl->step(ctx, dt, {{Scalar(c.v), Scalar(c.omega), Scalar(c.v_lateral)}}, loco::span<Scalar>(ch), root);
+        for (int side = 0; side < 2; ++side)
+            ch[static_cast<std::size_t>(flex[side])] = static_cast<Scalar>(-usual_sign[side]) * hyper;
+        std::vector<Scalar> a = ch, e = ch;
+        const auto ra = access::apply_path<path::reference>(*fx.lock, st_ref, rep.blend, rep.phase, dt, root, loco::span<Scalar>(a));
+        access::apply_path<path::automatic>(*fx.lock, st_fast, rep.blend, rep.phase, dt, root, loco::span<Scalar>(e));
+        for (int side = 0; side < 2; ++side) {
+            if (ra.mode[static_cast<std::size_t>(side)] == loco::foot_lock_mode::free) continue;
+            // Signed distance of the knee in front of the hip-ankle line, along the foot's forward direction.
+            auto front = [&](const std::vector<Scalar>& row, Scalar& bend) {
+                const auto p = fx.lock->foot_points(side, root, loco::span<const Scalar>(row));
+                const auto axis = (p.ankle - p.hip).normalized();
+                auto off = (p.knee - p.hip).eval();
+                off -= axis * axis.dot(off);
+                auto foot = (p.toe - p.ankle).eval();
+                foot -= axis * axis.dot(foot);
+                bend = off.norm();
+                return static_cast<double>(off.dot(foot.normalized()));
+            };
+            Scalar bend_anim = 0, bend_ref = 0, bend_fast = 0;
+            const double fa = front(ch, bend_anim), fr = front(a, bend_ref), fe = front(e, bend_fast);
+            if (bend_ref < Scalar(0.01)) continue;  // nearly straight: no side to speak of
+            ++solved;
+            behind_animated += fa < 0 ? 1 : 0;
+            behind_ref += fr < 0 ? 1 : 0;
+            behind_fast += fe < 0 ? 1 : 0;
+        }
+    }
+    MESSAGE(solved << " locked frames with the knee bent by 1 cm or more; animated knee behind the line in "
+                   << behind_animated << ", solved knee behind in " << behind_ref << " (reference) and " << behind_fast
+                   << " (fast)");
+    CHECK(solved > 50);
+    CHECK(behind_animated == solved);
+    CHECK(behind_ref == 0);
+    CHECK(behind_fast == 0);
+}

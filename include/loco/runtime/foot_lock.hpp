@@ -30,8 +30,9 @@
 //              target is the animated ankle + d (its height is the animation's), the foot keeps its animated world
 //              orientation, so the ankle and the toe stay where they landed while the foot still rolls heel -> toe.
 //              Two-bone IK (skeleton/kinematics.hpp) places hip-knee-ankle with the knee in the plane of its animated
-//              bend (the natural way). When the support point changes (heel -> toe) the anchor is re-recorded so
-//              that d is continuous.
+//              bend (the natural way), always in front of the hip-ankle line (towards the toes): a captured knee that
+//              passes slightly behind it at mid-stance would otherwise flip the solution to the back of the leg.
+//              When the support point changes (heel -> toe) the anchor is re-recorded so that d is continuous.
 //   release  = at the end of stance, or early when |d| > options.max_correction or the ankle target is farther from
 //              the hip than options.max_reach x (thigh + shin) (the leg would have to stretch beyond reach; the lock is
 //              released instead of hyper-extending, and not re-taken before the next stance). The last applied d then
