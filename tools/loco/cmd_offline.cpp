@@ -337,11 +337,23 @@ int build_and_save(loco_cli::args& a, const off::builder_options& bo, bool synth
         }
         progress(n, n, {});
         for (const std::string& w : b.warnings()) std::fprintf(stderr, "loco build: warning: %s\n", w.c_str());
+        const std::size_t warned = b.warnings().size();
         if (used == 0) {
             std::fprintf(stderr, "loco build: none of the %zu clip(s) could be used (see the warnings above)\n", n);
             return loco_cli::exit_failure;
         }
         lib = b.finish();
+        for (std::size_t k = warned; k < b.warnings().size(); ++k)
+            std::fprintf(stderr, "loco build: warning: %s\n", b.warnings()[k].c_str());
+        if (const auto& st = b.standing()) {
+            std::string names;
+            for (const std::string& s : st->sources) names += (names.empty() ? "" : ", ") + s;
+            std::fprintf(stderr,
+                         "loco build: standing sample derived from %zu cycle(s) (%s): period %.3f s, step width %.3f m, "
+                         "(hips %.3f m, walk up to %.3f m), ankle height error %.4f/%.4f m, toe %.4f/%.4f m, torso tilt %.1f deg\n",
+                         st->sources.size(), names.c_str(), st->period, st->step_width, st->hip_width, st->walk_width, st->ankle_height_error[0],
+                         st->ankle_height_error[1], st->toe_height_error[0], st->toe_height_error[1], st->torso_tilt_deg);
+        }
     }
     print_rows(reps, files);
     // Written under temporary names, renamed once everything is written: a failed build leaves no file behind.
@@ -374,7 +386,7 @@ int run_build(int argc, char** argv) {
     loco_cli::args a = loco_cli::parse_args(argc, argv,
                                             {"-o", "--harmonics", "--cycle", "--cycles", "--scalar", "--emit-header",
                                              "--namespace", "--units", "--tpose", "--mirror", "--mirror-map",
-                                             "--register"},
+                                             "--register", "--standing"},
                                             {"--synthetic", "--strict"});
     if (!a.error.empty()) return loco_cli::usage_error("build", a.error);
     if (!a.has("-o")) return loco_cli::usage_error("build", "-o LIB is required");
@@ -393,6 +405,9 @@ int run_build(int argc, char** argv) {
     const std::string reg = a.get("--register", "on");
     if (reg != "on" && reg != "off") return loco_cli::usage_error("build", "--register must be on or off");
     bo.register_events = reg == "on";
+    const std::string standing = a.get("--standing", "derive");
+    if (standing != "derive" && standing != "off") return loco_cli::usage_error("build", "--standing must be derive or off");
+    bo.derive_standing = standing == "derive";
     std::string err;
     loco::bvh_read_options ropt;
     if (!cycle_choice(a, bo.choice, err) || !read_options(a, "build", ropt, err)) return loco_cli::usage_error("build", err);

@@ -51,6 +51,7 @@
 #include <loco/core/span.hpp>
 #include <loco/offline/cycle.hpp>
 #include <loco/offline/gait.hpp>
+#include <loco/offline/standing.hpp>
 #include <loco/offline/velocities.hpp>
 #include <loco/runtime/motion_library.hpp>
 #include <loco/runtime/root_motion.hpp>
@@ -70,6 +71,7 @@
 #include <cstdio>
 #include <functional>
 #include <limits>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -98,6 +100,10 @@ struct builder_options {
     // Largest slope of the warp (and of its inverse): events that would stretch or squeeze a stretch of the cycle
     // more get no knot (a strong warp puts kinks into the resampled channels, which K harmonics smear).
     double max_warp_slope = 2.0;
+    // A library without a standing sample (all velocities 0) gets one derived from its slowest forward cycles by
+    // finish() (offline/standing.hpp), so that a command of 0 stops the walker on both feet.
+    bool derive_standing = true;
+    standing_options standing;
     std::string description;          // stored in the library
     analysis_options analysis;        // gait / velocity settings (all_cycles, choice and user range are set per clip)
 };
@@ -148,10 +154,22 @@ public:
 
     std::size_t sample_count() const noexcept { return m_data.samples.size(); }
 
-    // Validates and returns the library (the builder is left empty).
+    // The standing sample the last finish() derived (offline/standing.hpp), or nothing (the clips had one, the
+    // option was off, or it could not be derived).
+    const std::optional<standing_report>& standing() const noexcept { return m_standing; }
+
+    // Validates and returns the library (the builder is left empty). With builder_options::derive_standing and no
+    // standing sample among the clips', appends the derived one (standing(); when it cannot be derived, warnings()
+    // says why and the library has none).
     result<motion_library<Scalar>> finish() {
         if (m_data.samples.empty()) return make_error(error_code::invalid_argument, "library builder: no clip was added");
         m_data.description = m_opt.description;
+        m_standing.reset();
+        if (m_opt.derive_standing && !has_standing_sample(m_data)) {
+            auto st = derive_standing_sample(m_data, m_opt.standing);
+            if (st) m_standing = std::move(st).value();
+            else m_warnings.push_back("no standing sample: " + st.err().message);
+        }
         auto lib = motion_library<Scalar>::create(std::move(m_data));
         m_data = {};
         m_started = false;
@@ -776,6 +794,7 @@ private:
     std::string m_reference_name;
     Eigen::Quaterniond m_base = Eigen::Quaterniond::Identity();
     std::vector<double> m_ref_mean;
+    std::optional<standing_report> m_standing;
 };
 
 // Convenience: builds a library from clips in one call, with an optional progress callback (done, total, name).
