@@ -191,23 +191,24 @@ TEST_CASE("corridor: the real libraries keep both walkers inside the walls and a
     }
 }
 
-TEST_CASE("corridor: on a library with a standing sample B stops, stands on the standing cycle and starts again without a pop") {
-    auto lib = loco::offline::build_synthetic_library<double>();
-    REQUIRE_MESSAGE(lib.ok(), lib.err().to_string());
+namespace {
+
+// B's stop on `lib` (its standing sample): still (ground speed under 2 cm/s) for at least 1.5 s of the 3 s
+// stop, blended (almost) only from the standing sample, then walking on, with no pop.
+void check_b_stops(const loco::motion_library<double>& lib, const std::string& name) {
     int standing = -1;
-    for (std::size_t i = 0; i < lib->sample_count(); ++i)
-        if (lib->sample(i).name.find("standing") != std::string::npos) standing = static_cast<int>(i);
-    REQUIRE(standing >= 0);
-    auto cs = loco::control_space<double>::build(lib.value());
+    for (std::size_t i = 0; i < lib.sample_count(); ++i)
+        if (lib.sample(i).v == 0 && lib.sample(i).omega == 0 && lib.sample(i).v_lateral == 0) standing = static_cast<int>(i);
+    REQUIRE_MESSAGE(standing >= 0, name);
+    auto cs = loco::control_space<double>::build(lib);
     REQUIRE(cs.ok());
     loco::controller_options<double> co;
     co.foot_lock.enabled = true;
-    auto ctrl = loco::controller<double>::create(lib.value(), cs.value(), co);
+    auto ctrl = loco::controller<double>::create(lib, cs.value(), co);
     REQUIRE_MESSAGE(ctrl.ok(), ctrl.err().to_string());
     auto run = lpc::run_scenario(ctrl.value(), lpc::corridor_scenario());
     REQUIRE_MESSAGE(run.ok(), run.err().to_string());
     const auto& b = run.value()[1];
-    // Still: ground speed under 2 cm/s, blended (almost) only from the standing sample.
     std::size_t still = 0, longest = 0, standing_frames = 0;
     double after = 0;
     for (std::size_t f = 1; f < b.frames.size(); ++f) {
@@ -224,14 +225,44 @@ TEST_CASE("corridor: on a library with a standing sample B stops, stands on the 
         }
         if (longest > 60 && still == 0) after = std::max(after, speed);
     }
-    MESSAGE("B stands still for " << static_cast<double>(longest) / 60.0 << " s (" << standing_frames << " frames on the standing sample), then walks at up to "
-                                  << after << " m/s");
+    INFO(name);
+    MESSAGE(name << ": B stands still for " << static_cast<double>(longest) / 60.0 << " s (" << standing_frames
+                 << " frames on the standing sample '" << lib.sample(static_cast<std::size_t>(standing)).name
+                 << "'), then walks at up to " << after << " m/s");
     CHECK(longest >= 90);             // at least 1.5 s of the 3 s stop
     CHECK(standing_frames >= 90);
     CHECK(after > 0.9);               // and walks on
-    auto clip = loco::recording_to_clip(b, lib.value());
+    auto clip = loco::recording_to_clip(b, lib);
     REQUIRE(clip.ok());
     const auto p = loco::offline::pops(clip.value());
     MESSAGE("largest joint turn between frames: " << p.max_turn_deg << " deg (" << p.worst_joint << ")");
     CHECK(p.frames == 0);
+}
+
+}  // namespace
+
+TEST_CASE("corridor: on a library with a standing sample B stops, stands on the standing cycle and starts again without a pop") {
+    auto lib = loco::offline::build_synthetic_library<double>();
+    REQUIRE_MESSAGE(lib.ok(), lib.err().to_string());
+    check_b_stops(lib.value(), "synthetic");
+}
+
+TEST_CASE("corridor: on the real libraries B stops on the derived standing sample and starts again without a pop") {
+    LOCO_REQUIRE_MOCAP(dir);
+    const std::vector<std::pair<const char*, std::string>> sets{{"CMU-16 (11)", dir + "/cmu16_retarget30"},
+                                                                {"CMU 07", dir + "/cmu_cgspeed"}};
+    for (const auto& s : sets) {
+        std::vector<std::string> files;
+        for (const auto& f : bvh_files(s.second, ""))
+            if (s.second.find("cgspeed") == std::string::npos || f.find("/07_") != std::string::npos) files.push_back(f);
+        if (files.empty()) {
+            MESSAGE("SKIPPED: no clips in " << s.second);
+            continue;
+        }
+        const auto lib = tool_library(files, true);
+        bool derived = false;
+        for (std::size_t i = 0; i < lib.sample_count(); ++i) derived = derived || lib.sample(i).name == "standing (derived)";
+        CHECK(derived);
+        check_b_stops(lib, s.first);
+    }
 }

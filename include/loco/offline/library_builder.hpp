@@ -39,6 +39,8 @@
 //   from the cycle ends) and warps no stretch of the cycle by more than max_warp_slope gets knots; the others (the sample's warnings name them) and the events the analysis
 //   did not find (a cycle given by time range, e.g. standing) get none; no knot = the identity warp.
 //   The moving frame's placement and B use time means over uniform time samples as before.
+// Standing (builder_options::derive_standing, on by default): finish() appends a standing sample derived from the
+//   slowest forward cycles (offline/standing.hpp) when no sample has all three velocities 0; standing() reports it.
 // Each sample's report gives, over the joint rotation channels and the clip's frames inside the cycle, in degrees:
 // the RMS and largest difference between the K-harmonic series (plus trend) and the closed cycle (the truncation
 // error), and the RMS of what closing the cycle changed (the clip's non-periodicity).

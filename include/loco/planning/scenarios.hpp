@@ -4,9 +4,11 @@
 // corridor, turns right into the main corridor, stops to let A pass, then continues. Both are synthesised by the
 // controller from their commands, not keyframed. By default the paths are first fitted to the library
 // (feasible_segments: a library that cannot turn B's 1 m radius at 0.9 m/s walks it slower or wider, one without
-// lateral samples detours A's side steps) and the follower keeps its corrections feasible; a library without a
-// standing sample cannot stop, so B then walks on at the slowest speed the library makes straight ahead while
-// "stopped". wall_clearance() measures a ground point against the walls. Offline (allocates).
+// lateral samples detours A's side steps) and the follower keeps its corrections feasible. B's stop is a command of
+// 0: on a library with a standing sample (the builder derives one when the clips have none, offline/standing.hpp)
+// B comes to rest on both feet; a library without one (built with derive_standing off) cannot stop, and B then
+// walks on at the slowest speed the library makes straight ahead while "stopped". wall_clearance() measures a ground
+// point against the walls. Offline (allocates).
 //
 // Geometry (metres, loco world frame): the main corridor runs along +x between the walls y = -1.25 and y = +1.25;
 // the side corridor comes from the south (-y) between the walls x = 6 and x = 8 and opens into the main one.

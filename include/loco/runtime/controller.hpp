@@ -16,6 +16,25 @@
 // evaluated at the registered phase u = sum_i w_i warp_i(phi) (step_report::registered_phase; = phi for a library
 // without time warps, motion_library.hpp "Keytime registration"). Code that reads the library's contact phases for a
 // step (a foot lock run by hand) passes registered_phase.
+// Standing: a library's standing samples (velocities within 1e-3 of (0, 0, 0): a standing clip, or the one the builder derives,
+// offline/standing.hpp) are constant poses with both feet in contact; the control space's origin is such a vertex, so
+// a command of 0 blends into it and a walker at rest starts from it. The phase keeps running while standing (by dt /
+// T_d, T_d the standing sample's period, the slowest walk's for a derived one): the pose does not depend on it, and a
+// start takes the walk up at the phase reached. The standing weight w_s (sum of the standing samples' weights) is
+// gated by the registered phase u of the blend (registered events: left toe-off 0, right heel strike 0.05, right
+// toe-off 0.5, left heel strike 0.55): while w_s rises (stopping) it may only change in the second half of each
+// swing (u in (0.25, 0.5) and (0.75, 1); gate max(0, -sin 4 pi u)): the swing foot comes down where the standing
+// pose puts it while the other stays planted; while it falls (starting) only early in each single support (u in
+// (0.05, 0.3) and (0.55, 0.8); gate max(0, sin 4 pi (u - 0.05))): the stance foot of the walk stays planted and the
+// other lifts off at full height. A change starts only once the filtered input's standing weight is within
+// options.standing_commit of 1 (stopping) or 0 (starting), or has settled (a slow walk held), and only in a window
+// that opened after that, so that it runs through a whole window; until then the walker keeps the last blended point. w_s changes by at most options.standing_rate * gate *
+// dt per step. A step whose input would change w_s faster blends the point p on the segment from the last blended point
+// towards the filtered input with the largest change allowed (bisection, at most 12 extra point locations), and
+// integrates eq. (2) with p's velocities (step_report::applied): the blend and the root stay consistent, and the walker
+// finishes its step before it stops or starts (up to about a cycle later than the input says). Once held back, the
+// blended point catches up with the filtered input at most twice the filter's rate limits per axis, never in a jump.
+// Away from the standing samples' cells w_s is 0 on both sides and nothing changes.
 // Foot lock (options.foot_lock, off by default): after the pose is written, the stance feet are held where they
 // landed with two-bone IK (runtime/foot_lock.hpp); the legs' hip, knee and ankle channels are rewritten in the same
 // buffer and step_report::foot_lock says what was done. The lock state lives in the context (fixed size, no heap);
@@ -50,6 +69,13 @@ struct controller_options {
     input_filter_options<Scalar> filter;  // on by default
     bool fill_root_channels = false;      // also write the pelvis's and carriers' DOFs (costs an Euler decomposition)
     foot_lock_options<Scalar> foot_lock;  // foot_lock.enabled: hold stance feet with two-bone IK after each step
+    // Stopping and starting on a step (header comment "Standing"): the weight of the library's standing samples may
+    // change by at most standing_rate * gate(u) * dt per step, gate(u) in [0, 1] open in the second half of each
+    // swing while stopping and in the first half while starting. 0 turns the gate off (the blend follows the input).
+    Scalar standing_rate = Scalar(12);  // 1/s
+    // A change of the standing weight starts only once the filtered input's own standing weight is within this of
+    // 1 (stopping) or 0 (starting), or has stopped changing (a slow walk held): the change then fits in one window.
+    Scalar standing_commit = Scalar(0.1);
 };
 
 // What one step did.
@@ -90,6 +116,10 @@ public:
         m_last_input = {{0, 0, 0}};
         m_filter = input_filter<Scalar>(m_filter.options());
         m_foot_lock.reset();
+        m_standing = 0;
+        m_standing_target = 0;
+        m_lagging = false;
+        m_window_ok = false;
         for (std::size_t j = 0; j < m_stride; ++j) trend()[j] = Scalar(0);
     }
 
@@ -121,6 +151,10 @@ private:
     std::array<Scalar, 3> m_last_input{{0, 0, 0}};
     blend_weights<Scalar> m_blend;
     std::array<Scalar, 3> m_applied{{0, 0, 0}};
+    Scalar m_standing = 0;         // standing weight of m_blend
+    Scalar m_standing_target = 0;  // standing weight of the last step's filtered input
+    bool m_lagging = false;        // the blended point is behind the filtered input (the standing gate held it)
+    bool m_window_ok = false;      // the standing change was committed when the current gate window opened
     input_filter<Scalar> m_filter;
     foot_lock_state<Scalar> m_foot_lock;
     std::size_t m_stride = 0;
@@ -142,6 +176,10 @@ public:
         m_last_input = o.m_last_input;
         m_blend = o.m_blend;
         m_applied = o.m_applied;
+        m_standing = o.m_standing;
+        m_standing_target = o.m_standing_target;
+        m_lagging = o.m_lagging;
+        m_window_ok = o.m_window_ok;
         m_filter = o.m_filter;
         m_foot_lock = o.m_foot_lock;
         m_stride = o.m_stride;
@@ -176,6 +214,15 @@ public:
         m_parent_inv = cr.conjugate() * m_file_to_world.conjugate();
         const auto& cp = lib.data().carrier_position;
         m_parent_inv_position = cr.conjugate() * typename scalar_traits<Scalar>::vec3(cp[0], cp[1], cp[2]);
+        m_is_standing.assign(lib.sample_count(), 0);
+        for (std::size_t i = 0; i < lib.sample_count(); ++i) {
+            const auto& si = lib.sample(i);
+            const Scalar tol = Scalar(1e-3);  // m/s, rad/s: a standing clip measures ~1e-7, the slowest walks > 0.05
+            if (std::abs(si.v) <= tol && std::abs(si.omega) <= tol && std::abs(si.v_lateral) <= tol && std::abs(si.v_forward) <= tol) {
+                m_is_standing[i] = 1;
+                m_has_standing = true;
+            }
+        }
         if (opt.foot_lock.enabled) {
             auto fl = loco::foot_lock<Scalar>::create(lib, opt.foot_lock);
             if (fl) {
@@ -272,12 +319,14 @@ private:
         const std::array<Scalar, 3> target = ctx.m_has_input ? ctx.m_last_input : m_space->coordinates(0);
         const std::array<Scalar, 3> filtered = ctx.m_filter.update(target, dt);
         rep.filtered = filtered;
-        const control_query<Scalar> q = m_space->query(filtered, ctx.m_cell);
+        control_query<Scalar> q = m_space->query(filtered, ctx.m_cell);
         if (q.status != locate_status::rejected) {
+            if (m_has_standing && ctx.m_has_blend && m_options.standing_rate > Scalar(0)) gate_standing(ctx, dt, filtered, q);
             ctx.m_blend = q.blend;
             ctx.m_applied = q.point;
             ctx.m_cell = q.cell;
             ctx.m_has_blend = true;
+            ctx.m_standing = standing_weight(q.blend);
             rep.status = q.status;
         } else {
             rejected = true;
@@ -287,6 +336,7 @@ private:
                 ctx.m_blend.weights = {{Scalar(1), 0, 0, 0}};
                 ctx.m_applied = m_space->coordinates(0);
                 ctx.m_has_blend = true;
+                ctx.m_standing = standing_weight(ctx.m_blend);
             }
         }
         if (rejected) rep.status = locate_status::rejected;
@@ -348,6 +398,79 @@ private:
         return rep;
     }
 
+    // Sum of the weights of the library's standing samples in `b`.
+    Scalar standing_weight(const blend_weights<Scalar>& b) const noexcept {
+        Scalar w = 0;
+        for (int i = 0; i < b.count && i < 4; ++i)
+            if (m_is_standing[static_cast<std::size_t>(b.samples[static_cast<std::size_t>(i)])]) w += b.weights[static_cast<std::size_t>(i)];
+        return w;
+    }
+
+    // The standing gate (header comment "Standing"): replaces `q` (the query of the filtered input `x`) by the query of
+    // the point on the segment from the last blended point towards x whose standing weight differs from the last one
+    // by at most the step's allowance.
+    void gate_standing(context& ctx, Scalar dt, const std::array<Scalar, 3>& x, control_query<Scalar>& q) const noexcept {
+        const Scalar before = ctx.m_standing, target = standing_weight(q.blend);
+        const std::array<Scalar, 3> ungated = q.point;  // what the step blends without the gate
+        const Scalar previous_target = ctx.m_standing_target;
+        ctx.m_standing_target = target;
+        const std::array<Scalar, 3> p0 = ctx.m_applied;
+        std::array<Scalar, 3> goal = x;
+        if (ctx.m_lagging) {
+            // Behind the filtered input after gated steps: catch up at most catch_up_rate per axis (twice the
+            // filter's rate limits), scaling the whole move so that it keeps its direction, rather than jump to it.
+            Scalar scale = 1;
+            for (std::size_t a = 0; a < 3; ++a) {
+                const Scalar lim = m_options.filter.rate_limit[a] > Scalar(0) ? 2 * m_options.filter.rate_limit[a] : Scalar(a == 1 ? 6 : 3);
+                const Scalar d = std::abs(x[a] - p0[a]);
+                if (d > lim * dt) scale = std::min(scale, lim * dt / d);
+            }
+            if (scale < Scalar(1)) {
+                for (std::size_t a = 0; a < 3; ++a) goal[a] = p0[a] + scale * (x[a] - p0[a]);
+                const control_query<Scalar> g = m_space->query(goal, ctx.m_cell);
+                if (g.status != locate_status::rejected) q = g;
+                else goal = x;
+            }
+        }
+        const Scalar after = standing_weight(q.blend);
+        if (after != before) {
+            constexpr Scalar four_pi = Scalar(12.566370614359172953850573533118);
+            const Scalar u = blended_registered_phase(*m_lib, ctx.m_blend, ctx.m_phase);
+            const bool rising = after > before;
+            Scalar gate = rising ? -std::sin(four_pi * u) : std::sin(four_pi * (u - Scalar(0.05)));
+            // Committed: the input's target is (nearly) all standing / all walking, or has settled (a slow walk held).
+            // A window is used only when the change was committed before it opened, so that it runs to its end.
+            const bool settled = std::abs(target - previous_target) < Scalar(1e-4);
+            const bool committed = settled || (rising ? target >= Scalar(1) - m_options.standing_commit : target <= m_options.standing_commit);
+            if (gate <= Scalar(0)) ctx.m_window_ok = committed;
+            if (!ctx.m_window_ok) gate = 0;
+            const Scalar allowed = m_options.standing_rate * (gate > Scalar(0) ? gate : Scalar(0)) * dt;
+            if (std::abs(after - before) > allowed) {
+                auto at = [&](Scalar a) {
+                    return std::array<Scalar, 3>{{p0[0] + a * (goal[0] - p0[0]), p0[1] + a * (goal[1] - p0[1]), p0[2] + a * (goal[2] - p0[2])}};
+                };
+                Scalar lo = 0, hi = 1;
+                control_query<Scalar> best = m_space->query(p0, ctx.m_cell);
+                if (best.status != locate_status::rejected) {
+                    for (int k = 0; k < 12; ++k) {
+                        const Scalar mid = (lo + hi) / 2;
+                        const control_query<Scalar> m = m_space->query(at(mid), best.cell);
+                        if (m.status != locate_status::rejected && std::abs(standing_weight(m.blend) - before) <= allowed) {
+                            lo = mid;
+                            best = m;
+                        } else {
+                            hi = mid;
+                        }
+                    }
+                    q = best;
+                }
+            }
+        }
+        const Scalar tiny = Scalar(1e-6);
+        ctx.m_lagging = std::abs(q.point[0] - ungated[0]) > tiny || std::abs(q.point[1] - ungated[1]) > tiny ||
+                        std::abs(q.point[2] - ungated[2]) > tiny;
+    }
+
 public:
 
     // The pelvis's 6 DOFs and the carriers' DOFs (motion_library.hpp) from the pelvis world transform: the carriers
@@ -379,6 +502,8 @@ private:
     // carrier_position]: L = m_parent_inv * W - m_parent_inv_position.
     typename scalar_traits<Scalar>::quat m_parent_inv = scalar_traits<Scalar>::quat::Identity();
     typename scalar_traits<Scalar>::vec3 m_parent_inv_position = scalar_traits<Scalar>::vec3::Zero();
+    std::vector<char> m_is_standing;  // per sample: a standing sample (velocities (0, 0, 0))
+    bool m_has_standing = false;
     loco::foot_lock<Scalar> m_foot_lock;  // immutable once built; refers to *m_lib
     bool m_foot_lock_on = false;
     std::string m_foot_lock_error;
