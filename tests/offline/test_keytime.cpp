@@ -97,6 +97,7 @@ kt::builder_options keytime_walker_options() {
     kt::builder_options bo;
     bo.event_phases = keytime_analysed(plain->clip).phase;
     bo.max_warp_slope = 20;  // the fixture's shifts squeeze the walker's short last segment (after 0.97) hard
+    bo.derive_standing = false;  // the two walking samples only: their blend is what is tested
     return bo;
 }
 

@@ -261,6 +261,7 @@ TEST_CASE("harmonics K is a setting; all cycles give one sample each") {
     off::builder_options o;
     o.harmonics = 4;
     o.all_cycles = true;
+    o.derive_standing = false;  // the clip's cycles only (test_library_builder_standing.cpp covers the derived one)
     const built b = build_one({1.1, 0, 0}, "k4", o);
     CHECK(b.lib.harmonics() == 4);
     CHECK(b.lib.rows() == 9);
@@ -296,6 +297,7 @@ TEST_CASE("all cycles: every regular cycle is a sample, an irregular one is drop
     }
     off::builder_options opt;
     opt.all_cycles = true;
+    opt.derive_standing = false;  // the clip's cycles only
     off::library_builder<double> builder(opt);
     off::builder_clip in;
     in.name = "warped.bvh";

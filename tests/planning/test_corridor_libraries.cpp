@@ -198,7 +198,8 @@ namespace {
 void check_b_stops(const loco::motion_library<double>& lib, const std::string& name) {
     int standing = -1;
     for (std::size_t i = 0; i < lib.sample_count(); ++i)
-        if (lib.sample(i).v == 0 && lib.sample(i).omega == 0 && lib.sample(i).v_lateral == 0) standing = static_cast<int>(i);
+        if (std::abs(lib.sample(i).v) < 1e-3 && std::abs(lib.sample(i).omega) < 1e-3 && std::abs(lib.sample(i).v_lateral) < 1e-3)
+            standing = static_cast<int>(i);
     REQUIRE_MESSAGE(standing >= 0, name);
     auto cs = loco::control_space<double>::build(lib);
     REQUIRE(cs.ok());
@@ -249,12 +250,11 @@ TEST_CASE("corridor: on a library with a standing sample B stops, stands on the 
 
 TEST_CASE("corridor: on the real libraries B stops on the derived standing sample and starts again without a pop") {
     LOCO_REQUIRE_MOCAP(dir);
+    // Libraries with turning samples (CMU 07 walks straight only: B cannot make its turn to the stop).
     const std::vector<std::pair<const char*, std::string>> sets{{"CMU-16 (11)", dir + "/cmu16_retarget30"},
-                                                                {"CMU 07", dir + "/cmu_cgspeed"}};
+                                                                {"Bandai without walk-back (9)", dir + "/bandai"}};
     for (const auto& s : sets) {
-        std::vector<std::string> files;
-        for (const auto& f : bvh_files(s.second, ""))
-            if (s.second.find("cgspeed") == std::string::npos || f.find("/07_") != std::string::npos) files.push_back(f);
+        const std::vector<std::string> files = bvh_files(s.second, "walk-back");
         if (files.empty()) {
             MESSAGE("SKIPPED: no clips in " << s.second);
             continue;

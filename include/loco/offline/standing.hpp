@@ -320,11 +320,12 @@ result<standing_report> derive_standing_sample(motion_library_data<Scalar>& d, c
     Eigen::VectorXd e = residuals(pose);
     for (int it = 0; it < opt.iterations; ++it) {
         Eigen::MatrixXd J(static_cast<Eigen::Index>(E), static_cast<Eigen::Index>(U));
-        for (std::size_t k = 0; k < U; ++k) {
-            std::vector<double> p = pose;
-            const double h = 1e-6;
+        for (std::size_t k = 0; k < U; ++k) {  // central differences: the fit then moves with the data, not with
+            std::vector<double> p = pose, m = pose;  // the rounding of a one-sided difference
+            const double h = 1e-5;
             p[unknown[k]] += h;
-            J.col(static_cast<Eigen::Index>(k)) = (residuals(p) - e) / h;
+            m[unknown[k]] -= h;
+            J.col(static_cast<Eigen::Index>(k)) = (residuals(p) - residuals(m)) / (2 * h);
         }
         const Eigen::MatrixXd A = J.transpose() * J;
         const Eigen::VectorXd g = J.transpose() * e;

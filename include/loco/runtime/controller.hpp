@@ -20,8 +20,10 @@
 // offline/standing.hpp) are constant poses with both feet in contact; the control space's origin is such a vertex, so
 // a command of 0 blends into it and a walker at rest starts from it. The phase keeps running while standing (by dt /
 // T_d, T_d the standing sample's period, the slowest walk's for a derived one): the pose does not depend on it, and a
-// start takes the walk up at the phase reached. The standing weight w_s (sum of the standing samples' weights) is
-// gated by the registered phase u of the blend (registered events: left toe-off 0, right heel strike 0.05, right
+// start takes the walk up at the phase reached. Without the gate below (options.standing_rate = 0, the default) the
+// blend follows the filtered input: a stop blends the slowest walks into the standing pose as the speed falls. With
+// options.standing_rate > 0 the standing weight w_s (sum of the standing samples' weights) is gated by the registered
+// phase u of the blend (registered events: left toe-off 0, right heel strike 0.05, right
 // toe-off 0.5, left heel strike 0.55): while w_s rises (stopping) it may only change in the second half of each
 // swing (u in (0.25, 0.5) and (0.75, 1); gate max(0, -sin 4 pi u)): the swing foot comes down where the standing
 // pose puts it while the other stays planted; while it falls (starting) only early in each single support (u in
@@ -69,13 +71,16 @@ struct controller_options {
     input_filter_options<Scalar> filter;  // on by default
     bool fill_root_channels = false;      // also write the pelvis's and carriers' DOFs (costs an Euler decomposition)
     foot_lock_options<Scalar> foot_lock;  // foot_lock.enabled: hold stance feet with two-bone IK after each step
-    // Stopping and starting on a step (header comment "Standing"): the weight of the library's standing samples may
-    // change by at most standing_rate * gate(u) * dt per step, gate(u) in [0, 1] open in the second half of each
-    // swing while stopping and in the first half while starting. 0 turns the gate off (the blend follows the input).
-    Scalar standing_rate = Scalar(12);  // 1/s
+    // Stopping and starting on a step (header comment "Standing"): with standing_rate > 0 the weight of the library's
+    // standing samples changes by at most standing_rate * gate(u) * dt per step, gate(u) in [0, 1] open in the second
+    // half of each swing while stopping and early in each single support while starting. Off (0) by default: the gate
+    // holds the walker back by up to a cycle, which a path follower tuned to the input filter's lag does not expect
+    // (planning/path.hpp: the walker overshoots a stop, then corrects its heading by turning on the spot). 12 /s is
+    // the value measured in docs/runtime.md.
+    Scalar standing_rate = Scalar(0);
     // A change of the standing weight starts only once the filtered input's own standing weight is within this of
     // 1 (stopping) or 0 (starting), or has stopped changing (a slow walk held): the change then fits in one window.
-    Scalar standing_commit = Scalar(0.1);
+    Scalar standing_commit = Scalar(0.3);
 };
 
 // What one step did.
@@ -451,19 +456,18 @@ private:
                 };
                 Scalar lo = 0, hi = 1;
                 control_query<Scalar> best = m_space->query(p0, ctx.m_cell);
-                if (best.status != locate_status::rejected) {
-                    for (int k = 0; k < 12; ++k) {
-                        const Scalar mid = (lo + hi) / 2;
-                        const control_query<Scalar> m = m_space->query(at(mid), best.cell);
-                        if (m.status != locate_status::rejected && std::abs(standing_weight(m.blend) - before) <= allowed) {
-                            lo = mid;
-                            best = m;
-                        } else {
-                            hi = mid;
-                        }
+                if (best.status == locate_status::rejected) return;
+                for (int k = 0; k < 12; ++k) {
+                    const Scalar mid = (lo + hi) / 2;
+                    const control_query<Scalar> m = m_space->query(at(mid), best.cell);
+                    if (m.status != locate_status::rejected && std::abs(standing_weight(m.blend) - before) <= allowed) {
+                        lo = mid;
+                        best = m;
+                    } else {
+                        hi = mid;
                     }
-                    q = best;
                 }
+                q = best;
             }
         }
         const Scalar tiny = Scalar(1e-6);
