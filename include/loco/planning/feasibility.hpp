@@ -288,14 +288,16 @@ public:
 
     // The tightest turn (largest curvature |omega| / s, with `margin`) the library makes to the left (sign > 0) or
     // right (sign < 0) at a speed s in (0, max_speed] (at the lowest hull speed when the hull starts above max_speed),
-    // over the table's speeds: {curvature (1/m, >= 0), speed}; {0, -1} when it cannot turn that way.
-    std::pair<double, double> max_curvature(int sign, double max_speed, double margin = 0, bool any_lateral = false) const noexcept {
+    // over the table's speeds, and at least min_speed (a hull that reaches a standing sample at the origin turns
+    // at any curvature crawling): {curvature (1/m, >= 0), speed}; {0, -1} when it cannot turn that way.
+    std::pair<double, double> max_curvature(int sign, double max_speed, double margin = 0, bool any_lateral = false,
+                                            double min_speed = 0) const noexcept {
         std::pair<double, double> best{0.0, -1.0};
         const double cap = std::max(max_speed, m_speed.lo);
         const std::vector<interval>& tv = any_lateral ? m_turn_any : m_turn;
         for (std::size_t k = 0; k < tv.size(); ++k) {
             const double s = speed_at(k);
-            if (!(s > 1e-6) || s > cap + 1e-12 || tv[k].empty()) continue;
+            if (!(s > 1e-6) || s < min_speed || s > cap + 1e-12 || tv[k].empty()) continue;
             const interval w = tv[k].shrunk(margin);
             const double b = sign > 0 ? w.hi : -w.lo;
             if (b / s > best.first) best = {b / s, s};

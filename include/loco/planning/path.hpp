@@ -172,7 +172,8 @@ inline bool detour_geometry(double forward, double lateral, double r, double& al
 // Rewrites a segment list into one the library can make (offline):
 //   - an arc whose turn rate speed / radius is outside the library's turn interval at that speed (less `margin`) is
 //     walked slower, at the largest speed where it is feasible (same geometry), down to min_speed_fraction of its
-//     speed; below that it is widened to the tightest radius the library makes (max_curvature), keeping the corner
+//     speed; below that it is widened to the tightest radius the library makes (max_curvature, at no less than
+//     min_speed_fraction of its speed), keeping the corner
 //     where its entry and exit lines cross (the straights before and after it are shortened accordingly);
 //   - a side or diagonal step whose lateral speed the library cannot make holding the heading becomes a detour
 //     (turn, walk, turn: arc, straight, arc back to the heading) ending at the same place; its speed is the largest
@@ -221,10 +222,11 @@ inline std::vector<segment> feasible_segments(const std::vector<segment>& segs, 
                 // Wider: the tightest curvature the library makes, keeping the corner (the crossing of the arc's
                 // entry and exit tangents): the arc starts d = (R - r) tan(|angle| / 2) earlier on the straight
                 // before it and ends d further on, so the next straight (after any stops) is d shorter.
-                auto cap = table.max_curvature(sg > 0 ? 1 : -1, o.max_turn_speed_factor * s.speed, o.margin);
+                const double floor_speed = std::min(o.min_speed_fraction * s.speed, table.speed_range().hi);
+                auto cap = table.max_curvature(sg > 0 ? 1 : -1, o.max_turn_speed_factor * s.speed, o.margin, false, floor_speed);
                 bool wide_lateral = false;
                 if (crab) {
-                    const auto cap2 = table.max_curvature(sg > 0 ? 1 : -1, o.max_turn_speed_factor * s.speed, o.margin, true);
+                    const auto cap2 = table.max_curvature(sg > 0 ? 1 : -1, o.max_turn_speed_factor * s.speed, o.margin, true, floor_speed);
                     if (cap2.first > cap.first) {
                         cap = cap2;
                         wide_lateral = true;
