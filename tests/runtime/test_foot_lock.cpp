@@ -269,6 +269,153 @@ TEST_CASE_TEMPLATE("foot lock: an unreachable target releases the lock instead o
     CHECK_FALSE(relocked_in_stance);
 }
 
+TEST_CASE_TEMPLATE("foot lock: an anchor slightly out of reach raises the foot over it instead of releasing", Scalar, float,
+                   double) {
+    using vec3 = typename loco::scalar_traits<Scalar>::vec3;
+    loco::foot_lock_options<Scalar> fo;
+    fo.max_correction = Scalar(10);  // so that only reach and max_raise decide
+    quality_fixture<Scalar> fx({}, fo);
+    loco::controller_context<Scalar> ctx;
+    REQUIRE(fx.ctrl->resize(ctx));
+    loco::foot_lock_state<Scalar> fls;
+    std::vector<Scalar> ch(fx.lib.dof_count(), Scalar(0));
+    loco::root_transform<Scalar> root;
+    const Scalar dt = Scalar(1) / Scalar(60);
+    int side = -1;
+    for (int f = 0; f < 300 && side < 0; ++f) {
+        const auto rep = fx.ctrl->step(ctx, dt, {{Scalar(1), Scalar(0), Scalar(0)}}, loco::span<Scalar>(ch), root);
+        fx.lock->apply(fls, rep.blend, rep.phase, dt, root, loco::span<Scalar>(ch));
+        for (int s = 0; s < 2; ++s)
+            if (fls.feet[static_cast<std::size_t>(s)].mode == loco::foot_lock_mode::locked) side = s;
+    }
+    REQUIRE(side >= 0);
+    const auto su = static_cast<std::size_t>(side);
+    const auto rep = fx.ctrl->step(ctx, Scalar(0), {{Scalar(1), Scalar(0), Scalar(0)}}, loco::span<Scalar>(ch), root);
+    const Scalar c = std::cos(ctx.ground().theta), sn = std::sin(ctx.ground().theta);
+    const auto animated = fx.lock->foot_points(side, root, loco::span<const Scalar>(ch));
+    const Scalar l1 = (animated.knee - animated.hip).norm(), l2 = (animated.ankle - animated.knee).norm();
+    const double reach = static_cast<double>(fo.max_reach * (l1 + l2));
+    // The body pulled back by the first whole centimetre that puts the held ankle out of reach (computed here from
+    // the anchor and the animated points), plus one.
+    const loco::foot_lock_foot<Scalar> held = fls.feet[su];
+    double pull = -1, need = 0;
+    for (int cm = 1; cm < 60 && pull < 0; ++cm) {
+        loco::root_transform<Scalar> moved = root;
+        moved.position += vec3(Scalar(-0.01 * cm) * c, Scalar(-0.01 * cm) * sn, Scalar(0));
+        const auto p = fx.lock->foot_points(side, moved, loco::span<const Scalar>(ch));
+        const vec3& sp = held.toe_support ? p.toe : p.heel;
+        const double tx = static_cast<double>(p.ankle.x() + (held.anchor[0] - sp.x()) - p.hip.x());
+        const double ty = static_cast<double>(p.ankle.y() + (held.anchor[1] - sp.y()) - p.hip.y());
+        const double tz = static_cast<double>(p.ankle.z() - p.hip.z());
+        if (tx * tx + ty * ty + tz * tz > reach * reach) {
+            pull = 0.01 * (cm + 1);
+            const double hx = tx + 0.01 * static_cast<double>(c), hy = ty + 0.01 * static_cast<double>(sn);
+            need = -std::sqrt(reach * reach - (hx * hx + hy * hy)) - tz;  // the rise the next centimetre needs
+        }
+    }
+    REQUIRE(pull > 0);
+    REQUIRE(need > 0);
+    REQUIRE(need <= static_cast<double>(fo.max_raise));
+    root.position += vec3(static_cast<Scalar>(-pull) * c, static_cast<Scalar>(-pull) * sn, Scalar(0));
+    const auto before = fx.lock->foot_points(side, root, loco::span<const Scalar>(ch));
+    const auto lr = fx.lock->apply(fls, rep.blend, rep.phase, Scalar(0), root, loco::span<Scalar>(ch));
+    const auto after = fx.lock->foot_points(side, root, loco::span<const Scalar>(ch));
+    MESSAGE("pulled " << pull * 100 << " cm: the ankle rose " << static_cast<double>(after.ankle.z() - before.ankle.z()) * 1000
+                      << " mm (computed here " << need * 1000 << " mm)");
+    CHECK(lr.released[su] == loco::foot_lock_release::none);
+    CHECK(fls.feet[su].mode == loco::foot_lock_mode::locked);
+    // The support point still on its anchor horizontally, the ankle on the reach sphere, risen by what it needs.
+    const auto& sp = fls.feet[su].toe_support ? after.toe : after.heel;
+    CHECK(std::hypot(static_cast<double>(sp.x() - held.anchor[0]), static_cast<double>(sp.y() - held.anchor[1])) < 1e-4);
+    CHECK(static_cast<double>((after.ankle - after.hip).norm()) <= reach * (1 + 1e-5));
+    CHECK(static_cast<double>((after.ankle - after.hip).norm()) >= reach * (1 - 1e-4));
+    CHECK(static_cast<double>(after.ankle.z() - before.ankle.z()) == doctest::Approx(need).epsilon(0.05));
+    CHECK(static_cast<double>(lr.lift[su]) == doctest::Approx(static_cast<double>(after.ankle.z() - before.ankle.z())).epsilon(1e-3));
+    // The foot keeps its animated world orientation (it is lifted, not tipped).
+    CHECK(static_cast<double>(((after.toe - after.ankle) - (before.toe - before.ankle)).norm()) < 1e-5);
+}
+
+TEST_CASE_TEMPLATE("foot lock: the swing lift holds a fast low toe at the clearance and leaves a slow one alone", Scalar,
+                   float, double) {
+    loco::foot_lock_options<Scalar> fo;
+    fo.swing_clearance = Scalar(0.09);  // above the synthetic walker's toe through part of every swing
+    quality_fixture<Scalar> fx({}, fo);
+    const auto r = run_locked(fx, k_mixed, 11.0);
+    const double c = static_cast<double>(fo.swing_clearance), v0 = static_cast<double>(fo.swing_speed), dt = 1.0 / 60;
+    std::size_t fast_low = 0, slow_free = 0, partial = 0;
+    double worst_fast = 0, worst_slow = 0, worst_partial = 0, worst_floor = 0, worst_plan = 0, highest = 0;
+    for (int side = 0; side < 2; ++side) {
+        const auto s = static_cast<std::size_t>(side);
+        double floor = 0;
+        bool have_floor = false, in_lock = false;
+        for (std::size_t f = 1; f < r.on.size(); ++f) {
+            const auto p = points(fx, r, f, side, true), p0 = points(fx, r, f - 1, side, true);
+            const auto a = points(fx, r, f, side, false);
+            const auto& st = r.state[f].feet[s];
+            if (r.report[f].mode[s] == loco::foot_lock_mode::locked) {
+                // The stance level: the lowest toe joint of the locked stance frames (computed here from the pose;
+                // a new stance starts a new level).
+                if (r.report[f].stance[s]) {
+                    const double z = static_cast<double>(a.toe.z());
+                    floor = in_lock && r.report[f - 1].stance[s] ? std::min(floor, z) : z;
+                    in_lock = have_floor = true;
+                    worst_floor = std::max(worst_floor, std::abs(static_cast<double>(st.floor) - floor));
+                }
+                continue;
+            }
+            in_lock = false;
+            if (!have_floor || r.report[f].stance[s] || r.report[f].mode[s] != loco::foot_lock_mode::free) continue;
+            // A free swinging foot: the lift is vertical only, and follows the shown toe's speed.
+            worst_plan = std::max(worst_plan, hdist(p.toe, a.toe));
+            const double v = hdist(p.toe, p0.toe) / dt;
+            const double h = static_cast<double>(a.toe.z()) - floor, lifted = static_cast<double>(p.toe.z()) - floor;
+            highest = std::max(highest, lifted - h);
+            if (v >= 2 * v0 && h < c) {
+                ++fast_low;
+                worst_fast = std::max(worst_fast, std::abs(lifted - c));
+            } else if (v <= v0) {
+                ++slow_free;
+                worst_slow = std::max(worst_slow, std::abs(lifted - h));
+            } else if (h < c) {
+                ++partial;
+                const double x = (v - v0) / v0, w = x * x * (3 - 2 * x);
+                worst_partial = std::max(worst_partial, std::abs(lifted - (h + w * (c - h))));
+            }
+        }
+    }
+    MESSAGE(fast_low << " fast low frames (toe off the clearance by <= " << worst_fast * 1000 << " mm), " << partial
+                     << " partly lifted (off by " << worst_partial * 1000 << " mm), " << slow_free
+                     << " slow free frames (moved up " << worst_slow * 1000 << " mm); stance level off by " << worst_floor * 1000
+                     << " mm; horizontal toe change " << worst_plan * 1000 << " mm; largest lift " << highest * 100 << " cm");
+    CHECK(fast_low > 20);
+    CHECK(partial > 5);
+    CHECK(slow_free > 10);
+    CHECK(worst_fast < 1e-4);
+    CHECK(worst_partial < 1e-4);
+    CHECK(worst_slow < 1e-5);
+    CHECK(worst_floor < 1e-6);
+    CHECK(worst_plan < 1e-5);
+    CHECK(highest <= c + 1e-6);
+}
+
+TEST_CASE_TEMPLATE("foot lock: with swing_clearance 0 a swinging leg stays as animated", Scalar, float, double) {
+    loco::foot_lock_options<Scalar> fo;
+    fo.swing_clearance = Scalar(0);
+    quality_fixture<Scalar> fx({}, fo);
+    const auto r = run_locked(fx, k_mixed, 6.0);
+    std::size_t free_frames = 0, changed = 0;
+    for (std::size_t f = 0; f < r.on.size(); ++f)
+        for (std::size_t s = 0; s < 2; ++s) {
+            CHECK(r.report[f].lift[s] == Scalar(0));
+            if (r.report[f].mode[s] != loco::foot_lock_mode::free) continue;
+            ++free_frames;
+            const auto a = points(fx, r, f, static_cast<int>(s), false), p = points(fx, r, f, static_cast<int>(s), true);
+            changed += (a.ankle - p.ankle).norm() > Scalar(0) ? 1 : 0;
+        }
+    CHECK(free_frames > 100);
+    CHECK(changed == 0);
+}
+
 TEST_CASE_TEMPLATE("foot lock: bad input writes nothing; create() names what is missing", Scalar, float, double) {
     quality_fixture<Scalar> fx;
     loco::foot_lock_state<Scalar> fls;
@@ -731,11 +878,11 @@ TEST_CASE_TEMPLATE("foot lock: the lane-wise leg IK agrees with lock_leg_ik and 
     // One call on two legs; returns the bad mask's lanes and the per-leg deltas' worst difference.
     struct leg {
         vec3 hip, knee, ankle, toe;
-        Scalar d[2];
+        Scalar d[3] = {0, 0, 0};
         Scalar reach;
     };
     auto solve = [](const leg (&g)[2], bool (&bad)[2], double& worst, int& identical) {
-        V hip[3], knee[3], ank[3], toe[3], dx, dy, reach, len[7];
+        V hip[3], knee[3], ank[3], toe[3], dx, dy, dz, reach, len[7];
         loco::detail::two_bone_lengths<Scalar> ls[2];
         for (std::size_t s = 0; s < 2; ++s)
             ls[s] = loco::detail::two_bone_lengths<Scalar>::from_squares(loco::detail::dot3<Scalar>(g[s].knee - g[s].hip, g[s].knee - g[s].hip),
@@ -748,6 +895,7 @@ TEST_CASE_TEMPLATE("foot lock: the lane-wise leg IK agrees with lock_leg_ik and 
         }
         loco::detail::pair_load<Scalar>(dx, g[0].d[0], g[1].d[0]);
         loco::detail::pair_load<Scalar>(dy, g[0].d[1], g[1].d[1]);
+        loco::detail::pair_load<Scalar>(dz, g[0].d[2], g[1].d[2]);
         loco::detail::pair_load<Scalar>(reach, g[0].reach, g[1].reach);
         loco::detail::pair_load<Scalar>(len[0], ls[0].l1, ls[1].l1);
         loco::detail::pair_load<Scalar>(len[1], ls[0].l2, ls[1].l2);
@@ -759,7 +907,7 @@ TEST_CASE_TEMPLATE("foot lock: the lane-wise leg IK agrees with lock_leg_ik and 
         V D1[9], D2[9];
         loco::detail::pair_terms<Scalar> T2;
         loco::detail::pair_mask<Scalar> m;
-        loco::detail::lock_leg_ik_pair<Scalar>(m, hip, knee, ank, toe, dx, dy, reach, len, D1, T2);
+        loco::detail::lock_leg_ik_pair<Scalar>(m, hip, knee, ank, toe, dx, dy, dz, reach, len, D1, T2);
         loco::detail::pair_between_matrix<Scalar>(T2, D2);  // the knee delta as lock_leg_ik forms it
         for (std::size_t s = 0; s < 2; ++s) {
             bad[s] = m[s] != 0;
@@ -786,6 +934,7 @@ TEST_CASE_TEMPLATE("foot lock: the lane-wise leg IK agrees with lock_leg_ik and 
             x.toe = x.ankle + vec3(Scalar(0.15), 0, Scalar(-0.05)) + rnd(0.03);
             x.d[0] = static_cast<Scalar>(0.1 * u(rng));
             x.d[1] = static_cast<Scalar>(0.1 * u(rng));
+            x.d[2] = trial % 2 ? static_cast<Scalar>(0.03 * (1 + u(rng))) : Scalar(0);  // half of them lifted
             x.reach = Scalar(0.995) * ((x.knee - x.hip).norm() + (x.ankle - x.knee).norm());
         }
         bool bad[2];

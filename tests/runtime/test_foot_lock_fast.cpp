@@ -81,6 +81,7 @@ const std::vector<fast_walk_segment> k_fast_walk = {
 template <class Scalar>
 struct fast_vs_reference {
     std::size_t frames = 0, solved = 0, paired = 0, flips = 0, compared = 0;
+    std::size_t lifted = 0;    // leg-frames of a free foot raised by the swing clearance lift
     double worst_ratio = 0;    // max |fast - reference| / tol over the channels of solved legs
     double worst_abs = 0;      // rad
     double worst_anchor = 0;   // m
@@ -142,7 +143,7 @@ fast_vs_reference<Scalar> compare_paths(const Fixture& fx, double seconds) {
         bool same = true;
         for (std::size_t si = 0; si < 2; ++si)
             same = same && rf.mode[si] == rr.mode[si] && rf.released[si] == rr.released[si] && rf.stance[si] == rr.stance[si] &&
-                   sf.feet[si].toe_support == sr.feet[si].toe_support;
+                   sf.feet[si].toe_support == sr.feet[si].toe_support && (rf.lift[si] > 0) == (rr.lift[si] > 0);
         if (!same) {
             ++out.flips;  // a threshold met within round-off: both decisions are right
             st = sr;
@@ -159,8 +160,10 @@ fast_vs_reference<Scalar> compare_paths(const Fixture& fx, double seconds) {
         for (int side = 0; side < 2; ++side) {
             const auto s = static_cast<std::size_t>(side);
             const bool late = was_solved[s];
-            was_solved[s] = rr.mode[s] != loco::foot_lock_mode::free;
-            if (rr.mode[s] == loco::foot_lock_mode::free) {
+            const bool moved = rr.mode[s] != loco::foot_lock_mode::free || rr.lift[s] > 0;  // locked, fading or lifted
+            was_solved[s] = moved;
+            if (moved && rr.mode[s] == loco::foot_lock_mode::free) ++out.lifted;
+            if (!moved) {
                 for (int j : leg_joints[side])
                     for (int i = 0; i < 3; ++i) {
                         const auto dof = static_cast<std::size_t>(sk.rotation_dof(j, i));
@@ -255,7 +258,7 @@ struct fast_mocap_fixture {
 
 template <class Scalar>
 void check_paths(const fast_vs_reference<Scalar>& r, const std::string& what) {
-    MESSAGE(what << ": " << r.frames << " frames, " << r.solved << " leg-frames solved (" << r.paired
+    MESSAGE(what << ": " << r.frames << " frames, " << r.solved << " leg-frames solved (" << r.lifted << " lifted in swing, " << r.paired
                  << " frames side by side), " << r.flips << " decision flips; worst |fast - reference| " << r.worst_abs
                  << " rad = " << r.worst_ratio << " of the derived tolerance (" << r.min_tol << " to " << r.max_tol
                  << " rad); anchors " << r.worst_anchor << " m (bound " << r.worst_anchor_tol << "); wrong paths: one frame late "
@@ -284,6 +287,13 @@ TEST_CASE_TEMPLATE("foot lock: the fast path agrees with the scalar reference ov
 #if defined(LOCO_LANE_VECTORS)
     CHECK(r.paired > r.frames / 4);  // the paired path is exercised
 #endif
+    // A swing clearance above the walker's toe through part of every swing: lifted free legs on both paths.
+    loco::foot_lock_options<Scalar> fo;
+    fo.swing_clearance = Scalar(0.09);
+    loco_test::quality_fixture<Scalar> lifted({}, fo);
+    const auto rl = compare_paths<Scalar>(lifted, 50.0);
+    check_paths(rl, "synthetic, swing clearance 9 cm");
+    CHECK(rl.lifted > rl.frames / 10);
 }
 
 TEST_CASE_TEMPLATE("foot lock: the fast path agrees with the scalar reference over long walks (real clips)", Scalar, float,

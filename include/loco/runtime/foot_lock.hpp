@@ -30,19 +30,33 @@
 //              target is the animated ankle + d (its height is the animation's), the foot keeps its animated world
 //              orientation, so the ankle and the toe stay where they landed while the foot still rolls heel -> toe.
 //              Two-bone IK (skeleton/kinematics.hpp) places hip-knee-ankle with the knee in the plane of its animated
-//              bend (the natural way). When the support point changes (heel -> toe) the anchor is re-recorded so
+//              bend (the natural way); the pole is given at least detail::knee_forward() x the foot's length along
+//              the foot (toe - ankle), so that a straight or slightly backward-bent animated knee bends forwards and
+//              its plane does not flip between frames. When the support point changes (heel -> toe) the anchor is re-recorded so
 //              that d is continuous.
-//   release  = at the end of stance, or early when |d| > options.max_correction or the ankle target is farther from
-//              the hip than options.max_reach x (thigh + shin) (the leg would have to stretch beyond reach; the lock is
-//              released instead of hyper-extending, and not re-taken before the next stance). The last applied d then
+//   raise    = when the ankle target is farther from the hip than options.max_reach x (thigh + shin) (a trailing leg
+//              at heel-off), it is moved straight up onto that sphere: the foot stays over its anchor and leaves the
+//              ground early instead of sliding back, while the rise is at most options.max_raise.
+//   hold     = at the end of stance a lock whose support is the toe joint holds on while that toe is still below
+//              options.swing_clearance above its stance level, for at most options.release_time: the toe leaves
+//              the ground where it stood, not dragged by the release's fade.
+//   release  = at the end of stance (and of the hold), or early when |d| > options.max_correction or the ankle target is out of reach
+//              by more than the raise allows (the lock is released instead of hyper-extending the leg, and not
+//              re-taken before the next stance). The last applied correction (d and the rise) then
 //              fades out with a smoothstep over options.release_time seconds. A new lock taken while fading starts
 //              from the current (corrected) foot position, so the correction eases in from what is applied: no pop at
 //              lock or release. A target out of reach while fading is pulled back inside max_reach.
+//   lift     = a swinging foot (no stance) whose animated toe joint is h < options.swing_clearance above its last
+//              stance level (the lowest toe joint height of its last lock) is raised by w (swing_clearance - h), w the
+//              smoothstep of the toe's horizontal speed as shown from options.swing_speed to twice that: blends of
+//              clips lower the swing's toe clearance, and a toe that passes fast just above the floor reads as a
+//              skating foot. A slow toe (lift-off, landing) is left alone, so the lift is 0 where a lock starts or ends.
 //   channels = hip: R_parent^T R_thigh'; knee: R_thigh'^T R_shin'; ankle: R_shin'^T R_foot (animated world foot);
 //              each decomposed in the joint's own channel order, on the Euler solution and 2 pi branch closest to
 //              the animated values, so channel values never jump.
-// Computation: a free foot (most of the swing) costs the stance test only. A locked or fading foot computes its own
-// chain root -> ankle (not the whole skeleton). This header holds the state machine and the reference computation
+// Computation: a free foot costs the stance test only when the lift is off or has no stance level yet, or while the foot
+// is in a stance it may not lock. A locked, fading or swinging foot computes its own chain root -> ankle (not the
+// whole skeleton), and its IK when it is corrected or lifted. This header holds the state machine and the reference computation
 // (reference_forward, reference_solve: chain forward kinematics with std::sin/std::cos, two_bone_ik, Euler angles
 // with the C library's atan2/asin). Where lane vectors exist (g++ and clang, unless LOCO_NO_LANE_VECTORS:
 // detail/lane_vectors.hpp) apply() runs the fast path of detail/foot_lock_fast.hpp instead (polynomial sin, cos and
@@ -62,6 +76,7 @@
 #include <loco/core/span.hpp>
 #include <loco/runtime/blend.hpp>
 #include <loco/runtime/detail/foot_lock_fast.hpp>
+#include <loco/runtime/detail/foot_lock_ik.hpp>
 #include <loco/runtime/motion_library.hpp>
 #include <loco/runtime/root_motion.hpp>
 #include <loco/skeleton/kinematics.hpp>
@@ -92,6 +107,15 @@ struct foot_lock_options {
     // m, depth of the sole below the toe joint's centre (the ball of the foot; anatomically about 2 cm). Sets the
     // heel point's height; used only when the foot lock is created (heel_proxy_offset).
     Scalar sole_depth = Scalar(0.02);
+    // Swing clearance (the lift): m, how high above its last stance level a swinging toe joint is held while it moves
+    // fast; 0 turns the lift off. The lift raises the whole foot (its world orientation kept) by
+    // w (swing_clearance - h) when the animated toe is h < swing_clearance above that level, w = smoothstep of the
+    // toe's horizontal speed from swing_speed to 2 swing_speed: a toe rolling off or landing (slow) is left alone.
+    Scalar swing_clearance = Scalar(0.035);
+    Scalar swing_speed = Scalar(1);            // m/s, where the lift starts to act (full at twice this speed)
+    // m, how far the lock may raise a locked foot whose anchor is out of reach (the ankle target moved straight up
+    // onto the reach sphere, the foot held over its anchor); a foot that would need more is released (reach).
+    Scalar max_raise = Scalar(0.06);
 };
 
 enum class foot_lock_mode : std::uint8_t {
@@ -114,11 +138,16 @@ struct foot_lock_foot {
     bool blocked = false;      // released early during this stance: no new lock before the next one
     bool toe_support = false;  // the support point is the toe joint (else the heel point)
     Scalar anchor[3] = {0, 0, 0};   // world position of the support point while locked, m
-    Scalar offset[2] = {0, 0};      // horizontal correction d (world x, y), m
-    Scalar applied[2] = {0, 0};     // correction applied at the last frame, m
+    Scalar offset[3] = {0, 0, 0};   // correction d at the release (world x, y, z), m: what fades out
+    Scalar applied[3] = {0, 0, 0};  // correction applied at the last frame by the lock and its fade (no swing lift), m
     Scalar fade = 0;                // 1 while locked, smoothstep down to 0 while releasing
     Scalar release_elapsed = 0;     // s since the release
     foot_lock_release last_release = foot_lock_release::none;
+    bool floor_valid = false;       // `floor` holds the toe joint's level of a stance
+    bool toe_valid = false;         // `toe` holds the animated toe of the previous frame
+    Scalar floor = 0;               // world z of the toe joint in the last stance (its lowest while locked), m
+    Scalar hold_elapsed = 0;        // s the lock has held the toe since its stance ended
+    Scalar toe[2] = {0, 0};         // animated toe joint (world x, y) of the previous frame, m
 };
 
 // Per-agent state: fixed size, trivially copyable; reset() when the walker is teleported.
@@ -134,6 +163,7 @@ struct foot_lock_report {
     std::array<foot_lock_mode, 2> mode{{foot_lock_mode::free, foot_lock_mode::free}};
     std::array<bool, 2> stance{{false, false}};
     std::array<Scalar, 2> correction{{0, 0}};  // |applied horizontal correction|, m
+    std::array<Scalar, 2> lift{{0, 0}};        // swing clearance lift applied (vertical, m)
     std::array<foot_lock_release, 2> released{{foot_lock_release::none, foot_lock_release::none}};  // this frame
     bool applied = false;                      // false: nothing was done (bad input)
     bool paired = false;                       // this frame's IK ran both legs side by side (the fast path's lanes)
@@ -232,10 +262,13 @@ public:
         if (!(options.contact_threshold > Scalar(0) && options.contact_threshold <= Scalar(1)) ||
             !(options.release_time >= Scalar(0)) || !(options.max_correction > Scalar(0)) ||
             !(options.max_reach > Scalar(0) && options.max_reach <= Scalar(1)) || !(options.support_hysteresis >= Scalar(0)) ||
-            !(options.sole_depth >= Scalar(0) && options.sole_depth < Scalar(0.2)))
+            !(options.sole_depth >= Scalar(0) && options.sole_depth < Scalar(0.2)) ||
+            !(options.swing_clearance >= Scalar(0) && options.swing_clearance < Scalar(0.2)) || !(options.swing_speed > Scalar(0)) ||
+            !(options.max_raise >= Scalar(0)))
             return make_error(error_code::invalid_argument,
                               "foot lock: options out of range (contact_threshold in (0, 1], release_time >= 0, "
-                              "max_correction > 0, max_reach in (0, 1], support_hysteresis >= 0, sole_depth in [0, 0.2))");
+                              "max_correction > 0, max_reach in (0, 1], support_hysteresis >= 0, sole_depth in [0, 0.2), "
+                              "swing_clearance in [0, 0.2), swing_speed > 0, max_raise >= 0)");
         const semantic_map m = map ? *map : auto_semantic_map(s);
         foot_lock fl;
         fl.m_lib = &lib;
@@ -368,6 +401,7 @@ public:
             if (f.mode == foot_lock_mode::locked && !stance) start_release(f, foot_lock_release::stance_end);
             if (f.mode == foot_lock_mode::releasing) advance_release(f, dt, f.applied);
             f.stance = stance;
+            f.toe_valid = false;
         }
         st.started = true;
     }
@@ -503,16 +537,19 @@ private:
             if (!st.started) f.stance = stance;  // first frame: a foot already in stance locks where it is
             if (!stance) f.blocked = false;
             rep.stance[si] = stance;
-            if (f.mode == foot_lock_mode::free && (!stance || f.blocked)) {
-                f.stance = stance;  // nothing to do (most of the swing): the animated leg stays as it is
+            // A free foot: in stance and blocked, or swinging without the lift (off, or no stance level yet): nothing
+            // to do, the animated leg stays as it is.
+            if (f.mode == foot_lock_mode::free && (stance ? f.blocked : !(lift_on() && f.floor_valid))) {
+                f.stance = stance;
+                f.toe_valid = false;
                 rep.mode[si] = f.mode;
                 continue;
             }
             active[si] = 1;
         }
         if (!active[0] && !active[1]) return;
-        Scalar reach[2] = {0, 0}, d[2][2] = {{0, 0}, {0, 0}};
-        int solve[2] = {0, 0};  // the legs that end the frame locked or fading
+        Scalar reach[2] = {0, 0}, d[2][3] = {{0, 0, 0}, {0, 0, 0}};
+        int solve[2] = {0, 0};  // the legs that end the frame locked, fading or lifted
 #if defined(LOCO_LANE_VECTORS)
         if constexpr (Path != path_t::reference) {
             typename fast::leg_frame_type lf[2];
@@ -547,7 +584,7 @@ private:
     template <class Lengths>
     EIGEN_ALWAYS_INLINE bool lock_legs(foot_lock_state<Scalar>& st, const leg_points& p0, const leg_points& p1,
                                        const int (&active)[2], Scalar dt, foot_lock_report<Scalar>& rep,
-                                       Scalar (&reach)[2], Scalar (&d)[2][2], int (&solve)[2],
+                                       Scalar (&reach)[2], Scalar (&d)[2][3], int (&solve)[2],
                                        const Lengths& lengths) const noexcept {
         bool any_solve = false;
         for (std::size_t si = 0; si < 2; ++si) {
@@ -578,24 +615,29 @@ private:
             fr.p[si] = points(m_legs[si], ch, fr.R[si], fr.P[si]);
         }
     }
-    // The IK of the legs that solve: ankle target = animated ankle + (d_x, d_y, 0), pulled back within `reach` of the
+    // The IK of the legs that solve: ankle target = animated ankle + (d_x, d_y, d_z), pulled back within `reach` of the
     // hip; the knee in the plane of its animated bend (the pole: the knee's offset from the hip-ankle line, with the
     // foot's forward direction toe - ankle as a tie-breaker for a straight leg). New world rotations: thigh' =
     // D_hip R_thigh, shin' = D_knee D_hip R_shin, the foot's animated; the new local rotations' Euler angles nearest
     // the animated channels.
-    void reference_solve(const reference_frame& fr, const int (&solve)[2], const Scalar (&d)[2][2],
+    void reference_solve(const reference_frame& fr, const int (&solve)[2], const Scalar (&d)[2][3],
                          const Scalar (&reach)[2], Scalar* ch) const noexcept {
         for (std::size_t si = 0; si < 2; ++si) {
             if (!solve[si]) continue;
             const leg& L = m_legs[si];
             const leg_points& p = fr.p[si];
-            vec3 target(p.ankle.x() + d[si][0], p.ankle.y() + d[si][1], p.ankle.z());
+            vec3 target(p.ankle.x() + d[si][0], p.ankle.y() + d[si][1], p.ankle.z() + d[si][2]);
             const vec3 ht = target - p.hip;
             if (ht.norm() > reach[si]) target = p.hip + ht * (reach[si] / ht.norm());
             const vec3 axis = p.ankle - p.hip;
             vec3 pole = p.knee - p.hip;
             if (axis.squaredNorm() > Scalar(0)) pole -= axis * (axis.dot(pole) / axis.squaredNorm());
             pole += Scalar(1e-3) * (p.toe - p.ankle);
+            // At least detail::knee_forward() of the foot's length along the foot (a straight or backward-bent
+            // animated knee would let the bend plane flip).
+            const vec3 fw = p.toe - p.ankle;
+            const Scalar fk = pole.dot(fw), ff = fw.squaredNorm();
+            if (fk < detail::knee_forward<Scalar>() * ff) pole += fw * ((detail::knee_forward<Scalar>() * ff - fk) / ff);
             const two_bone_ik_result<Scalar> ik = two_bone_ik<Scalar>(p.hip, p.knee, p.ankle, target, pole);
             const mat3 hip_delta = ik.root_delta.toRotationMatrix();
             const mat3 knee_delta = ik.mid_delta.toRotationMatrix();
@@ -622,8 +664,15 @@ private:
         const bool stance = rep.stance[si];
         const Scalar sole = m_options.sole_depth;
         if (f.mode == foot_lock_mode::locked && !stance) {
-            start_release(f, foot_lock_release::stance_end);
-            rep.released[si] = foot_lock_release::stance_end;
+            // Toe-off: a toe joint that is the support and still below swing_clearance stays held for up to
+            // release_time after the stance ends, so that it leaves the ground where it stood.
+            f.hold_elapsed = f.stance ? Scalar(0) : f.hold_elapsed + dt;
+            const bool hold = lift_on() && f.toe_support && f.floor_valid && p.toe.z() - f.floor < m_options.swing_clearance &&
+                              f.hold_elapsed < m_options.release_time;
+            if (!hold) {
+                start_release(f, foot_lock_release::stance_end);
+                rep.released[si] = foot_lock_release::stance_end;
+            }
         }
         if (f.mode != foot_lock_mode::locked && stance && !f.blocked) {
             // Lock: the anchor is where the support point is now, with what is applied now (continuity).
@@ -638,8 +687,11 @@ private:
             f.fade = Scalar(1);
             f.last_release = foot_lock_release::none;
         }
-        d[0] = d[1] = Scalar(0);
+        d[0] = d[1] = d[2] = Scalar(0);
         if (f.mode == foot_lock_mode::locked) {
+            // The stance level of the toe joint (its animated height; the lock moves the foot horizontally only).
+            if (stance && (!f.floor_valid || !f.stance || p.toe.z() < f.floor)) f.floor = p.toe.z();
+            f.floor_valid = true;
             // Support point: switch with hysteresis, re-anchoring so that the correction stays continuous.
             const Scalar h = m_options.support_hysteresis;
             const bool to_toe = !f.toe_support && p.toe.z() - sole < p.heel.z() - h;
@@ -658,7 +710,21 @@ private:
             d[1] = f.anchor[1] - s.y();
             const vec3 target(p.ankle.x() + d[0], p.ankle.y() + d[1], p.ankle.z());
             const bool too_far = d[0] * d[0] + d[1] * d[1] > m_options.max_correction * m_options.max_correction;
-            const bool out_of_reach = (target - p.hip).squaredNorm() > reach * reach;
+            bool out_of_reach = (target - p.hip).squaredNorm() > reach * reach;
+            if (out_of_reach && !too_far) {
+                // Heel-off of a trailing leg that cannot reach its anchor: the ankle target rises straight up onto
+                // the sphere of radius `reach` about the hip (the foot stays over its anchor and leaves the ground
+                // early instead of sliding back), while that takes at most max_raise.
+                const Scalar hx = target.x() - p.hip.x(), hy = target.y() - p.hip.y();
+                const Scalar r2 = reach * reach - (hx * hx + hy * hy);
+                if (r2 > Scalar(0)) {
+                    const Scalar dz = (p.hip.z() - std::sqrt(r2)) - p.ankle.z();
+                    if (dz > Scalar(0) && dz <= m_options.max_raise) {
+                        d[2] = dz;
+                        out_of_reach = false;
+                    }
+                }
+            }
             if (too_far || out_of_reach) {
                 const foot_lock_release why = too_far ? foot_lock_release::max_correction : foot_lock_release::reach;
                 start_release(f, why);
@@ -668,10 +734,35 @@ private:
         if (f.mode == foot_lock_mode::releasing) advance_release(f, dt, d);
         f.applied[0] = d[0];
         f.applied[1] = d[1];
+        f.applied[2] = d[2];
+        if (!stance && lift_on() && f.floor_valid) {
+            const Scalar lift = swing_lift(f, p, d, dt);
+            if (lift > d[2]) d[2] = lift;
+        }
+        f.toe[0] = p.toe.x() + d[0];
+        f.toe[1] = p.toe.y() + d[1];
+        f.toe_valid = true;
         f.stance = stance;
         rep.mode[si] = f.mode;
         rep.correction[si] = std::sqrt(d[0] * d[0] + d[1] * d[1]);
-        return f.mode != foot_lock_mode::free;
+        rep.lift[si] = d[2];
+        return f.mode != foot_lock_mode::free || d[2] > Scalar(0);
+    }
+
+    bool lift_on() const noexcept { return m_options.swing_clearance > Scalar(0); }
+    // The swing clearance lift of a swinging foot (foot_lock_options::swing_clearance), m: w (c - h) for h < c, with h
+    // the animated toe joint's height above the stance level, w the smoothstep of its horizontal speed as shown (the
+    // animated toe moved by this frame's horizontal correction d, against the previous frame's) from swing_speed to
+    // 2 swing_speed; at most c. 0 without a previous frame.
+    Scalar swing_lift(const foot_lock_foot<Scalar>& f, const leg_points& p, const Scalar* d, Scalar dt) const noexcept {
+        const Scalar c = m_options.swing_clearance;
+        const Scalar h = p.toe.z() - f.floor;
+        if (!f.toe_valid || !(h < c) || !(dt > Scalar(0))) return Scalar(0);
+        const Scalar vx = (p.toe.x() + d[0]) - f.toe[0], vy = (p.toe.y() + d[1]) - f.toe[1];
+        const Scalar v = std::sqrt(vx * vx + vy * vy) / dt;
+        const Scalar w = detail::smoothstep01((v - m_options.swing_speed) / m_options.swing_speed);
+        const Scalar lift = w * (c - h);
+        return lift < c ? lift : c;
     }
 
     // A release fades on by dt (smoothstep over options.release_time); d = the correction still applied. The foot
@@ -682,10 +773,11 @@ private:
                                                    : Scalar(0);
         d[0] = f.offset[0] * f.fade;
         d[1] = f.offset[1] * f.fade;
+        d[2] = f.offset[2] * f.fade;
         if (!(f.fade > Scalar(0))) {
             f.mode = foot_lock_mode::free;
             f.fade = Scalar(0);
-            d[0] = d[1] = Scalar(0);
+            d[0] = d[1] = d[2] = Scalar(0);
         }
     }
 
@@ -693,6 +785,7 @@ private:
         f.mode = foot_lock_mode::releasing;
         f.offset[0] = f.applied[0];
         f.offset[1] = f.applied[1];
+        f.offset[2] = f.applied[2];
         f.fade = Scalar(1);
         f.release_elapsed = Scalar(0);
         f.last_release = why;

@@ -261,7 +261,7 @@ public:
         return paired;
     }
 
-    // The IK of the legs that solve (d: their horizontal corrections, reach: their ankle targets' limit from the
+    // The IK of the legs that solve (d: their ankle corrections x, y, z, reach: their ankle targets' limit from the
     // hip), their new local rotations of hip, knee and ankle (A^T B each) -> the atan2 arguments of their Euler
     // angles, one joint lane each (lane 2 joint + leg), with the animated angles (the first rows of the sin/cos
     // batch) as the branch reference, one batch for both legs; the new angles written to ch. Returns whether the IK
@@ -269,7 +269,7 @@ public:
     // forward kinematics).
     template <bool PairedFallback>
     EIGEN_ALWAYS_INLINE bool solve(leg_frame (&lf)[2], const batch& bt, const pair_frame& pf, bool paired,
-                                   const int (&solve)[2], const Scalar (&d)[2][2], const Scalar (&reach)[2],
+                                   const int (&solve)[2], const Scalar (&d)[2][3], const Scalar (&reach)[2],
                                    const lengths (&len)[2], Scalar* ch) const noexcept {
         constexpr std::size_t L8 = detail::euler_slot;
         const Scalar* ang = bt.ang;
@@ -597,7 +597,7 @@ private:
             w.p = points(L, ch, w.R, w.P);
         }
     }
-    EIGEN_DONT_INLINE void solve_legs(const leg_frame* lf, const Scalar (&d)[2][2], const Scalar (&reach)[2],
+    EIGEN_DONT_INLINE void solve_legs(const leg_frame* lf, const Scalar (&d)[2][3], const Scalar (&reach)[2],
                                       const detail::two_bone_lengths<Scalar> (&len)[2], const Scalar* ang,
                                       const Scalar* sn, const Scalar* cs, Scalar* out) const noexcept {
         constexpr std::size_t L8 = detail::euler_slot;
@@ -772,7 +772,7 @@ private:
     // Returns false, having written nothing that is used, when a solving leg meets a degenerate case of
     // place_two_bone (no bend plane) or rotation_between (opposite directions): the caller then takes the per-leg
     // path. (build() admitted the pair only with bone lengths above place_two_bone's tolerance.)
-    EIGEN_ALWAYS_INLINE bool pair_solve(const pair_frame& w, const Scalar (&d)[2][2], const Scalar (&reach)[2],
+    EIGEN_ALWAYS_INLINE bool pair_solve(const pair_frame& w, const Scalar (&d)[2][3], const Scalar (&reach)[2],
                                         const bool (&solve)[2], detail::pair_euler_args<Scalar>& e) const noexcept {
         // (The rotations are loaded where they are used, not all at once: 36 pairs would not stay in registers.)
         pv hip[3], knee[3], ank[3], toe[3];
@@ -782,16 +782,18 @@ private:
             w.pos(ank[i], 2, i);
             w.pos(toe[i], 3, i);
         }
-        pv dx, dy, rch, lens[7];
+        pv dx, dy, dz, rch, lens[7];
         // Float: d with a load per entry. The state machine has just written them one by one; one 16-byte load over
         // the four could not take their values from those stores and would wait for them to reach the cache. Double's
         // pairs are 16 bytes apart: plain loads.
         if constexpr (sizeof(Scalar) == sizeof(float)) {
             detail::pair_load<Scalar>(dx, detail::separate_load(d[0][0]), detail::separate_load(d[1][0]));
             detail::pair_load<Scalar>(dy, detail::separate_load(d[0][1]), detail::separate_load(d[1][1]));
+            detail::pair_load<Scalar>(dz, detail::separate_load(d[0][2]), detail::separate_load(d[1][2]));
         } else {
             detail::pair_load<Scalar>(dx, d[0][0], d[1][0]);
             detail::pair_load<Scalar>(dy, d[0][1], d[1][1]);
+            detail::pair_load<Scalar>(dz, d[0][2], d[1][2]);
         }
         detail::pair_load<Scalar>(rch, reach[0], reach[1]);
         for (std::size_t i = 0; i < 7; ++i) detail::pair_load_full<Scalar>(lens[i], m_pair_len[i]);
@@ -800,7 +802,7 @@ private:
         pv D1[9];
         detail::pair_terms<Scalar> T2;
         pmask bad;
-        detail::lock_leg_ik_pair<Scalar>(bad, hip, knee, ank, toe, dx, dy, rch, lens, D1, T2);
+        detail::lock_leg_ik_pair<Scalar>(bad, hip, knee, ank, toe, dx, dy, dz, rch, lens, D1, T2);
         if (detail::pair_any<Scalar>(bad & live)) return false;
         // leg_euler_args.
 #if defined(__clang__) || __GNUC__ >= 12

@@ -9,6 +9,17 @@
 #include <loco/runtime/detail/lane_vectors.hpp>
 #include <loco/skeleton/kinematics.hpp>
 
+namespace loco {
+namespace detail {
+// The least forward component of the foot lock's IK pole along the foot (toe - ankle), as a fraction of the foot's
+// length: the reference (foot_lock.hpp) and lock_leg_ik add what is missing along the foot.
+template <class Scalar>
+constexpr Scalar knee_forward() noexcept {
+    return Scalar(0.1);
+}
+}  // namespace detail
+}  // namespace loco
+
 #if defined(LOCO_LANE_VECTORS)
 
 #include <Eigen/Core>
@@ -186,7 +197,7 @@ two_bone_rotations<Scalar> two_bone_ik_rotations(const Eigen::Matrix<Scalar, 3, 
                                          two_bone_lengths<Scalar>::from_squares((b - a).squaredNorm(), (c - b).squaredNorm()));
 }
 
-// The foot lock's IK of one leg: ankle target = animated ankle + (d_x, d_y, 0), pulled back
+// The foot lock's IK of one leg: ankle target = animated ankle + (d_x, d_y, d_z), pulled back
 // within `reach` of the hip; the knee stays in the plane of its animated bend (the pole: the knee's offset from the
 // hip-ankle line, with the foot's forward direction toe - ankle as a tie-breaker for a straight leg).
 template <class Scalar>
@@ -196,7 +207,7 @@ EIGEN_ALWAYS_INLINE two_bone_rotations<Scalar> lock_leg_ik(const Eigen::Matrix<S
                                                            const Eigen::Matrix<Scalar, 3, 1>& toe, const Scalar* d,
                                                            Scalar reach, const two_bone_lengths<Scalar>& len) noexcept {
     using vec3 = Eigen::Matrix<Scalar, 3, 1>;
-    vec3 target(ankle.x() + d[0], ankle.y() + d[1], ankle.z());
+    vec3 target(ankle.x() + d[0], ankle.y() + d[1], ankle.z() + d[2]);
     const vec3 ht = target - hip;
     const Scalar htn2 = dot3(ht, ht);
     if (htn2 > reach * reach) {
@@ -208,6 +219,11 @@ EIGEN_ALWAYS_INLINE two_bone_rotations<Scalar> lock_leg_ik(const Eigen::Matrix<S
     vec3 pole = knee - hip;
     if (an2 > Scalar(0)) pole -= axis * (dot3(axis, pole) / an2);
     pole += Scalar(1e-3) * (toe - ankle);
+    // A knee (nearly) straight or bent backwards in the animation would set the bend plane by a few millimetres and
+    // let it flip between frames: the pole is given at least knee_forward |f| along the foot's direction f.
+    const vec3 f = toe - ankle;
+    const Scalar fk = dot3(pole, f), ff = dot3(f, f);
+    if (fk < knee_forward<Scalar>() * ff) pole += f * ((knee_forward<Scalar>() * ff - fk) / ff);
     return two_bone_ik_rotations<Scalar>(hip, knee, ankle, target, pole, len);
 }
 
@@ -283,13 +299,13 @@ EIGEN_ALWAYS_INLINE void pair_between_apply(const pair_terms<Scalar>& t, const p
 template <class Scalar>
 EIGEN_ALWAYS_INLINE void lock_leg_ik_pair(pair_mask<Scalar>& bad, const pair_v<Scalar>* hip, const pair_v<Scalar>* knee,
                                           const pair_v<Scalar>* ank, const pair_v<Scalar>* toe, const pair_v<Scalar>& dx,
-                                          const pair_v<Scalar>& dy, const pair_v<Scalar>& reach,
+                                          const pair_v<Scalar>& dy, const pair_v<Scalar>& dz, const pair_v<Scalar>& reach,
                                           const pair_v<Scalar> (&len)[7], pair_v<Scalar>* D1, pair_terms<Scalar>& T2) noexcept {
     using V = pair_v<Scalar>;
     using M = pair_mask<Scalar>;
     const V &l1 = len[0], &l2 = len[1], &l1s = len[2], &l2s = len[3], &dmin = len[4];
     // The target within reach, the pole.
-    V tg[3] = {ank[0] + dx, ank[1] + dy, ank[2]};
+    V tg[3] = {ank[0] + dx, ank[1] + dy, ank[2] + dz};
     V ht[3];
     for (std::size_t i = 0; i < 3; ++i) ht[i] = tg[i] - hip[i];
     V htn2;
@@ -321,6 +337,20 @@ EIGEN_ALWAYS_INLINE void lock_leg_ik_pair(pair_mask<Scalar>& bad, const pair_v<S
     for (std::size_t i = 0; i < 3; ++i) {
         pole[i] = has_axis ? pole[i] - axis[i] * q : pole[i];
         pole[i] += Scalar(1e-3) * (toe[i] - ank[i]);
+    }
+    {
+        // The pole's least forward component along the foot (lock_leg_ik).
+        V fv[3];
+        for (std::size_t i = 0; i < 3; ++i) fv[i] = toe[i] - ank[i];
+        V fk, ff;
+        pair_dot<Scalar>(fk, pole, fv);
+        pair_dot<Scalar>(ff, fv, fv);
+        const V want = knee_forward<Scalar>() * ff;
+        const M low = fk < want;
+        if (pair_any<Scalar>(low)) {
+            const V add = (want - fk) / ff;
+            for (std::size_t i = 0; i < 3; ++i) pole[i] = low ? pole[i] + fv[i] * add : pole[i];
+        }
     }
     // two_bone_ik_rotations: place_two_bone, then the two deltas.
     V u1[3];
