@@ -274,6 +274,7 @@ TEST_CASE_TEMPLATE("foot lock: an anchor slightly out of reach raises the foot o
     using vec3 = typename loco::scalar_traits<Scalar>::vec3;
     loco::foot_lock_options<Scalar> fo;
     fo.max_correction = Scalar(10);  // so that only reach and max_raise decide
+    fo.raise_reach = Scalar(1);
     quality_fixture<Scalar> fx({}, fo);
     loco::controller_context<Scalar> ctx;
     REQUIRE(fx.ctrl->resize(ctx));
@@ -317,6 +318,7 @@ TEST_CASE_TEMPLATE("foot lock: an anchor slightly out of reach raises the foot o
     REQUIRE(need > 0);
     REQUIRE(need <= static_cast<double>(fo.max_raise));
     root.position += vec3(static_cast<Scalar>(-pull) * c, static_cast<Scalar>(-pull) * sn, Scalar(0));
+    const std::vector<Scalar> unlocked = ch;
     const auto before = fx.lock->foot_points(side, root, loco::span<const Scalar>(ch));
     const auto lr = fx.lock->apply(fls, rep.blend, rep.phase, Scalar(0), root, loco::span<Scalar>(ch));
     const auto after = fx.lock->foot_points(side, root, loco::span<const Scalar>(ch));
@@ -333,6 +335,18 @@ TEST_CASE_TEMPLATE("foot lock: an anchor slightly out of reach raises the foot o
     CHECK(static_cast<double>(lr.lift[su]) == doctest::Approx(static_cast<double>(after.ankle.z() - before.ankle.z())).epsilon(1e-3));
     // The foot keeps its animated world orientation (it is lifted, not tipped).
     CHECK(static_cast<double>(((after.toe - after.ankle) - (before.toe - before.ankle)).norm()) < 1e-5);
+    // The same frame from the same state with raise_reach 0 (no horizontal distance allowed): released.
+    loco::foot_lock_options<Scalar> no_raise = fo;
+    no_raise.raise_reach = Scalar(0);
+    auto strict = loco::foot_lock<Scalar>::create(fx.lib, no_raise);
+    REQUIRE(strict.ok());
+    loco::foot_lock_state<Scalar> st2;
+    st2.feet[su] = held;
+    st2.feet[1 - su] = fls.feet[1 - su];
+    st2.started = true;
+    std::vector<Scalar> ch2 = unlocked;
+    const auto lr2 = strict->apply(st2, rep.blend, rep.phase, Scalar(0), root, loco::span<Scalar>(ch2));
+    CHECK(lr2.released[su] == loco::foot_lock_release::reach);
 }
 
 TEST_CASE_TEMPLATE("foot lock: the swing lift holds a fast low toe at the clearance and leaves a slow one alone", Scalar,
@@ -348,8 +362,7 @@ TEST_CASE_TEMPLATE("foot lock: the swing lift holds a fast low toe at the cleara
         const auto s = static_cast<std::size_t>(side);
         double floor = 0;
         bool have_floor = false, in_lock = false;
-        for (std::size_t f = 1; f < r.on.size(); ++f) {
-            const auto p = points(fx, r, f, side, true), p0 = points(fx, r, f - 1, side, true);
+        for (std::size_t f = 0; f < r.on.size(); ++f) {
             const auto a = points(fx, r, f, side, false);
             const auto& st = r.state[f].feet[s];
             if (r.report[f].mode[s] == loco::foot_lock_mode::locked) {
@@ -357,14 +370,18 @@ TEST_CASE_TEMPLATE("foot lock: the swing lift holds a fast low toe at the cleara
                 // a new stance starts a new level).
                 if (r.report[f].stance[s]) {
                     const double z = static_cast<double>(a.toe.z());
-                    floor = in_lock && r.report[f - 1].stance[s] ? std::min(floor, z) : z;
+                    floor = in_lock && f > 0 && r.report[f - 1].stance[s] ? std::min(floor, z) : z;
                     in_lock = have_floor = true;
                     worst_floor = std::max(worst_floor, std::abs(static_cast<double>(st.floor) - floor));
                 }
                 continue;
             }
             in_lock = false;
-            if (!have_floor || r.report[f].stance[s] || r.report[f].mode[s] != loco::foot_lock_mode::free) continue;
+            // A free swinging foot after a free swinging frame (its toe as shown is then the animated one).
+            if (!have_floor || f == 0 || r.report[f].stance[s] || r.report[f].mode[s] != loco::foot_lock_mode::free ||
+                r.report[f - 1].stance[s] || r.report[f - 1].mode[s] != loco::foot_lock_mode::free)
+                continue;
+            const auto p = points(fx, r, f, side, true), p0 = points(fx, r, f - 1, side, true);
             // A free swinging foot: the lift is vertical only, and follows the shown toe's speed.
             worst_plan = std::max(worst_plan, hdist(p.toe, a.toe));
             const double v = hdist(p.toe, p0.toe) / dt;

@@ -36,13 +36,15 @@
 //              that d is continuous.
 //   raise    = when the ankle target is farther from the hip than options.max_reach x (thigh + shin) (a trailing leg
 //              at heel-off), it is moved straight up onto that sphere: the foot stays over its anchor and leaves the
-//              ground early instead of sliding back, while the rise is at most options.max_raise.
+//              ground early instead of sliding back, while the rise is at most options.max_raise and the target is
+//              at most options.raise_reach x (thigh + shin) from the hip horizontally.
 //   hold     = at the end of stance a lock whose support is the toe joint holds on while that toe is still below
 //              options.swing_clearance above its stance level, for at most options.release_time: the toe leaves
 //              the ground where it stood, not dragged by the release's fade.
 //   release  = at the end of stance (and of the hold), or early when |d| > options.max_correction or the ankle target is out of reach
 //              by more than the raise allows (the lock is released instead of hyper-extending the leg, and not
-//              re-taken before the next stance). The last applied correction (d and the rise) then
+//              re-taken before the next stance; a foot released while raised keeps its rise until the stance
+//              ends, so that it does not land twice). The last applied correction (d and the rise) then
 //              fades out with a smoothstep over options.release_time seconds. A new lock taken while fading starts
 //              from the current (corrected) foot position, so the correction eases in from what is applied: no pop at
 //              lock or release. A target out of reach while fading is pulled back inside max_reach.
@@ -116,6 +118,9 @@ struct foot_lock_options {
     // m, how far the lock may raise a locked foot whose anchor is out of reach (the ankle target moved straight up
     // onto the reach sphere, the foot held over its anchor); a foot that would need more is released (reach).
     Scalar max_raise = Scalar(0.06);
+    // Fraction of thigh + shin the ankle target may be from the hip horizontally for the raise to hold the foot;
+    // farther, the lock is released (a raised foot far behind the hip would overstretch the stride).
+    Scalar raise_reach = Scalar(0.53);
 };
 
 enum class foot_lock_mode : std::uint8_t {
@@ -147,6 +152,7 @@ struct foot_lock_foot {
     bool toe_valid = false;         // `toe` holds the animated toe of the previous frame
     Scalar floor = 0;               // world z of the toe joint in the last stance (its lowest while locked), m
     Scalar hold_elapsed = 0;        // s the lock has held the toe since its stance ended
+    bool raised = false;            // released early while raised: the rise is kept until the stance ends
     Scalar toe[2] = {0, 0};         // animated toe joint (world x, y) of the previous frame, m
 };
 
@@ -264,11 +270,12 @@ public:
             !(options.max_reach > Scalar(0) && options.max_reach <= Scalar(1)) || !(options.support_hysteresis >= Scalar(0)) ||
             !(options.sole_depth >= Scalar(0) && options.sole_depth < Scalar(0.2)) ||
             !(options.swing_clearance >= Scalar(0) && options.swing_clearance < Scalar(0.2)) || !(options.swing_speed > Scalar(0)) ||
-            !(options.max_raise >= Scalar(0)))
+            !(options.max_raise >= Scalar(0)) ||
+            !(options.raise_reach >= Scalar(0) && options.raise_reach <= Scalar(1)))
             return make_error(error_code::invalid_argument,
                               "foot lock: options out of range (contact_threshold in (0, 1], release_time >= 0, "
                               "max_correction > 0, max_reach in (0, 1], support_hysteresis >= 0, sole_depth in [0, 0.2), "
-                              "swing_clearance in [0, 0.2), swing_speed > 0, max_raise >= 0)");
+                              "swing_clearance in [0, 0.2), swing_speed > 0, max_raise >= 0, raise_reach in [0, 1])");
         const semantic_map m = map ? *map : auto_semantic_map(s);
         foot_lock fl;
         fl.m_lib = &lib;
@@ -398,6 +405,7 @@ public:
             foot_lock_foot<Scalar>& f = st.feet[si];
             const bool stance = stance_now[si];
             if (!stance) f.blocked = false;
+            if (f.mode == foot_lock_mode::releasing && f.raised && !stance) end_raised(f);
             if (f.mode == foot_lock_mode::locked && !stance) start_release(f, foot_lock_release::stance_end);
             if (f.mode == foot_lock_mode::releasing) advance_release(f, dt, f.applied);
             f.stance = stance;
@@ -663,6 +671,7 @@ private:
                       foot_lock_report<Scalar>& rep, std::size_t si, Scalar* d) const noexcept {
         const bool stance = rep.stance[si];
         const Scalar sole = m_options.sole_depth;
+        if (f.mode == foot_lock_mode::releasing && f.raised && !stance) end_raised(f);
         if (f.mode == foot_lock_mode::locked && !stance) {
             // Toe-off: a toe joint that is the support and still below swing_clearance stays held for up to
             // release_time after the stance ends, so that it leaves the ground where it stood.
@@ -716,8 +725,9 @@ private:
                 // the sphere of radius `reach` about the hip (the foot stays over its anchor and leaves the ground
                 // early instead of sliding back), while that takes at most max_raise.
                 const Scalar hx = target.x() - p.hip.x(), hy = target.y() - p.hip.y();
-                const Scalar r2 = reach * reach - (hx * hx + hy * hy);
-                if (r2 > Scalar(0)) {
+                const Scalar h2 = hx * hx + hy * hy, r2 = reach * reach - h2;
+                const Scalar hr = m_options.raise_reach * reach / m_options.max_reach;  // x (thigh + shin)
+                if (r2 > Scalar(0) && h2 <= hr * hr) {
                     const Scalar dz = (p.hip.z() - std::sqrt(r2)) - p.ankle.z();
                     if (dz > Scalar(0) && dz <= m_options.max_raise) {
                         d[2] = dz;
@@ -773,12 +783,24 @@ private:
                                                    : Scalar(0);
         d[0] = f.offset[0] * f.fade;
         d[1] = f.offset[1] * f.fade;
-        d[2] = f.offset[2] * f.fade;
+        d[2] = f.raised ? f.offset[2] : f.offset[2] * f.fade;
         if (!(f.fade > Scalar(0))) {
-            f.mode = foot_lock_mode::free;
             f.fade = Scalar(0);
-            d[0] = d[1] = d[2] = Scalar(0);
+            d[0] = d[1] = Scalar(0);
+            if (!f.raised) {
+                f.mode = foot_lock_mode::free;
+                d[2] = Scalar(0);
+            }
         }
+    }
+    // The end of the stance of a raised foot released early (`raised`): its rise, kept so far, fades from here on
+    // with what is left of its horizontal correction.
+    void end_raised(foot_lock_foot<Scalar>& f) const noexcept {
+        f.raised = false;
+        f.offset[0] *= f.fade;
+        f.offset[1] *= f.fade;
+        f.fade = Scalar(1);
+        f.release_elapsed = Scalar(0);
     }
 
     void start_release(foot_lock_foot<Scalar>& f, foot_lock_release why) const noexcept {
@@ -790,6 +812,9 @@ private:
         f.release_elapsed = Scalar(0);
         f.last_release = why;
         if (why != foot_lock_release::stance_end) f.blocked = true;
+        // A raised foot released during its stance stays up until the stance ends (lowered now, it would land a
+        // second time in the same stance).
+        f.raised = why != foot_lock_release::stance_end && f.offset[2] > Scalar(0);
     }
 
 
