@@ -18,6 +18,7 @@
 #include <doctest/doctest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <dirent.h>
 #include <memory>
@@ -168,12 +169,18 @@ std::vector<std::string> bw_files(const std::string& dir, const char* exclude = 
 }
 
 // Runs every case on a library; `expect_fail` names the cases known not to walk there (docs/quality.md). Each case
-// must walk, or fail exactly when it is listed.
+// must walk, or fail exactly when it is listed; the command 0 on a library with a standing sample (velocities within
+// 1e-3 of 0, as the controller tells them) must stand instead.
 void bw_check_library(const std::string& label, const loco::motion_library<double>& lib, const bw_off::raw_baseline& base,
                       const std::vector<std::string>& expect_fail) {
     loco::control_space_options<double> so;
     bool backward = false;
-    for (std::size_t i = 0; i < lib.sample_count(); ++i) backward = backward || lib.sample(i).backward;
+    bool stands = false;
+    for (std::size_t i = 0; i < lib.sample_count(); ++i) {
+        const auto& sm = lib.sample(i);
+        backward = backward || sm.backward;
+        stands = stands || (std::abs(sm.v) < 1e-3 && std::abs(sm.omega) < 1e-3 && std::abs(sm.v_lateral) < 1e-3);
+    }
     if (backward) so.parametrization = loco::control_parametrization::signed_forward;
     auto space = loco::control_space<double>::build(lib, so);
     REQUIRE_MESSAGE(space.ok(), space.err().to_string());
@@ -184,8 +191,14 @@ void bw_check_library(const std::string& label, const loco::motion_library<doubl
     for (const bw_case& c : k_bw_cases) {
         if (c.backward_only && !backward) continue;
         const bw_outcome o = bw_run(lib, *space, *ctrl, base, c);
-        const bool listed = std::find(expect_fail.begin(), expect_fail.end(), std::string(c.name)) != expect_fail.end();
+        const bool stop = c.v == 0 && c.omega == 0 && c.v_lateral == 0;
         const std::string what = label + ", " + c.name + ": ";
+        if (stop && stands) {
+            MESSAGE(what << (o.walks ? "WALKS" : "stands") << " (a stop on a library that stands); " << o.text);
+            CHECK_MESSAGE(!o.walks, what << "a stop walks on a library with a standing sample");
+            continue;
+        }
+        const bool listed = std::find(expect_fail.begin(), expect_fail.end(), std::string(c.name)) != expect_fail.end();
         const std::string verdict = std::string(o.walks ? "walks" : "DOES NOT WALK") + (listed ? " (listed)" : "");
         MESSAGE(what << verdict << "; " << o.text);
         CHECK_MESSAGE(o.walks != listed, what << std::string(listed ? "listed as not walking, but walks" : "does not walk"));
@@ -232,17 +245,16 @@ TEST_CASE("blends stay walks: the real libraries") {
     std::vector<std::string> diagonals;
     for (const auto& f : bw_files(dir + "/bandai"))
         if (f.find("walk-left") != std::string::npos || f.find("walk-right") != std::string::npos) diagonals.push_back(f);
-    // The listed cases (docs/quality.md, "Blends that do not walk"): on Bandai the side steps lie in cells that join
-    // the backward walk to the diagonal steps (a blend of opposite gaits); on Bandai normal every slow command is
-    // projected onto the face of the stop-and-pivot cycles that end turn-right_normal_004 (and their mirrors), which
-    // do not walk even alone.
+    // The listed cases (docs/quality.md, "Blends that do not walk"): on the diagonal-steps-only library the slow left
+    // side step and the slow turn blend three quarters of the standing sample with one diagonal step; on Bandai
+    // normal the turns on the spot lie far outside the hull and project next to the standing vertex.
     const std::vector<real_set> sets = {
-        {"Bandai (10 clips)", bw_files(dir + "/bandai"), {"side step left 0.3", "side step right 0.3"}},
+        {"Bandai (10 clips)", bw_files(dir + "/bandai"), {}},
         {"Bandai without walk-back (9 clips)", bw_files(dir + "/bandai", "walk-back"), {}},
-        {"Bandai diagonal steps only (4 clips)", diagonals, {}},
+        {"Bandai diagonal steps only (4 clips)", diagonals,
+         {"side step left 0.3", "turns on the spot left/right: 0.25 left"}},
         {"Bandai normal (42 clips)", bw_files(dir + "/bandai_normal"),
-         {"side step left 0.3", "side step right 0.3", "side steps left/right: 0.1 left", "turn on the spot left 0.5",
-          "turn on the spot right 0.5", "turns on the spot left/right: 0.25 left"}},
+         {"turn on the spot left 0.5", "turn on the spot right 0.5", "turns on the spot left/right: 0.25 left"}},
         {"CMU 16", bw_files(dir + "/cmu16_retarget30"), {}},
         {"CMU 07", bw_files(dir + "/cmu_cgspeed", "16_"), {}},
     };
