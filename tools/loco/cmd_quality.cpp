@@ -110,15 +110,10 @@ loco_cli::json_object motion_json(const measured& x, const char* kind, const cha
     o.add("pop_frames", static_cast<unsigned long>(m.pops.frames)).add("max_turn_deg", m.pops.max_turn_deg).add(
         "max_turn_joint", m.pops.worst_joint).add("max_turn_frame", static_cast<unsigned long>(m.pops.worst_frame));
     if (m.tracked) {
-        std::size_t passed = 0, inside = 0;
-        for (const auto& c : m.tracking)
-            if (c.inside_hull) {
-                ++inside;
-                passed += off::tracked_cycle_passes(c) ? 1 : 0;
-            }
+        const off::tracking_tally t = off::tally_tracking(m);
         const auto w = worst_error(m);
-        o.add("tracked_cycles", static_cast<unsigned long>(m.tracking.size())).add("tracked_inside", static_cast<unsigned long>(inside)).add(
-            "tracked_passed", static_cast<unsigned long>(passed));
+        o.add("tracked_cycles", static_cast<unsigned long>(m.tracking.size())).add("tracked_inside", static_cast<unsigned long>(t.inside)).add(
+            "tracked_passed", static_cast<unsigned long>(t.passed));
         o.add("worst_v", w[0]).add("worst_omega", w[1]).add("worst_v_lateral", w[2]);
     }
     if (!x.rules.empty()) {
@@ -141,12 +136,7 @@ std::string md_row(const std::string& label, const off::motion_measures& m, cons
     }
     std::string tracking = "-";
     if (m.tracked && !m.tracking.empty()) {
-        std::size_t passed = 0, inside = 0;
-        for (const auto& c : m.tracking)
-            if (c.inside_hull) {
-                ++inside;
-                passed += off::tracked_cycle_passes(c) ? 1 : 0;
-            }
+        const auto [inside, passed] = off::tally_tracking(m);
         const auto w = worst_error(m);
         if (inside == 0)
             tracking = std::to_string(m.tracking.size()) + " cycles, command outside the hull";

@@ -151,6 +151,21 @@ inline bool tracked_cycle_passes(const tracked_cycle& c, const quality_targets& 
     return true;
 }
 
+// The tracked cycles of a motion whose command lies inside the hull (mark_hull), and how many of those pass.
+struct tracking_tally {
+    std::size_t inside = 0, passed = 0;
+};
+
+inline tracking_tally tally_tracking(const motion_measures& m, const quality_targets& q = {}) {
+    tracking_tally t;
+    for (const auto& c : m.tracking)
+        if (c.inside_hull) {
+            ++t.inside;
+            t.passed += tracked_cycle_passes(c, q) ? 1 : 0;
+        }
+    return t;
+}
+
 // The target of a rule as text, with its bound filled in from the baseline (e.g. "<= 12.40 cm/s (raw median)").
 inline std::string target_text(quality_rule r, const raw_baseline& b, const quality_targets& q = {}) {
     char s[128];
@@ -199,44 +214,28 @@ inline std::vector<rule_result> grade_motion(const motion_measures& m, const raw
         std::snprintf(s, sizeof s, "left %.3f, right %.3f", m.gait.foot[0].duty, m.gait.foot[1].duty);
         r.detail = s;
     }
+    // Tilt, reach and skating: the value at most a bound from the raw clips, graded only when there are raw clips.
     const bool base = b.clips > 0;
-    {
-        rule_result& r = out[2];
+    const auto at_most = [base](rule_result& r, double value, double bound, const char* detail) {
         r.applies = base;
-        r.value = m.posture.tilt_p99_deg;
-        r.pass = !base || r.value <= b.tilt_max_deg + q.tilt_margin_deg;
-        std::snprintf(s, sizeof s, "p99 %.2f deg, max %.2f deg", m.posture.tilt_p99_deg, m.posture.tilt_max_deg);
-        r.detail = s;
-    }
-    {
-        rule_result& r = out[3];
-        r.applies = base;
-        r.value = m.posture.reach_max;
-        r.pass = !base || r.value <= b.reach_max + q.reach_margin;
-        std::snprintf(s, sizeof s, "max %.3f, p99 %.3f leg lengths", m.posture.reach_max, m.posture.reach_p99);
-        r.detail = s;
-    }
-    {
-        rule_result& r = out[4];
-        r.applies = base;
-        r.value = m.skating.overall;
-        r.pass = !base || r.value <= b.skating_median;
-        std::snprintf(s, sizeof s, "%.2f cm/s (left %.2f, right %.2f)", m.skating.overall, m.skating.foot[0], m.skating.foot[1]);
-        r.detail = s;
-    }
+        r.value = value;
+        r.pass = !base || value <= bound;
+        r.detail = detail;
+    };
+    std::snprintf(s, sizeof s, "p99 %.2f deg, max %.2f deg", m.posture.tilt_p99_deg, m.posture.tilt_max_deg);
+    at_most(out[2], m.posture.tilt_p99_deg, b.tilt_max_deg + q.tilt_margin_deg, s);
+    std::snprintf(s, sizeof s, "max %.3f, p99 %.3f leg lengths", m.posture.reach_max, m.posture.reach_p99);
+    at_most(out[3], m.posture.reach_max, b.reach_max + q.reach_margin, s);
+    std::snprintf(s, sizeof s, "%.2f cm/s (left %.2f, right %.2f)", m.skating.overall, m.skating.foot[0], m.skating.foot[1]);
+    at_most(out[4], m.skating.overall, b.skating_median, s);
     {
         rule_result& r = out[5];
-        std::size_t passed = 0, inside = 0;
-        for (const auto& c : m.tracking)
-            if (c.inside_hull) {
-                ++inside;
-                passed += tracked_cycle_passes(c, q) ? 1 : 0;
-            }
-        r.applies = m.tracked && inside > 0;
-        r.value = inside ? static_cast<double>(passed) / static_cast<double>(inside) : 0;
-        r.pass = passed == inside;
-        std::snprintf(s, sizeof s, "%zu of %zu cycles with the command inside the hull (%zu outside)", passed, inside,
-                      m.tracking.size() - inside);
+        const tracking_tally t = tally_tracking(m, q);
+        r.applies = m.tracked && t.inside > 0;
+        r.value = t.inside ? static_cast<double>(t.passed) / static_cast<double>(t.inside) : 0;
+        r.pass = t.passed == t.inside;
+        std::snprintf(s, sizeof s, "%zu of %zu cycles with the command inside the hull (%zu outside)", t.passed, t.inside,
+                      m.tracking.size() - t.inside);
         r.detail = s;
     }
     {
