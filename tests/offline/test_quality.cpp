@@ -6,13 +6,13 @@
 #include <loco/io/bvh.hpp>
 #include <loco/offline/quality.hpp>
 
+#include "support/clip_library.hpp"
 #include "support/quality_fixture.hpp"
 #include "support/test_support.hpp"
 
 #include <doctest/doctest.h>
 
 #include <cmath>
-#include <dirent.h>
 #include <string>
 #include <vector>
 
@@ -41,19 +41,6 @@ loco::offline::raw_baseline walker_baseline() {
                                                   loco::offline::walker_command{0.8, -0.5, 0}})
         raw.push_back(measured_motion(loco_test::walker_motion(c, 4)));
     return loco::offline::baseline_of(raw);
-}
-
-std::vector<std::string> bvh_files(const std::string& dir) {
-    std::vector<std::string> out;
-    if (DIR* d = opendir(dir.c_str())) {
-        while (const dirent* e = readdir(d)) {
-            const std::string n = e->d_name;
-            if (n.size() > 4 && n.substr(n.size() - 4) == ".bvh") out.push_back(dir + "/" + n);
-        }
-        closedir(d);
-    }
-    std::sort(out.begin(), out.end());
-    return out;
 }
 
 // A one-joint library: root (6 DOFs, the pelvis: identity base rotation, height 0.95 m) + joint "j" at (0, 0.5, 0)
@@ -247,7 +234,7 @@ TEST_CASE("the raw clips pass the measures that have a fixed target") {
     std::size_t clips = 0;
     for (const char* sub : {"cmu16_retarget30", "cmu_cgspeed", "bandai", "bandai_normal"}) {
         std::vector<motion_measures> raw;
-        for (const auto& f : bvh_files(dir + "/" + sub)) {
+        for (const auto& f : loco_test::bvh_files(dir + "/" + sub)) {
             loco::bvh_read_options ro;
             ro.leading_tpose = loco::bvh_tpose::detect;
             auto c = loco::read_bvh_file(f, ro);
@@ -495,24 +482,16 @@ namespace {
 // The quality fixture's clips written in skeleton convention `c` (offline/synthetic_walker.hpp), built into a library.
 loco::motion_library<double> loo_convention_library(const loco::offline::skeleton_convention& c) {
     std::vector<loco::motion_clip> clips;
+    std::vector<std::string> names;
     for (const auto& sp : loco_test::quality_clip_set()) {
         auto w = loco::offline::synthesize_walk(sp.command, sp.name);
         REQUIRE_MESSAGE(w.ok(), w.err().to_string());
         auto r = loco::offline::write_in_convention(w->clip, c);
         REQUIRE_MESSAGE(r.ok(), r.err().to_string());
         clips.push_back(std::move(*r));
+        names.push_back(sp.name);
     }
-    loco::offline::library_builder<double> b;
-    for (std::size_t i = 0; i < clips.size(); ++i) {
-        loco::offline::builder_clip in;
-        in.name = loco_test::quality_clip_set()[i].name;
-        in.clip = &clips[i];
-        auto r = b.add(in);
-        REQUIRE_MESSAGE(r.ok(), r.err().to_string());
-    }
-    auto lib = b.finish();
-    REQUIRE_MESSAGE(lib.ok(), lib.err().to_string());
-    return std::move(lib).value();
+    return loco_test::library_of<double>(clips, {}, names);
 }
 
 // pelvis_relative_points at each step's blend and registered phase against the controller's own pose: forward

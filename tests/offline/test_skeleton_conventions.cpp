@@ -12,11 +12,11 @@
 #include <loco/skeleton/kinematics.hpp>
 #include <loco/skeleton/semantic.hpp>
 
+#include "support/clip_library.hpp"
 #include "support/test_support.hpp"
 
 #include <algorithm>
 #include <cmath>
-#include <dirent.h>
 #include <string>
 #include <vector>
 
@@ -42,17 +42,7 @@ std::vector<off::synthetic_clip> convention_clip_set() {
 loco::motion_library<double> build_from(const std::vector<loco::motion_clip>& clips, bool all_cycles = false) {
     off::builder_options bo;
     bo.all_cycles = all_cycles;
-    off::library_builder<double> b(bo);
-    for (std::size_t i = 0; i < clips.size(); ++i) {
-        off::builder_clip in;
-        in.name = "clip" + std::to_string(i);
-        in.clip = &clips[i];
-        auto r = b.add(in);
-        REQUIRE_MESSAGE(r.ok(), r.err().to_string());
-    }
-    auto lib = b.finish();
-    REQUIRE_MESSAGE(lib.ok(), lib.err().to_string());
-    return *lib;
+    return loco_test::library_of<double>(clips, bo);
 }
 
 std::vector<loco::motion_clip> rewrite_all(const std::vector<off::synthetic_clip>& set, const off::skeleton_convention& c) {
@@ -329,47 +319,19 @@ TEST_CASE("the pelvis and carrier data survive save -> load, and a pelvis withou
 TEST_CASE("Bandai clips: a left curve stays upright and both feet lift") {
     LOCO_REQUIRE_MOCAP(root);
     const std::string dir = root + "/bandai";
-    std::vector<std::string> files;
-    if (DIR* d = ::opendir(dir.c_str())) {
-        while (const dirent* e = ::readdir(d)) {
-            const std::string n = e->d_name;
-            if (n.size() > 4 && n.substr(n.size() - 4) == ".bvh") files.push_back(dir + "/" + n);
-        }
-        ::closedir(d);
-    }
+    const std::vector<std::string> files = loco_test::bvh_files(dir);
     if (files.empty()) {
         MESSAGE("SKIPPED: no Bandai clips in " << dir);
         return;
     }
-    std::sort(files.begin(), files.end());
-    std::vector<loco::motion_clip> clips;
-    std::vector<double> first;
-    for (const auto& f : files) {
-        loco::bvh_read_options ro;
-        ro.leading_tpose = loco::bvh_tpose::detect;  // the tool's default
-        loco::bvh_read_report rep;
-        auto c = loco::read_bvh_file(f, ro, &rep);
-        REQUIRE_MESSAGE(c.ok(), c.err().to_string());
-        first.push_back(rep.tpose_dropped ? c->frame_time : 0.0);
-        clips.push_back(std::move(*c));
-    }
+    const loco_test::read_clips in = loco_test::read_as_tool(files);
     off::builder_options bo;
     bo.all_cycles = true;  // the tool's default
-    off::library_builder<double> b(bo);
-    for (std::size_t i = 0; i < clips.size(); ++i) {
-        off::builder_clip in;
-        in.name = files[i];
-        in.clip = &clips[i];
-        in.first_time = first[i];
-        auto r = b.add(in);
-        REQUIRE_MESSAGE(r.ok(), r.err().to_string());
-    }
-    auto lib = b.finish();
-    REQUIRE_MESSAGE(lib.ok(), lib.err().to_string());
-    CHECK(lib->skeleton().hierarchy.name(lib->data().root_joint) == "Hips");
-    CHECK(lib->data().carrier_dofs.size() == 6);
+    const auto lib = loco_test::library_of<double>(in.clips, bo, files, in.first_time);
+    CHECK(lib.skeleton().hierarchy.name(lib.data().root_joint) == "Hips");
+    CHECK(lib.data().carrier_dofs.size() == 6);
     const std::vector<std::string> names{"UpperLeg_L", "UpperLeg_R", "UpperArm_L", "UpperArm_R", "Toes_L", "Toes_R"};
-    const walk w = synthesise(*lib, {{0, 1.0, 0.5, 0}}, 20, names);
+    const walk w = synthesise(lib, {{0, 1.0, 0.5, 0}}, 20, names);
     double tilt = 0, ground = 1e9;
     for (std::size_t f = 0; f < w.frames; ++f) {
         const Eigen::Vector3d hip = 0.5 * (w.at(f, 0) + w.at(f, 1)), sh = 0.5 * (w.at(f, 2) + w.at(f, 3));

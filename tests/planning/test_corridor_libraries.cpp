@@ -10,9 +10,8 @@
 #include <loco/planning/scenarios.hpp>
 
 #include "runtime/controller_fixture.hpp"
+#include "support/clip_library.hpp"
 #include "support/test_support.hpp"
-
-#include <dirent.h>
 
 #include <algorithm>
 #include <cmath>
@@ -70,34 +69,10 @@ void check_corridor(const loco::motion_library<double>& lib, const std::string& 
     CHECK(f.closest >= 0.5);
 }
 
-std::vector<std::string> bvh_files(const std::string& dir, const std::string& exclude = {}) {
-    std::vector<std::string> files;
-    if (DIR* d = ::opendir(dir.c_str())) {
-        while (const dirent* e = ::readdir(d)) {
-            const std::string n = e->d_name;
-            if (n.size() > 4 && n.substr(n.size() - 4) == ".bvh" && (exclude.empty() || n.find(exclude) == std::string::npos))
-                files.push_back(dir + "/" + n);
-        }
-        ::closedir(d);
-    }
-    std::sort(files.begin(), files.end());
-    return files;
-}
-
 // As `loco build FILES` with the defaults: every cycle, each clip's left/right mirror, T-pose detection, clips that
 // cannot be used skipped (with mirror = false: as `--mirror off`).
 loco::motion_library<double> tool_library(const std::vector<std::string>& files, bool mirror = true) {
-    std::vector<loco::motion_clip> clips;
-    std::vector<double> first;
-    for (const auto& f : files) {
-        loco::bvh_read_options ro;
-        ro.leading_tpose = loco::bvh_tpose::detect;
-        loco::bvh_read_report rep;
-        auto c = loco::read_bvh_file(f, ro, &rep);
-        REQUIRE_MESSAGE(c.ok(), c.err().to_string());
-        first.push_back(rep.tpose_dropped ? c->frame_time : 0.0);
-        clips.push_back(std::move(*c));
-    }
+    const auto [clips, first] = loco_test::read_as_tool(files);
     loco::offline::builder_options bo;
     bo.all_cycles = true;
     loco::offline::library_builder<double> b(bo);
@@ -178,7 +153,7 @@ TEST_CASE("corridor: the real libraries keep both walkers inside the walls and a
                                 {"Bandai normal (42)", dir + "/bandai_normal", ""},
                                 {"CMU-16 (11)", dir + "/cmu16_retarget30", ""}};
     for (const auto& s : sets) {
-        const auto files = bvh_files(s.folder, s.exclude);
+        const auto files = loco_test::bvh_files(s.folder, s.exclude);
         if (files.empty()) {
             MESSAGE("SKIPPED: no clips in " << s.folder);
             continue;

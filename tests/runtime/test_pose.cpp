@@ -12,6 +12,7 @@
 #include <loco/runtime/pose.hpp>
 #include <loco/skeleton/kinematics.hpp>
 
+#include "support/clip_library.hpp"
 #include "support/test_support.hpp"
 
 #if __has_include(<loco/io/gltf.hpp>)
@@ -21,7 +22,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <dirent.h>
 #include <limits>
 #include <string>
 #include <vector>
@@ -34,17 +34,7 @@ template <class Scalar>
 loco::motion_library<Scalar> pose_build_library(const std::vector<loco::motion_clip>& clips) {
     poff::builder_options bo;
     bo.all_cycles = true;
-    poff::library_builder<Scalar> b(bo);
-    for (std::size_t i = 0; i < clips.size(); ++i) {
-        poff::builder_clip in;
-        in.name = "clip" + std::to_string(i);
-        in.clip = &clips[i];
-        auto r = b.add(in);
-        REQUIRE_MESSAGE(r.ok(), r.err().to_string());
-    }
-    auto lib = b.finish();
-    REQUIRE_MESSAGE(lib.ok(), lib.err().to_string());
-    return std::move(lib).value();
+    return loco_test::library_of<Scalar>(clips, bo);
 }
 
 // Straight, a left curve, a diagonal: a small library that spans the three input axes.
@@ -205,19 +195,6 @@ void pose_check(const loco::motion_library<Scalar>& lib, const char* what, doubl
     CHECK(e.ground_yaw < (std::is_same<Scalar, float>::value ? 1e-5 : 1e-12));
 }
 
-std::vector<std::string> pose_bvh_files(const std::string& dir) {
-    std::vector<std::string> files;
-    if (DIR* d = ::opendir(dir.c_str())) {
-        while (const dirent* en = ::readdir(d)) {
-            const std::string n = en->d_name;
-            if (n.size() > 4 && n.substr(n.size() - 4) == ".bvh") files.push_back(dir + "/" + n);
-        }
-        ::closedir(d);
-    }
-    std::sort(files.begin(), files.end());
-    return files;
-}
-
 }  // namespace
 
 TEST_CASE("gltf_axes: a proper rotation taking forward to +Z, left to +X, up to +Y; Y-up BVH axes are glTF's") {
@@ -337,7 +314,7 @@ TEST_CASE("pose API vs forward kinematics: the shared BVH skeletons (CMU cgspeed
     };
     const set sets[] = {{"cmu_cgspeed", 31, "CMU cgspeed"}, {"cmu16_retarget30", 19, "CMU-16"}, {"bandai", 22, "Bandai"}};
     for (const auto& s : sets) {
-        const auto files = pose_bvh_files(root + "/" + s.folder);
+        const auto files = loco_test::bvh_files(root + "/" + s.folder);
         if (files.empty()) {
             MESSAGE("SKIPPED: no clips in " << root << "/" << s.folder);
             continue;
