@@ -55,6 +55,13 @@ std::vector<loco::motion_clip> rewrite_all(const std::vector<off::synthetic_clip
     return out;
 }
 
+// The clips of `set` as synthesised (the plain convention).
+std::vector<loco::motion_clip> plain_clips(const std::vector<off::synthetic_clip>& set) {
+    std::vector<loco::motion_clip> out;
+    for (const auto& s : set) out.push_back(s.clip);
+    return out;
+}
+
 // World joint positions (metres) per frame, by joint name of `names`, of a walk synthesised at 60 fps from `lib`
 // under a script of (t, v, omega, v_lateral) pieces. Rows: frame-major, then joint.
 struct walk {
@@ -117,6 +124,9 @@ const std::vector<std::array<double, 4>>& mixed_script() {
     return s;
 }
 
+// The walk every convention is compared on: the mixed script for 8 s, the body joints.
+walk mixed_walk(const loco::motion_library<double>& lib) { return synthesise(lib, mixed_script(), 8, body_joints()); }
+
 double largest_difference(const walk& a, const walk& b) {
     REQUIRE(a.frames == b.frames);
     double worst = 0;
@@ -160,8 +170,7 @@ TEST_CASE("write_in_convention keeps every world joint position (the fixture is 
 
 TEST_CASE("(a) a clip turned about the vertical and moved on the ground gives the same library within 1e-9") {
     const auto set = convention_clip_set();
-    std::vector<loco::motion_clip> plain;
-    for (const auto& s : set) plain.push_back(s.clip);
+    const std::vector<loco::motion_clip> plain = plain_clips(set);
     const loco::motion_library<double> a = build_from(plain);
     for (const double heading : {0.7, -2.9, 3.1}) {
         off::skeleton_convention c;
@@ -200,9 +209,8 @@ TEST_CASE("(a) a clip turned about the vertical and moved on the ground gives th
 
 TEST_CASE("(b) an identity carrier joint above the pelvis gives the same synthesised world joint positions within 1e-6 m") {
     const auto set = convention_clip_set();
-    std::vector<loco::motion_clip> plain;
-    for (const auto& s : set) plain.push_back(s.clip);
-    const walk ref = synthesise(build_from(plain), mixed_script(), 8, body_joints());
+    const std::vector<loco::motion_clip> plain = plain_clips(set);
+    const walk ref = mixed_walk(build_from(plain));
     for (const bool with_channels : {true, false}) {
         off::skeleton_convention c;
         c.carrier = conv_kind::identity;
@@ -211,7 +219,7 @@ TEST_CASE("(b) an identity carrier joint above the pelvis gives the same synthes
         CHECK(lib.data().root_joint == 1);
         CHECK(lib.data().carrier_dofs.size() == (with_channels ? 6u : 0u));
         CHECK(lib.channel_count() == build_from(plain).channel_count());
-        const walk w = synthesise(lib, mixed_script(), 8, body_joints());
+        const walk w = mixed_walk(lib);
         const double d = largest_difference(ref, w);
         MESSAGE("identity carrier " << std::string(with_channels ? "with" : "without") << " channels: largest difference " << d << " m");
         CHECK(d < 1e-6);
@@ -220,15 +228,14 @@ TEST_CASE("(b) an identity carrier joint above the pelvis gives the same synthes
 
 TEST_CASE("(c) a pelvis rest roll of 90 deg (Bandai's) walks as the plain walker does, within 1 mm") {
     const auto set = convention_clip_set();
-    std::vector<loco::motion_clip> plain;
-    for (const auto& s : set) plain.push_back(s.clip);
-    const walk ref = synthesise(build_from(plain), mixed_script(), 8, body_joints());
+    const std::vector<loco::motion_clip> plain = plain_clips(set);
+    const walk ref = mixed_walk(build_from(plain));
     off::skeleton_convention c;
     c.pelvis_rest_roll = 0.5 * off::k_pi;
     const auto rolled = rewrite_all(set, c);
     // The pelvis's own Z channel sits near 90 deg, as in the Bandai files.
     CHECK(std::abs(rolled[0].value(0, rolled[0].skeleton.rotation_dof(0, 0)) - 0.5 * off::k_pi) < 0.3);
-    const walk w = synthesise(build_from(rolled), mixed_script(), 8, body_joints());
+    const walk w = mixed_walk(build_from(rolled));
     const double d = largest_difference(ref, w);
     MESSAGE("pelvis rest roll 90 deg: largest difference " << d << " m");
     CHECK(d < 1e-3);
@@ -236,9 +243,8 @@ TEST_CASE("(c) a pelvis rest roll of 90 deg (Bandai's) walks as the plain walker
 
 TEST_CASE("Bandai-like and engine-like skeletons walk as the plain walker does") {
     const auto set = convention_clip_set();
-    std::vector<loco::motion_clip> plain;
-    for (const auto& s : set) plain.push_back(s.clip);
-    const walk ref = synthesise(build_from(plain), mixed_script(), 8, body_joints());
+    const std::vector<loco::motion_clip> plain = plain_clips(set);
+    const walk ref = mixed_walk(build_from(plain));
     struct variant {
         const char* what;
         off::skeleton_convention c;
@@ -275,7 +281,7 @@ TEST_CASE("Bandai-like and engine-like skeletons walk as the plain walker does")
         vs.push_back({"order YXZ", c, 0.01});
     }
     for (const auto& v : vs) {
-        const walk w = synthesise(build_from(rewrite_all(set, v.c)), mixed_script(), 8, body_joints());
+        const walk w = mixed_walk(build_from(rewrite_all(set, v.c)));
         const double d = largest_difference(ref, w);
         MESSAGE(std::string(v.what) << ": largest difference " << d << " m");
         CHECK(d < v.tol);
