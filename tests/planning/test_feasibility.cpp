@@ -28,6 +28,17 @@ double scan_interval(const loco::control_space<double>& cs, double s, std::size_
     return step;
 }
 
+// A walker that turns (omega -omega_max, 0, omega_max rad/s at 0.6, 1.0 and 1.4 m/s) and never steps sideways: a
+// 2-D hull; 3 joint channels, 1 harmonic.
+loco_test::analytic_options turning_walker(double omega_max) {
+    loco_test::analytic_options o;
+    o.joint_channels = 3;
+    o.harmonics = 1;
+    for (double v : {0.6, 1.0, 1.4})
+        for (double om : {-omega_max, 0.0, omega_max}) o.points.push_back({v, om, 0.0});
+    return o;
+}
+
 // The slice's intervals against the scan, at many speeds across (and beyond) the hull's speed range.
 void check_against_scan(const loco::control_space<double>& cs, const char* what) {
     const lpf::hull_edges h(cs);
@@ -134,12 +145,7 @@ TEST_CASE("feasibility: the synthetic library's slices match the scan; speed_for
 TEST_CASE("feasible_segments: detours end where the lateral move ends; widened arcs keep the corner") {
     const double pi = 3.14159265358979323846;
     // A library that turns (|omega| <= 0.6) but has no lateral samples.
-    loco_test::analytic_options o;
-    o.joint_channels = 3;
-    o.harmonics = 1;
-    for (double v : {0.6, 1.0, 1.4})
-        for (double om : {-0.6, 0.0, 0.6}) o.points.push_back({v, om, 0.0});
-    loco_test::walker_fixture<double> w(o);
+    loco_test::walker_fixture<double> w(turning_walker(0.6));
     const lpf::feasibility_table t(*w.space);
     auto end_of = [](const std::vector<lpf::segment>& s) {
         auto c = lpf::segments_to_commands(s);
@@ -195,12 +201,7 @@ TEST_CASE("feasible_segments: detours end where the lateral move ends; widened a
 
 TEST_CASE("path_follower with feasibility: a walker that cannot step sideways reaches a lateral offset by turning") {
     // Turns up to 0.8 rad/s at 0.6 to 1.4 m/s, no lateral samples (a 2-D hull).
-    loco_test::analytic_options o;
-    o.joint_channels = 3;
-    o.harmonics = 1;
-    for (double v : {0.6, 1.0, 1.4})
-        for (double om : {-0.8, 0.0, 0.8}) o.points.push_back({v, om, 0.0});
-    loco_test::walker_fixture<double> w(o);
+    loco_test::walker_fixture<double> w(turning_walker(0.8));
     const lpf::feasibility_table t(*w.space);
     auto c = lpf::segments_to_commands({lpf::segment::straight(12.0, 1.0)});
     REQUIRE(c.ok());
