@@ -23,6 +23,7 @@
 #include <ctime>
 #include <fstream>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <sys/stat.h>
@@ -90,24 +91,18 @@ bool load_as(const char* cmd, const std::string& path, loco::motion_library<Scal
         status = loco_cli::exit_usage;
         return false;
     }
-    if (info->scalar_size == 4) {
-        auto l = loco::load_library<float>(path);
+    // The file's own scalar type (that of `zero`), converted to Scalar.
+    const auto load = [&](auto zero) {
+        auto l = loco::load_library<decltype(zero)>(path);
         if (!l) {
             std::fprintf(stderr, "loco %s: %s\n", cmd, l.err().to_string().c_str());
             status = loco_cli::exit_usage;
             return false;
         }
         out = convert_library<Scalar>(l.value());
-    } else {
-        auto l = loco::load_library<double>(path);
-        if (!l) {
-            std::fprintf(stderr, "loco %s: %s\n", cmd, l.err().to_string().c_str());
-            status = loco_cli::exit_usage;
-            return false;
-        }
-        out = convert_library<Scalar>(l.value());
-    }
-    return true;
+        return true;
+    };
+    return info->scalar_size == 4 ? load(0.0f) : load(0.0);
 }
 
 // The control space of a library: signed_forward when it has backward samples, the paper's (v, omega, v_l) otherwise.
@@ -245,16 +240,47 @@ std::string length_problem(const char* what, double duration, double fps, double
     return {};
 }
 
-// The controller of synth/follow/demo/bench-step; with foot_lock, each step holds the stance feet in place with
-// two-bone IK (controller_options::foot_lock, runtime/foot_lock.hpp). Prints why when the library cannot be locked.
+// What synth, follow, demo and bench-step walk with: a library, its control space (make_space) and the controller
+// over both. The controller refers to the other two, so a walker stays where it was made.
 template <class Scalar>
-loco::result<loco::controller<Scalar>> make_controller(const char* cmd, const loco::motion_library<Scalar>& lib,
-                                                      const loco::control_space<Scalar>& space,
-                                                      loco::controller_options<Scalar> co, bool foot_lock) {
-    co.foot_lock.enabled = foot_lock;
-    auto c = loco::controller<Scalar>::create(lib, space, co);
-    if (!c) std::fprintf(stderr, "loco %s: foot lock: %s (--foot-lock off runs without it)\n", cmd, c.err().to_string().c_str());
-    return c;
+struct walker {
+    loco::motion_library<Scalar> lib;
+    std::optional<loco::control_space<Scalar>> space;
+    std::optional<loco::controller<Scalar>> ctrl;
+
+    walker() = default;
+    walker(const walker&) = delete;
+    walker& operator=(const walker&) = delete;
+
+    // Builds the space and the controller over lib; with foot_lock, each step holds the stance feet in place with
+    // two-bone IK (controller_options::foot_lock, runtime/foot_lock.hpp). Prints why and returns false when either
+    // cannot be made.
+    bool start(const char* cmd, loco::controller_options<Scalar> co, bool foot_lock) {
+        auto s = make_space(lib);
+        if (!s) {
+            std::fprintf(stderr, "loco %s: %s\n", cmd, s.err().to_string().c_str());
+            return false;
+        }
+        space.emplace(std::move(s).value());
+        co.foot_lock.enabled = foot_lock;
+        auto c = loco::controller<Scalar>::create(lib, *space, co);
+        if (!c) {
+            std::fprintf(stderr, "loco %s: foot lock: %s (--foot-lock off runs without it)\n", cmd, c.err().to_string().c_str());
+            return false;
+        }
+        ctrl.emplace(std::move(c).value());
+        return true;
+    }
+};
+
+// The walker of synth and follow: LIB, their first argument, with the input filter unless --no-filter. Prints why,
+// sets status and returns false on failure.
+bool start_walker(const char* cmd, const loco_cli::args& a, bool foot_lock, walker<double>& w, int& status) {
+    if (!load_as<double>(cmd, a.positional[0], w.lib, status)) return false;
+    loco::controller_options<double> co;
+    co.filter.enabled = !a.has("--no-filter");
+    status = loco_cli::exit_failure;
+    return w.start(cmd, co, foot_lock);
 }
 
 int run_synth(int argc, char** argv) {
@@ -293,18 +319,10 @@ int run_synth(int argc, char** argv) {
     const auto frames = static_cast<std::size_t>(std::floor(duration * fps + 0.5));
     if (frames == 0) return loco_cli::usage_error("synth", "--duration x --fps rounds to 0 frames");
     int status = 0;
-    loco::motion_library<double> lib;
-    if (!load_as<double>("synth", a.positional[0], lib, status)) return status;
-    auto space = make_space(lib);
-    if (!space) {
-        std::fprintf(stderr, "loco synth: %s\n", space.err().to_string().c_str());
-        return loco_cli::exit_failure;
-    }
-    loco::controller_options<double> co;
-    co.filter.enabled = !a.has("--no-filter");
-    auto made = make_controller("synth", lib, space.value(), co, foot_lock);
-    if (!made) return loco_cli::exit_failure;
-    const loco::controller<double>& ctrl = made.value();
+    walker<double> w;
+    if (!start_walker("synth", a, foot_lock, w, status)) return status;
+    const loco::motion_library<double>& lib = w.lib;
+    const loco::controller<double>& ctrl = *w.ctrl;
     loco::controller_context<double> ctx;
     ctrl.resize(ctx);
     loco::motion_recording<double> rec;
@@ -318,7 +336,7 @@ int run_synth(int argc, char** argv) {
         }
     std::vector<double> row(lib.dof_count());
     loco::ground_pose<double> last{0, 0, 0};
-    const bool signed_fw = space->parametrization() == loco::control_parametrization::signed_forward;
+    const bool signed_fw = w.space->parametrization() == loco::control_parametrization::signed_forward;
     for (std::size_t f = 0; f < frames; ++f) {
         const double t = static_cast<double>(f) / fps;
         const lp::command c = lp::command_at(cmds.value(), t);
@@ -377,18 +395,10 @@ int run_follow(int argc, char** argv) {
         return loco_cli::exit_usage;
     }
     int status = 0;
-    loco::motion_library<double> lib;
-    if (!load_as<double>("follow", a.positional[0], lib, status)) return status;
-    auto space = make_space(lib);
-    if (!space) {
-        std::fprintf(stderr, "loco follow: %s\n", space.err().to_string().c_str());
-        return loco_cli::exit_failure;
-    }
-    loco::controller_options<double> co;
-    co.filter.enabled = !a.has("--no-filter");
-    auto made = make_controller("follow", lib, space.value(), co, foot_lock);
-    if (!made) return loco_cli::exit_failure;
-    const loco::controller<double>& ctrl = made.value();
+    walker<double> w;
+    if (!start_walker("follow", a, foot_lock, w, status)) return status;
+    const loco::motion_library<double>& lib = w.lib;
+    const loco::controller<double>& ctrl = *w.ctrl;
     lp::scenario sc;
     sc.name = "follow";
     sc.agents.push_back({"walker", start, segs.value()});
@@ -438,16 +448,11 @@ int run_demo(int argc, char** argv) {
         return loco_cli::exit_failure;
     }
     int status = 0;
-    loco::motion_library<double> lib;
-    if (!library_for("demo", a.get("--library"), lib, status)) return status;
-    auto space = make_space(lib);
-    if (!space) {
-        std::fprintf(stderr, "loco demo: %s\n", space.err().to_string().c_str());
-        return loco_cli::exit_failure;
-    }
-    auto made = make_controller("demo", lib, space.value(), {}, foot_lock);
-    if (!made) return loco_cli::exit_failure;
-    const loco::controller<double>& ctrl = made.value();
+    walker<double> w;
+    if (!library_for("demo", a.get("--library"), w.lib, status)) return status;
+    if (!w.start("demo", {}, foot_lock)) return loco_cli::exit_failure;
+    const loco::motion_library<double>& lib = w.lib;
+    const loco::controller<double>& ctrl = *w.ctrl;
     const lp::scenario sc = lp::corridor_scenario();
     lp::scenario_run_options ro;
     ro.fps = fps;
@@ -482,17 +487,14 @@ int run_demo(int argc, char** argv) {
     return loco_cli::exit_ok;
 }
 
+// walking: its library loaded.
 template <class Scalar>
-int bench_step(const loco::motion_library<Scalar>& lib, std::size_t agents, std::size_t steps, const char* scalar_name,
-               const std::string& file, bool foot_lock, std::size_t threads) {
-    auto space = make_space(lib);
-    if (!space) {
-        std::fprintf(stderr, "loco bench-step: %s\n", space.err().to_string().c_str());
-        return loco_cli::exit_failure;
-    }
-    auto made = make_controller<Scalar>("bench-step", lib, space.value(), {}, foot_lock);
-    if (!made) return loco_cli::exit_failure;
-    const loco::controller<Scalar>& ctrl = made.value();
+int bench_step(walker<Scalar>& walking, std::size_t agents, std::size_t steps, const char* scalar_name, const std::string& file,
+               bool foot_lock, std::size_t threads) {
+    if (!walking.start("bench-step", {}, foot_lock)) return loco_cli::exit_failure;
+    const loco::motion_library<Scalar>& lib = walking.lib;
+    const loco::control_space<Scalar>& space = *walking.space;
+    const loco::controller<Scalar>& ctrl = *walking.ctrl;
     loco::crowd<Scalar> crowd(ctrl);
     crowd.resize(agents);
     // Smoothly drifting inputs inside the hull: each agent moves between two random samples' points.
@@ -500,9 +502,9 @@ int bench_step(const loco::motion_library<Scalar>& lib, std::size_t agents, std:
     std::vector<std::array<Scalar, 3>> a(agents), b(agents), in(agents);
     const std::size_t n = lib.sample_count();
     auto interior = [&](std::array<Scalar, 3>& p) {
-        const auto& c0 = space->coordinates(static_cast<std::size_t>(rng.below(n)));
-        const auto& c1 = space->coordinates(static_cast<std::size_t>(rng.below(n)));
-        const auto& c2 = space->coordinates(static_cast<std::size_t>(rng.below(n)));
+        const auto& c0 = space.coordinates(static_cast<std::size_t>(rng.below(n)));
+        const auto& c1 = space.coordinates(static_cast<std::size_t>(rng.below(n)));
+        const auto& c2 = space.coordinates(static_cast<std::size_t>(rng.below(n)));
         const Scalar u = rng.uniform01<Scalar>(), v = (Scalar(1) - u) * rng.uniform01<Scalar>();
         for (std::size_t k = 0; k < 3; ++k) p[k] = u * c0[k] + v * c1[k] + (Scalar(1) - u - v) * c2[k];
     };
@@ -560,14 +562,14 @@ int run_bench_step(int argc, char** argv) {
         return loco_cli::usage_error("bench-step", a.error.empty() ? "--agents in [1, 100000], --steps in [7, 10^8], --threads in [1, 256], --scalar float|double" : a.error);
     int status = 0;
     if (scalar == "float") {
-        loco::motion_library<float> lib;
-        if (!load_as<float>("bench-step", a.positional[0], lib, status)) return status;
-        return bench_step(lib, static_cast<std::size_t>(agents), static_cast<std::size_t>(steps), "float", a.positional[0], fl == "on",
+        walker<float> w;
+        if (!load_as<float>("bench-step", a.positional[0], w.lib, status)) return status;
+        return bench_step(w, static_cast<std::size_t>(agents), static_cast<std::size_t>(steps), "float", a.positional[0], fl == "on",
                           static_cast<std::size_t>(threads));
     }
-    loco::motion_library<double> lib;
-    if (!load_as<double>("bench-step", a.positional[0], lib, status)) return status;
-    return bench_step(lib, static_cast<std::size_t>(agents), static_cast<std::size_t>(steps), "double", a.positional[0], fl == "on",
+    walker<double> w;
+    if (!load_as<double>("bench-step", a.positional[0], w.lib, status)) return status;
+    return bench_step(w, static_cast<std::size_t>(agents), static_cast<std::size_t>(steps), "double", a.positional[0], fl == "on",
                       static_cast<std::size_t>(threads));
 }
 
