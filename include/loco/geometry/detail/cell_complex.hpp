@@ -78,16 +78,21 @@ struct cell_complex {
         return det;
     }
 
-    // All four orientations of a tetrahedron with each vertex in turn replaced by q (D = 3), sharing the 2x2
-    // minors: Shewchuk's orient3d evaluation relative to q (so his bound A applies to each value unchanged).
-    void orient_all3(const cell& c, const double* q, double* o, double* bnd) const noexcept {
-        double X[4], Y[4], Z[4];
+    // The vertices of tetrahedron c relative to q (D = 3): X[i], Y[i], Z[i] = P(v[i]) - q, per axis.
+    void relative_to(const cell& c, const double* q, double (&X)[4], double (&Y)[4], double (&Z)[4]) const noexcept {
         for (int i = 0; i < 4; ++i) {
             const double* p = P(c.v[i]);
             X[i] = p[0] - q[0];
             Y[i] = p[1] - q[1];
             Z[i] = p[2] - q[2];
         }
+    }
+
+    // All four orientations of a tetrahedron with each vertex in turn replaced by q (D = 3), sharing the 2x2
+    // minors: Shewchuk's orient3d evaluation relative to q (so his bound A applies to each value unchanged).
+    void orient_all3(const cell& c, const double* q, double* o, double* bnd) const noexcept {
+        double X[4], Y[4], Z[4];
+        relative_to(c, q, X, Y, Z);
         // minors m(i,j) = X_i Y_j - X_j Y_i and their permanents
         const double ab1 = X[0] * Y[1], ab2 = X[1] * Y[0], ac1 = X[0] * Y[2], ac2 = X[2] * Y[0];
         const double ad1 = X[0] * Y[3], ad2 = X[3] * Y[0], bc1 = X[1] * Y[2], bc2 = X[2] * Y[1];
@@ -113,12 +118,7 @@ struct cell_complex {
     // K = 6 A (1 + 1e-9) is at least each of Shewchuk's bounds A * permanent. Cheaper; looser.
     double orient_all3_semi(const cell& c, const double* q, double* o) const noexcept {
         double X[4], Y[4], Z[4];
-        for (int i = 0; i < 4; ++i) {
-            const double* p = P(c.v[i]);
-            X[i] = p[0] - q[0];
-            Y[i] = p[1] - q[1];
-            Z[i] = p[2] - q[2];
-        }
+        relative_to(c, q, X, Y, Z);
         const double mab = X[0] * Y[1] - X[1] * Y[0], mac = X[0] * Y[2] - X[2] * Y[0];
         const double mad = X[0] * Y[3] - X[3] * Y[0], mbc = X[1] * Y[2] - X[2] * Y[1];
         const double mbd = X[1] * Y[3] - X[3] * Y[1], mcd = X[2] * Y[3] - X[3] * Y[2];

@@ -191,6 +191,19 @@ inline location<Scalar> locate_walk(const cell_complex& cx, const jump_grid& gri
     if (static_cast<std::size_t>(c) >= cx.finite) c = cx.cells[idx(c)].n[inf_pos<D>(cx.cells[idx(c)])];
     int prev = -1, steps = 0;
     double o[4] = {0, 0, 0, 0}, bnd[4] = {0, 0, 0, 0};
+    // One step across a facet into cell `next`; true when that is an infinite cell: q lies beyond its hull facet and
+    // loc is the nearest hull point.
+    auto step_to = [&](int next) noexcept {
+        ++steps;
+        if (static_cast<std::size_t>(next) >= cx.finite) {
+            loc.steps = steps;
+            clamp_to_hull<D>(cx, loc, next, q);
+            return true;
+        }
+        prev = c;
+        c = next;
+        return false;
+    };
     if constexpr (D == 3) {
         // All four orientations of each visited cell at once (shared minors). The facet the walk came through
         // is not tested (q is strictly on its inner side). Among the facets q certainly lies beyond, one is
@@ -267,14 +280,7 @@ inline location<Scalar> locate_walk(const cell_complex& cx, const jump_grid& gri
                 rs = rng.state();
             }
             const int next = C.n[pick];
-            ++steps;
-            if (static_cast<std::size_t>(next) >= cx.finite) {
-                loc.steps = steps;
-                clamp_to_hull<D>(cx, loc, next, q);
-                return loc;
-            }
-            prev = c;
-            c = next;
+            if (step_to(next)) return loc;
         }
     } else {
         // Stateless deterministic face order: a SplitMix64 stream seeded by the start cell.
@@ -323,14 +329,7 @@ inline location<Scalar> locate_walk(const cell_complex& cx, const jump_grid& gri
                 finish_inside<D>(cx, loc, c, o, q3, on_subspace);
                 return loc;
             }
-            ++steps;
-            if (static_cast<std::size_t>(next) >= cx.finite) {
-                loc.steps = steps;
-                clamp_to_hull<D>(cx, loc, next, q);
-                return loc;
-            }
-            prev = c;
-            c = next;
+            if (step_to(next)) return loc;
         }
     }
     // Step cap reached: brute force.
