@@ -5,6 +5,7 @@
 #include <loco/io/recording.hpp>
 
 #include "runtime/controller_fixture.hpp"
+#include "support/temp_dir.hpp"
 
 #include <doctest/doctest.h>
 
@@ -19,12 +20,7 @@
 namespace {
 
 std::string motion_output_tmp() {
-    static const std::string dir = [] {
-        char t[] = "/tmp/loco_test_motion_output_XXXXXX";
-        const char* d = ::mkdtemp(t);
-        REQUIRE(d != nullptr);
-        return std::string(d);
-    }();
+    static const std::string dir = loco_test::make_temp_dir("motion_output");
     return dir;
 }
 

@@ -6,6 +6,7 @@
 
 #include "runtime/controller_fixture.hpp"
 #include "support/alloc_counter.hpp"
+#include "support/temp_dir.hpp"
 
 #include <doctest/doctest.h>
 
@@ -17,12 +18,7 @@
 
 namespace {
 std::string alloc_tmp() {
-    static const std::string dir = [] {
-        char t[] = "/tmp/loco_test_motion_output_alloc_XXXXXX";
-        const char* d = ::mkdtemp(t);
-        REQUIRE(d != nullptr);
-        return std::string(d);
-    }();
+    static const std::string dir = loco_test::make_temp_dir("motion_output_alloc");
     return dir;
 }
 }  // namespace

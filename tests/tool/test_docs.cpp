@@ -37,6 +37,7 @@ int walk(const char* library_file, int frames) {
 }
 // README example end
 
+#include "support/temp_dir.hpp"
 #include "support/test_support.hpp"
 
 #include <algorithm>
@@ -349,14 +350,12 @@ TEST_CASE("the README's embedding example is this file's walk(), and it runs") {
                    << "\n    test_docs: " << (i < here.size() ? here[i] : std::string("(ends)")) << "\nEdit both together.");
     }
 
-    char dir_template[] = "/tmp/loco_test_docs_XXXXXX";
-    const char* dir = ::mkdtemp(dir_template);
-    REQUIRE(dir != nullptr);
-    const std::string lib = std::string(dir) + "/synthetic.loco";
+    const std::string dir = loco_test::make_temp_dir("docs");
+    const std::string lib = dir + "/synthetic.loco";
     const auto built = loco_test::run_tool("build --synthetic -o '" + lib + "'");
     REQUIRE(built.status == 0);
     CHECK(walk(lib.c_str(), 300) == 0);
-    CHECK(walk((std::string(dir) + "/missing.loco").c_str(), 1) == 1);  // a missing file is an error, not a crash
+    CHECK(walk((dir + "/missing.loco").c_str(), 1) == 1);  // a missing file is an error, not a crash
     std::remove(lib.c_str());
-    ::rmdir(dir);
+    ::rmdir(dir.c_str());
 }

@@ -2,6 +2,7 @@
 // corridor.glb. The files go to $LOCO_GLTF_OUT_DIR/tool_test when set (.ci/steps/gltf.sh validates everything there),
 // else to a temporary folder. Their content is checked in tests/io/test_gltf*.cpp; here: the right files, the
 // container, the walkers and the stage in them, and errors for a path that cannot be written.
+#include "support/temp_dir.hpp"
 #include "support/test_support.hpp"
 
 #include <cstdint>
@@ -23,10 +24,7 @@ std::string tg_tool_dir() {
             REQUIRE(loco_test::is_directory(d));
             return d;
         }
-        char t[] = "/tmp/loco_test_tool_gltf_XXXXXX";
-        const char* d = ::mkdtemp(t);
-        REQUIRE(d != nullptr);
-        return std::string(d);
+        return loco_test::make_temp_dir("tool_gltf");
     }();
     return dir;
 }

@@ -7,6 +7,7 @@
 #include <loco/io/library_io.hpp>
 
 #include "runtime/analytic_library.hpp"
+#include "support/temp_dir.hpp"
 #include "support/test_support.hpp"
 
 #include <cmath>
@@ -36,12 +37,7 @@ struct scratch_dir {
 
 std::string temp_dir() {
     static scratch_dir dir;
-    if (dir.path.empty()) {
-        char tmpl[] = "/tmp/loco_goal_test_XXXXXX";
-        const char* d = ::mkdtemp(tmpl);
-        REQUIRE(d != nullptr);
-        dir.path = d;
-    }
+    if (dir.path.empty()) dir.path = loco_test::make_temp_dir("goal");
     return dir.path;
 }
 

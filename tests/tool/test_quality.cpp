@@ -2,6 +2,7 @@
 // baseline a locked output beats; lock on: the baseline an unlocked output misses): the tables go to stdout and no
 // file is written unless --table says where; --check exits 1 exactly when a rule fails; --loo prints leave-one-out
 // fidelity (each sample left out with its mirror); bad usage exits 2.
+#include "support/temp_dir.hpp"
 #include "support/test_support.hpp"
 
 #include <doctest/doctest.h>
@@ -21,12 +22,7 @@
 namespace {
 
 std::string quality_tmp() {
-    static const std::string dir = [] {
-        char t[] = "/tmp/loco_test_tool_quality_XXXXXX";
-        const char* d = ::mkdtemp(t);
-        REQUIRE(d != nullptr);
-        return std::string(d);
-    }();
+    static const std::string dir = loco_test::make_temp_dir("tool_quality");
     return dir;
 }
 

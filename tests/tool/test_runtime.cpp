@@ -1,6 +1,7 @@
 // End-to-end: the `loco` tool's runtime commands on the built-in synthetic library.
 #include <loco/io/bvh.hpp>
 
+#include "support/temp_dir.hpp"
 #include "support/test_support.hpp"
 
 #include <cmath>
@@ -17,12 +18,7 @@ namespace {
 using loco_test::json_number;
 
 std::string tmp_dir() {
-    static std::string dir = [] {
-        char t[] = "/tmp/loco_test_tool_runtime_XXXXXX";
-        const char* d = ::mkdtemp(t);
-        REQUIRE(d != nullptr);
-        return std::string(d);
-    }();
+    static std::string dir = loco_test::make_temp_dir("tool_runtime");
     return dir;
 }
 

@@ -3,6 +3,7 @@
 // in-memory path it takes with --svg; nothing left behind when an output cannot be written).
 #include <loco/io/bvh.hpp>
 
+#include "support/temp_dir.hpp"
 #include "support/test_support.hpp"
 
 #include <chrono>
@@ -15,12 +16,7 @@
 namespace {
 
 std::string limits_tmp() {
-    static const std::string dir = [] {
-        char t[] = "/tmp/loco_test_tool_limits_XXXXXX";
-        const char* d = ::mkdtemp(t);
-        REQUIRE(d != nullptr);
-        return std::string(d);
-    }();
+    static const std::string dir = loco_test::make_temp_dir("tool_limits");
     return dir;
 }
 
