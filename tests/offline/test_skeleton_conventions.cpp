@@ -73,15 +73,10 @@ struct walk {
 
 walk synthesise(const loco::motion_library<double>& lib, const std::vector<std::array<double, 4>>& script, double seconds,
                 const std::vector<std::string>& names) {
-    bool backward = false;
-    for (std::size_t i = 0; i < lib.sample_count(); ++i) backward = backward || lib.sample(i).backward;
-    loco::control_space_options<double> co;
-    co.parametrization = backward ? loco::control_parametrization::signed_forward : loco::control_parametrization::speed;
-    auto cs = loco::control_space<double>::build(lib, co);
-    REQUIRE_MESSAGE(cs.ok(), cs.err().to_string());
+    const loco::control_space<double> cs = loco_test::space_of(lib);
     loco::controller_options<double> opt;
     opt.fill_root_channels = true;
-    loco::controller<double> ctrl(lib, *cs, opt);
+    loco::controller<double> ctrl(lib, cs, opt);
     loco::controller_context<double> ctx;
     REQUIRE(ctrl.resize(ctx));
     const loco::skeleton& sk = lib.skeleton().hierarchy;

@@ -30,14 +30,10 @@ struct corridor_figures {
 
 corridor_figures run_corridor(const loco::motion_library<double>& lib, bool feasible, bool foot_lock = true) {
     corridor_figures r;
-    loco::control_space_options<double> so;
-    for (std::size_t i = 0; i < lib.sample_count(); ++i)
-        if (lib.sample(i).backward) so.parametrization = loco::control_parametrization::signed_forward;
-    auto cs = loco::control_space<double>::build(lib, so);
-    REQUIRE_MESSAGE(cs.ok(), cs.err().to_string());
+    const loco::control_space<double> cs = loco_test::space_of(lib);
     loco::controller_options<double> co;
     co.foot_lock.enabled = foot_lock;
-    auto ctrl = loco::controller<double>::create(lib, cs.value(), co);
+    auto ctrl = loco::controller<double>::create(lib, cs, co);
     REQUIRE_MESSAGE(ctrl.ok(), ctrl.err().to_string());
     const lpc::scenario sc = lpc::corridor_scenario();
     lpc::scenario_run_options ro;

@@ -75,13 +75,8 @@ struct pose_errors {
 // Walks `seconds` at 60 Hz under a script of (t, v, omega, v_lateral) and compares every frame with FK of the row.
 template <class Scalar>
 pose_errors pose_compare(const loco::motion_library<Scalar>& lib, double seconds) {
-    bool backward = false;
-    for (std::size_t i = 0; i < lib.sample_count(); ++i) backward = backward || lib.sample(i).backward;
-    loco::control_space_options<Scalar> so;
-    so.parametrization = backward ? loco::control_parametrization::signed_forward : loco::control_parametrization::speed;
-    auto cs = loco::control_space<Scalar>::build(lib, so);
-    REQUIRE_MESSAGE(cs.ok(), cs.err().to_string());
-    loco::controller<Scalar> ctrl(lib, *cs);  // fill_root_channels off: the API must not need the pelvis's DOFs
+    const loco::control_space<Scalar> cs = loco_test::space_of(lib);
+    loco::controller<Scalar> ctrl(lib, cs);  // fill_root_channels off: the API must not need the pelvis's DOFs
     loco::controller_context<Scalar> ctx;
     REQUIRE(ctrl.resize(ctx));
     auto made = loco::pose_output<Scalar>::create(lib);

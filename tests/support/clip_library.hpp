@@ -1,10 +1,12 @@
 // Test helpers that turn clips into a library the way the tests need it again and again: the .bvh files of a
-// folder, clips read as `loco build` reads them, and a library built from clips with every step REQUIREd.
+// folder, clips read as `loco build` reads them, a library built from clips and its control space as the tool builds
+// it, with every step REQUIREd.
 #ifndef LOCO_TESTS_CLIP_LIBRARY_HPP
 #define LOCO_TESTS_CLIP_LIBRARY_HPP
 
 #include <loco/io/bvh.hpp>
 #include <loco/offline/library_builder.hpp>
+#include <loco/runtime/control_space.hpp>
 
 #include <doctest/doctest.h>
 
@@ -70,6 +72,18 @@ loco::motion_library<Scalar> library_of(const std::vector<loco::motion_clip>& cl
     auto lib = loco::offline::build_library<Scalar>(in, options);
     REQUIRE_MESSAGE(lib.ok(), lib.err().to_string());
     return std::move(lib).value();
+}
+
+// The control space of `lib` as `loco` builds it: signed_forward when the library has backward samples, the
+// paper's (v, omega, v_lateral) otherwise. REQUIREs that it builds.
+template <class Scalar>
+loco::control_space<Scalar> space_of(const loco::motion_library<Scalar>& lib) {
+    loco::control_space_options<Scalar> o;
+    for (std::size_t i = 0; i < lib.sample_count(); ++i)
+        if (lib.sample(i).backward) o.parametrization = loco::control_parametrization::signed_forward;
+    auto cs = loco::control_space<Scalar>::build(lib, o);
+    REQUIRE_MESSAGE(cs.ok(), cs.err().to_string());
+    return std::move(cs).value();
 }
 
 }  // namespace loco_test
