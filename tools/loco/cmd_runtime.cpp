@@ -142,6 +142,16 @@ bool write_outputs(const char* cmd, const loco::motion_library<double>& lib, con
     return true;
 }
 
+// The field of the comma-separated `s` that starts at `pos`: its text, and in `end` where the comma after it is
+// (npos after the last field). True when the text is a finite number, written to `value`.
+bool number_field(const std::string& s, std::size_t pos, std::string& text, std::size_t& end, double& value) {
+    end = s.find(',', pos);
+    text = s.substr(pos, end == std::string::npos ? std::string::npos : end - pos);
+    char* e = nullptr;
+    value = std::strtod(text.c_str(), &e);
+    return !text.empty() && *e == '\0' && std::isfinite(value);
+}
+
 // CMD.csv: header row, then t,v,omega,v_lateral rows (piecewise constant from each row's t, t non-decreasing).
 loco::result<std::vector<lp::command>> read_commands(const std::string& path) {
     std::ifstream in(path, std::ios::binary);
@@ -161,11 +171,9 @@ loco::result<std::vector<lp::command>> read_commands(const std::string& path) {
         double v[4];
         std::size_t pos = 0;
         for (int k = 0; k < 4; ++k) {
-            const std::size_t end = line.find(',', pos);
-            const std::string f = line.substr(pos, end == std::string::npos ? std::string::npos : end - pos);
-            char* e = nullptr;
-            v[k] = std::strtod(f.c_str(), &e);
-            if (f.empty() || *e != '\0' || !std::isfinite(v[k]))
+            std::string f;
+            std::size_t end = 0;
+            if (!number_field(line, pos, f, end, v[k]))
                 return loco::make_error(loco::error_code::parse_error, "field " + std::to_string(k + 1) + " ('" + f + "') is not a finite number; rows are t,v,omega,v_lateral", path, n, static_cast<int>(pos) + 1);
             if ((k < 3) != (end != std::string::npos))
                 return loco::make_error(loco::error_code::parse_error, "expected 4 comma-separated fields t,v,omega,v_lateral", path, n);
@@ -183,11 +191,9 @@ bool parse_pose(const std::string& s, loco::ground_pose<double>& g) {
     double a[3];
     std::size_t pos = 0;
     for (int k = 0; k < 3; ++k) {
-        const std::size_t end = s.find(',', pos);
-        const std::string f = s.substr(pos, end == std::string::npos ? std::string::npos : end - pos);
-        char* e = nullptr;
-        a[k] = std::strtod(f.c_str(), &e);
-        if (f.empty() || *e != '\0' || !std::isfinite(a[k]) || ((k < 2) != (end != std::string::npos))) return false;
+        std::string f;
+        std::size_t end = 0;
+        if (!number_field(s, pos, f, end, a[k]) || ((k < 2) != (end != std::string::npos))) return false;
         pos = end + 1;
     }
     g = {a[0], a[1], a[2]};
