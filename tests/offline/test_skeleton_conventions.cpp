@@ -12,11 +12,11 @@
 #include <loco/skeleton/kinematics.hpp>
 #include <loco/skeleton/semantic.hpp>
 
+#include "support/clip_library.hpp"
 #include "support/test_support.hpp"
 
 #include <algorithm>
 #include <cmath>
-#include <dirent.h>
 #include <string>
 #include <vector>
 
@@ -42,17 +42,7 @@ std::vector<off::synthetic_clip> convention_clip_set() {
 loco::motion_library<double> build_from(const std::vector<loco::motion_clip>& clips, bool all_cycles = false) {
     off::builder_options bo;
     bo.all_cycles = all_cycles;
-    off::library_builder<double> b(bo);
-    for (std::size_t i = 0; i < clips.size(); ++i) {
-        off::builder_clip in;
-        in.name = "clip" + std::to_string(i);
-        in.clip = &clips[i];
-        auto r = b.add(in);
-        REQUIRE_MESSAGE(r.ok(), r.err().to_string());
-    }
-    auto lib = b.finish();
-    REQUIRE_MESSAGE(lib.ok(), lib.err().to_string());
-    return *lib;
+    return loco_test::library_of<double>(clips, bo);
 }
 
 std::vector<loco::motion_clip> rewrite_all(const std::vector<off::synthetic_clip>& set, const off::skeleton_convention& c) {
@@ -62,6 +52,13 @@ std::vector<loco::motion_clip> rewrite_all(const std::vector<off::synthetic_clip
         REQUIRE_MESSAGE(r.ok(), r.err().to_string());
         out.push_back(std::move(*r));
     }
+    return out;
+}
+
+// The clips of `set` as synthesised (the plain convention).
+std::vector<loco::motion_clip> plain_clips(const std::vector<off::synthetic_clip>& set) {
+    std::vector<loco::motion_clip> out;
+    for (const auto& s : set) out.push_back(s.clip);
     return out;
 }
 
@@ -76,15 +73,10 @@ struct walk {
 
 walk synthesise(const loco::motion_library<double>& lib, const std::vector<std::array<double, 4>>& script, double seconds,
                 const std::vector<std::string>& names) {
-    bool backward = false;
-    for (std::size_t i = 0; i < lib.sample_count(); ++i) backward = backward || lib.sample(i).backward;
-    loco::control_space_options<double> co;
-    co.parametrization = backward ? loco::control_parametrization::signed_forward : loco::control_parametrization::speed;
-    auto cs = loco::control_space<double>::build(lib, co);
-    REQUIRE_MESSAGE(cs.ok(), cs.err().to_string());
+    const loco::control_space<double> cs = loco_test::space_of(lib);
     loco::controller_options<double> opt;
     opt.fill_root_channels = true;
-    loco::controller<double> ctrl(lib, *cs, opt);
+    loco::controller<double> ctrl(lib, cs, opt);
     loco::controller_context<double> ctx;
     REQUIRE(ctrl.resize(ctx));
     const loco::skeleton& sk = lib.skeleton().hierarchy;
@@ -126,6 +118,9 @@ const std::vector<std::array<double, 4>>& mixed_script() {
     static const std::vector<std::array<double, 4>> s{{0, 1.0, 0, 0}, {2, 0.9, 0.35, 0}, {4, 0.8, 0, 0.2}, {6, 1.1, -0.4, 0}};
     return s;
 }
+
+// The walk every convention is compared on: the mixed script for 8 s, the body joints.
+walk mixed_walk(const loco::motion_library<double>& lib) { return synthesise(lib, mixed_script(), 8, body_joints()); }
 
 double largest_difference(const walk& a, const walk& b) {
     REQUIRE(a.frames == b.frames);
@@ -170,8 +165,7 @@ TEST_CASE("write_in_convention keeps every world joint position (the fixture is 
 
 TEST_CASE("(a) a clip turned about the vertical and moved on the ground gives the same library within 1e-9") {
     const auto set = convention_clip_set();
-    std::vector<loco::motion_clip> plain;
-    for (const auto& s : set) plain.push_back(s.clip);
+    const std::vector<loco::motion_clip> plain = plain_clips(set);
     const loco::motion_library<double> a = build_from(plain);
     for (const double heading : {0.7, -2.9, 3.1}) {
         off::skeleton_convention c;
@@ -210,9 +204,8 @@ TEST_CASE("(a) a clip turned about the vertical and moved on the ground gives th
 
 TEST_CASE("(b) an identity carrier joint above the pelvis gives the same synthesised world joint positions within 1e-6 m") {
     const auto set = convention_clip_set();
-    std::vector<loco::motion_clip> plain;
-    for (const auto& s : set) plain.push_back(s.clip);
-    const walk ref = synthesise(build_from(plain), mixed_script(), 8, body_joints());
+    const std::vector<loco::motion_clip> plain = plain_clips(set);
+    const walk ref = mixed_walk(build_from(plain));
     for (const bool with_channels : {true, false}) {
         off::skeleton_convention c;
         c.carrier = conv_kind::identity;
@@ -221,7 +214,7 @@ TEST_CASE("(b) an identity carrier joint above the pelvis gives the same synthes
         CHECK(lib.data().root_joint == 1);
         CHECK(lib.data().carrier_dofs.size() == (with_channels ? 6u : 0u));
         CHECK(lib.channel_count() == build_from(plain).channel_count());
-        const walk w = synthesise(lib, mixed_script(), 8, body_joints());
+        const walk w = mixed_walk(lib);
         const double d = largest_difference(ref, w);
         MESSAGE("identity carrier " << std::string(with_channels ? "with" : "without") << " channels: largest difference " << d << " m");
         CHECK(d < 1e-6);
@@ -230,15 +223,14 @@ TEST_CASE("(b) an identity carrier joint above the pelvis gives the same synthes
 
 TEST_CASE("(c) a pelvis rest roll of 90 deg (Bandai's) walks as the plain walker does, within 1 mm") {
     const auto set = convention_clip_set();
-    std::vector<loco::motion_clip> plain;
-    for (const auto& s : set) plain.push_back(s.clip);
-    const walk ref = synthesise(build_from(plain), mixed_script(), 8, body_joints());
+    const std::vector<loco::motion_clip> plain = plain_clips(set);
+    const walk ref = mixed_walk(build_from(plain));
     off::skeleton_convention c;
     c.pelvis_rest_roll = 0.5 * off::k_pi;
     const auto rolled = rewrite_all(set, c);
     // The pelvis's own Z channel sits near 90 deg, as in the Bandai files.
     CHECK(std::abs(rolled[0].value(0, rolled[0].skeleton.rotation_dof(0, 0)) - 0.5 * off::k_pi) < 0.3);
-    const walk w = synthesise(build_from(rolled), mixed_script(), 8, body_joints());
+    const walk w = mixed_walk(build_from(rolled));
     const double d = largest_difference(ref, w);
     MESSAGE("pelvis rest roll 90 deg: largest difference " << d << " m");
     CHECK(d < 1e-3);
@@ -246,9 +238,8 @@ TEST_CASE("(c) a pelvis rest roll of 90 deg (Bandai's) walks as the plain walker
 
 TEST_CASE("Bandai-like and engine-like skeletons walk as the plain walker does") {
     const auto set = convention_clip_set();
-    std::vector<loco::motion_clip> plain;
-    for (const auto& s : set) plain.push_back(s.clip);
-    const walk ref = synthesise(build_from(plain), mixed_script(), 8, body_joints());
+    const std::vector<loco::motion_clip> plain = plain_clips(set);
+    const walk ref = mixed_walk(build_from(plain));
     struct variant {
         const char* what;
         off::skeleton_convention c;
@@ -285,7 +276,7 @@ TEST_CASE("Bandai-like and engine-like skeletons walk as the plain walker does")
         vs.push_back({"order YXZ", c, 0.01});
     }
     for (const auto& v : vs) {
-        const walk w = synthesise(build_from(rewrite_all(set, v.c)), mixed_script(), 8, body_joints());
+        const walk w = mixed_walk(build_from(rewrite_all(set, v.c)));
         const double d = largest_difference(ref, w);
         MESSAGE(std::string(v.what) << ": largest difference " << d << " m");
         CHECK(d < v.tol);
@@ -329,47 +320,19 @@ TEST_CASE("the pelvis and carrier data survive save -> load, and a pelvis withou
 TEST_CASE("Bandai clips: a left curve stays upright and both feet lift") {
     LOCO_REQUIRE_MOCAP(root);
     const std::string dir = root + "/bandai";
-    std::vector<std::string> files;
-    if (DIR* d = ::opendir(dir.c_str())) {
-        while (const dirent* e = ::readdir(d)) {
-            const std::string n = e->d_name;
-            if (n.size() > 4 && n.substr(n.size() - 4) == ".bvh") files.push_back(dir + "/" + n);
-        }
-        ::closedir(d);
-    }
+    const std::vector<std::string> files = loco_test::bvh_files(dir);
     if (files.empty()) {
         MESSAGE("SKIPPED: no Bandai clips in " << dir);
         return;
     }
-    std::sort(files.begin(), files.end());
-    std::vector<loco::motion_clip> clips;
-    std::vector<double> first;
-    for (const auto& f : files) {
-        loco::bvh_read_options ro;
-        ro.leading_tpose = loco::bvh_tpose::detect;  // the tool's default
-        loco::bvh_read_report rep;
-        auto c = loco::read_bvh_file(f, ro, &rep);
-        REQUIRE_MESSAGE(c.ok(), c.err().to_string());
-        first.push_back(rep.tpose_dropped ? c->frame_time : 0.0);
-        clips.push_back(std::move(*c));
-    }
+    const loco_test::read_clips in = loco_test::read_as_tool(files);
     off::builder_options bo;
     bo.all_cycles = true;  // the tool's default
-    off::library_builder<double> b(bo);
-    for (std::size_t i = 0; i < clips.size(); ++i) {
-        off::builder_clip in;
-        in.name = files[i];
-        in.clip = &clips[i];
-        in.first_time = first[i];
-        auto r = b.add(in);
-        REQUIRE_MESSAGE(r.ok(), r.err().to_string());
-    }
-    auto lib = b.finish();
-    REQUIRE_MESSAGE(lib.ok(), lib.err().to_string());
-    CHECK(lib->skeleton().hierarchy.name(lib->data().root_joint) == "Hips");
-    CHECK(lib->data().carrier_dofs.size() == 6);
+    const auto lib = loco_test::library_of<double>(in.clips, bo, files, in.first_time);
+    CHECK(lib.skeleton().hierarchy.name(lib.data().root_joint) == "Hips");
+    CHECK(lib.data().carrier_dofs.size() == 6);
     const std::vector<std::string> names{"UpperLeg_L", "UpperLeg_R", "UpperArm_L", "UpperArm_R", "Toes_L", "Toes_R"};
-    const walk w = synthesise(*lib, {{0, 1.0, 0.5, 0}}, 20, names);
+    const walk w = synthesise(lib, {{0, 1.0, 0.5, 0}}, 20, names);
     double tilt = 0, ground = 1e9;
     for (std::size_t f = 0; f < w.frames; ++f) {
         const Eigen::Vector3d hip = 0.5 * (w.at(f, 0) + w.at(f, 1)), sh = 0.5 * (w.at(f, 2) + w.at(f, 3));

@@ -12,6 +12,7 @@
 #include <loco/runtime/pose.hpp>
 #include <loco/skeleton/kinematics.hpp>
 
+#include "support/clip_library.hpp"
 #include "support/test_support.hpp"
 
 #if __has_include(<loco/io/gltf.hpp>)
@@ -21,7 +22,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <dirent.h>
 #include <limits>
 #include <string>
 #include <vector>
@@ -34,17 +34,7 @@ template <class Scalar>
 loco::motion_library<Scalar> pose_build_library(const std::vector<loco::motion_clip>& clips) {
     poff::builder_options bo;
     bo.all_cycles = true;
-    poff::library_builder<Scalar> b(bo);
-    for (std::size_t i = 0; i < clips.size(); ++i) {
-        poff::builder_clip in;
-        in.name = "clip" + std::to_string(i);
-        in.clip = &clips[i];
-        auto r = b.add(in);
-        REQUIRE_MESSAGE(r.ok(), r.err().to_string());
-    }
-    auto lib = b.finish();
-    REQUIRE_MESSAGE(lib.ok(), lib.err().to_string());
-    return std::move(lib).value();
+    return loco_test::library_of<Scalar>(clips, bo);
 }
 
 // Straight, a left curve, a diagonal: a small library that spans the three input axes.
@@ -85,13 +75,8 @@ struct pose_errors {
 // Walks `seconds` at 60 Hz under a script of (t, v, omega, v_lateral) and compares every frame with FK of the row.
 template <class Scalar>
 pose_errors pose_compare(const loco::motion_library<Scalar>& lib, double seconds) {
-    bool backward = false;
-    for (std::size_t i = 0; i < lib.sample_count(); ++i) backward = backward || lib.sample(i).backward;
-    loco::control_space_options<Scalar> so;
-    so.parametrization = backward ? loco::control_parametrization::signed_forward : loco::control_parametrization::speed;
-    auto cs = loco::control_space<Scalar>::build(lib, so);
-    REQUIRE_MESSAGE(cs.ok(), cs.err().to_string());
-    loco::controller<Scalar> ctrl(lib, *cs);  // fill_root_channels off: the API must not need the pelvis's DOFs
+    const loco::control_space<Scalar> cs = loco_test::space_of(lib);
+    loco::controller<Scalar> ctrl(lib, cs);  // fill_root_channels off: the API must not need the pelvis's DOFs
     loco::controller_context<Scalar> ctx;
     REQUIRE(ctrl.resize(ctx));
     auto made = loco::pose_output<Scalar>::create(lib);
@@ -203,19 +188,6 @@ void pose_check(const loco::motion_library<Scalar>& lib, const char* what, doubl
     CHECK(!e.negative_w);
     CHECK(e.ground_pos < (std::is_same<Scalar, float>::value ? 1e-4 : 1e-10));
     CHECK(e.ground_yaw < (std::is_same<Scalar, float>::value ? 1e-5 : 1e-12));
-}
-
-std::vector<std::string> pose_bvh_files(const std::string& dir) {
-    std::vector<std::string> files;
-    if (DIR* d = ::opendir(dir.c_str())) {
-        while (const dirent* en = ::readdir(d)) {
-            const std::string n = en->d_name;
-            if (n.size() > 4 && n.substr(n.size() - 4) == ".bvh") files.push_back(dir + "/" + n);
-        }
-        ::closedir(d);
-    }
-    std::sort(files.begin(), files.end());
-    return files;
 }
 
 }  // namespace
@@ -337,7 +309,7 @@ TEST_CASE("pose API vs forward kinematics: the shared BVH skeletons (CMU cgspeed
     };
     const set sets[] = {{"cmu_cgspeed", 31, "CMU cgspeed"}, {"cmu16_retarget30", 19, "CMU-16"}, {"bandai", 22, "Bandai"}};
     for (const auto& s : sets) {
-        const auto files = pose_bvh_files(root + "/" + s.folder);
+        const auto files = loco_test::bvh_files(root + "/" + s.folder);
         if (files.empty()) {
             MESSAGE("SKIPPED: no clips in " << root << "/" << s.folder);
             continue;
