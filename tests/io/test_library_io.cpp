@@ -75,7 +75,7 @@ TEST_CASE_TEMPLATE("save -> load is bit-identical", Scalar, float, double) {
     CHECK(bit_identical(lib, *back));
     CHECK(loco::serialize_library(*back) == bytes);
     // Through a file.
-    const std::string path = "test_library_io_" + std::to_string(sizeof(Scalar)) + ".lib";
+    const std::string path = "test_library_io_" + std::to_string(sizeof(Scalar)) + ".loco";
     REQUIRE(loco::save_library(lib, path).ok());
     auto loaded = loco::load_library<Scalar>(path);
     REQUIRE(loaded.ok());
@@ -105,13 +105,13 @@ TEST_CASE("a library without hierarchy round-trips too") {
 TEST_CASE("every truncation is rejected, never a crash") {
     const std::string bytes = loco::serialize_library(loco_test::tiny_library<double>());
     for (std::size_t n = 0; n < bytes.size(); ++n) {
-        auto r = loco::deserialize_library<double>(bytes.substr(0, n), "cut.lib");
+        auto r = loco::deserialize_library<double>(bytes.substr(0, n), "cut.loco");
         REQUIRE(!r.ok());
         CHECK(r.err().code == loco::error_code::corrupt);
-        CHECK(r.err().to_string().find("cut.lib") == 0);
+        CHECK(r.err().to_string().find("cut.loco") == 0);
         if (n >= loco::library_header_size) CHECK(r.err().message.find("truncated") != std::string::npos);
     }
-    auto r = loco::deserialize_library<double>(bytes + "x", "long.lib");
+    auto r = loco::deserialize_library<double>(bytes + "x", "long.loco");
     REQUIRE(!r.ok());
     CHECK(r.err().message.find("trailing bytes") != std::string::npos);
 }
@@ -122,7 +122,7 @@ TEST_CASE("every flipped byte is rejected") {
         if (i >= 18 && i < 24) continue;  // reserved header bytes are not checked
         std::string bad = bytes;
         bad[i] = static_cast<char>(bad[i] ^ 0x20);
-        auto r = loco::deserialize_library<float>(bad, "flip.lib");
+        auto r = loco::deserialize_library<float>(bad, "flip.loco");
         INFO("byte " << i);
         CHECK(!r.ok());
     }
@@ -133,26 +133,26 @@ TEST_CASE("wrong version and wrong scalar type give clear messages") {
     // A version 1 file (the file's root joint as the motion root) is refused, naming both versions.
     std::string v1 = bytes;
     v1[8] = 1;
-    auto r = loco::deserialize_library<double>(v1, "v1.lib");
+    auto r = loco::deserialize_library<double>(v1, "v1.loco");
     REQUIRE(!r.ok());
     CHECK(r.err().code == loco::error_code::version_mismatch);
     CHECK(r.err().message.find("version 1") != std::string::npos);
     CHECK(r.err().message.find("reads version " + std::to_string(loco::library_format_version)) != std::string::npos);
     std::string v3 = bytes;
     v3[8] = 3;
-    r = loco::deserialize_library<double>(v3, "v3.lib");
+    r = loco::deserialize_library<double>(v3, "v3.loco");
     REQUIRE(!r.ok());
     CHECK(r.err().message.find("version 3") != std::string::npos);
-    auto f = loco::deserialize_library<float>(bytes, "d.lib");
+    auto f = loco::deserialize_library<float>(bytes, "d.loco");
     REQUIRE(!f.ok());
     CHECK(f.err().code == loco::error_code::version_mismatch);
     CHECK(f.err().message.find("double") != std::string::npos);
     std::string magic = bytes;
     magic[0] = 'X';
-    r = loco::deserialize_library<double>(magic, "m.lib");
+    r = loco::deserialize_library<double>(magic, "m.loco");
     REQUIRE(!r.ok());
     CHECK(r.err().message.find("not a loco motion library") != std::string::npos);
-    CHECK(!loco::load_library<double>("/nonexistent/dir/x.lib").ok());
+    CHECK(!loco::load_library<double>("/nonexistent/dir/x.loco").ok());
 }
 
 TEST_CASE("a payload that lies about its counts is rejected before allocating") {
@@ -161,7 +161,7 @@ TEST_CASE("a payload that lies about its counts is rejected before allocating") 
     std::string bad = bytes;
     bad[loco::library_header_size + 3] = static_cast<char>(0x80);
     fix_checksum(bad);
-    auto r = loco::deserialize_library<double>(bad, "lie.lib");
+    auto r = loco::deserialize_library<double>(bad, "lie.loco");
     REQUIRE(!r.ok());
     CHECK(r.err().code == loco::error_code::corrupt);
     // Random payload bytes with a valid checksum: always an error or a valid library, never a crash.
@@ -172,7 +172,7 @@ TEST_CASE("a payload that lies about its counts is rejected before allocating") 
         const std::size_t k = loco::library_header_size + rng.below(b.size() - loco::library_header_size);
         b[k] = static_cast<char>(rng.below(256));
         fix_checksum(b);
-        auto x = loco::deserialize_library<double>(b, "fuzz.lib");
+        auto x = loco::deserialize_library<double>(b, "fuzz.loco");
         if (!x.ok()) ++rejected;
         else CHECK(x->validate().ok());
     }
@@ -201,7 +201,7 @@ TEST_CASE("a file_to_world whose orthonormality check overflows to NaN is reject
     CHECK(!loco::is_proper_rotation(m));
     std::memcpy(&bytes[at], huge, sizeof huge);
     fix_checksum(bytes);
-    auto r = loco::deserialize_library<double>(bytes, "nan.lib");
+    auto r = loco::deserialize_library<double>(bytes, "nan.loco");
     REQUIRE(!r.ok());
     CHECK(r.err().message.find("file_to_world is not a proper rotation") != std::string::npos);
 }

@@ -295,7 +295,7 @@ TEST_CASE("the pelvis and carrier data survive save -> load, and a pelvis withou
     CHECK(lib.data().carrier_values[3] == 0);
     CHECK(lib.data().carrier_position[0] == doctest::Approx(0.05));
     const std::string bytes = loco::serialize_library(lib);
-    auto back = loco::deserialize_library<double>(bytes, "carrier.lib");
+    auto back = loco::deserialize_library<double>(bytes, "carrier.loco");
     REQUIRE_MESSAGE(back.ok(), back.err().to_string());
     CHECK(loco::serialize_library(*back) == bytes);
     CHECK(back->data().carrier_values == lib.data().carrier_values);

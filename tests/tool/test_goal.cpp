@@ -75,7 +75,7 @@ std::string library_file() {
         for (double deg : {25.0, 50.0})
             for (int s : {1, -1}) o.points.push_back({v, 0, s * v * std::sin(deg * k_goal_pi / 180)});
     const auto lib = loco_test::analytic_library<double>(o);
-    path = temp_dir() + "/walker.lib";
+    path = temp_dir() + "/walker.loco";
     const auto w = loco::save_library(lib, path);
     REQUIRE_MESSAGE(w.ok(), w.err().to_string());
     return path;
@@ -169,7 +169,7 @@ TEST_CASE("loco goal: the executed walk ends at the goal, at rest") {
 TEST_CASE("loco goal on the synthetic walker's library (built by loco build --synthetic)") {
     if (loco_test::tool_path().empty()) return;
     std::string out;
-    const std::string lib = temp_dir() + "/synthetic.lib";
+    const std::string lib = temp_dir() + "/synthetic.loco";
     REQUIRE(run_tool("build -o '" + lib + "' --synthetic", out) == 0);
     const std::string base = temp_dir() + "/synthetic_goal";
     REQUIRE(run_tool("goal '" + lib + "' 0 0 0 4 -2 -0.4636476090008061 -o '" + base + ".bvh' --trace '" + base + ".csv'", out) == 0);
@@ -189,6 +189,6 @@ TEST_CASE("loco goal: bad usage and bad files exit with status 2") {
     CHECK(run_tool("goal '" + lib + "' 0 0 0 1 1 0", out) == 2);                              // no -o
     CHECK(run_tool("goal '" + lib + "' 0 0 zero 1 1 0 -o x.bvh", out) == 2);                  // not a number
     CHECK(run_tool("goal '" + lib + "' 0 0 0 1 1 -o x.bvh", out) == 2);                       // too few numbers
-    CHECK(run_tool("goal '" + temp_dir() + "/missing.lib' 0 0 0 1 1 0 -o x.bvh", out) == 2);  // no library
+    CHECK(run_tool("goal '" + temp_dir() + "/missing.loco' 0 0 0 1 1 0 -o x.bvh", out) == 2);  // no library
     CHECK(run_tool("goal '" + lib + "' 0 0 0 1 1 0 -o x.bvh --nodes 3", out) == 2);           // bad option value
 }

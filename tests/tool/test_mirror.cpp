@@ -34,7 +34,7 @@ TEST_CASE("loco build mirrors every clip by default (--mirror on|off, --mirror-m
         return;
     }
     // The synthetic set: 68 clips and their 68 mirrors; a curve's mirror is the opposite curve.
-    const loco_test::tool_run syn = loco_test::run_tool("build -o test_tool_mirror_syn.lib --synthetic");
+    const loco_test::tool_run syn = loco_test::run_tool("build -o test_tool_mirror_syn.loco --synthetic");
     REQUIRE(syn.status == 0);
     REQUIRE(syn.lines.size() == 136);
     std::map<std::string, std::string> rows;
@@ -52,23 +52,23 @@ TEST_CASE("loco build mirrors every clip by default (--mirror on|off, --mirror-m
     auto c = loco::offline::synthesize_walk({1.0, 0.5, 0.0}, "curve");
     REQUIRE(c.ok());
     REQUIRE(loco::write_bvh_file("test_tool_mirror.bvh", c->clip).ok());
-    const loco_test::tool_run on = loco_test::run_tool("build -o test_tool_mirror.lib --cycles one test_tool_mirror.bvh");
+    const loco_test::tool_run on = loco_test::run_tool("build -o test_tool_mirror.loco --cycles one test_tool_mirror.bvh");
     REQUIRE(on.status == 0);
     REQUIRE(on.lines.size() == 2);
     CHECK(mirror_tool_name(on.lines[0]) == "test_tool_mirror.bvh");
     CHECK(mirror_tool_name(on.lines[1]) == "test_tool_mirror.bvh (mirror)");
     CHECK(mirror_tool_number(on.lines[0], "omega") == doctest::Approx(0.5).epsilon(0.02));
     CHECK(mirror_tool_number(on.lines[1], "omega") == doctest::Approx(-0.5).epsilon(0.02));
-    const loco_test::tool_run off = loco_test::run_tool("build -o test_tool_mirror.lib --cycles one --mirror off test_tool_mirror.bvh");
+    const loco_test::tool_run off = loco_test::run_tool("build -o test_tool_mirror.loco --cycles one --mirror off test_tool_mirror.bvh");
     REQUIRE(off.status == 0);
     CHECK(off.lines.size() == 1);
-    CHECK(loco_test::run_tool("build -o test_tool_mirror.lib --mirror maybe test_tool_mirror.bvh").status == 2);
+    CHECK(loco_test::run_tool("build -o test_tool_mirror.loco --mirror maybe test_tool_mirror.bvh").status == 2);
 
     // A pair file: pairs the names already say are accepted; a malformed one is a usage error.
     std::ofstream("test_tool_mirror_pairs.txt") << "# left right\nLeftHand RightHand\n";
-    CHECK(loco_test::run_tool("build -o test_tool_mirror.lib --cycles one --mirror-map test_tool_mirror_pairs.txt test_tool_mirror.bvh").lines.size() == 2);
+    CHECK(loco_test::run_tool("build -o test_tool_mirror.loco --cycles one --mirror-map test_tool_mirror_pairs.txt test_tool_mirror.bvh").lines.size() == 2);
     std::ofstream("test_tool_mirror_pairs.txt") << "LeftHand\n";
-    CHECK(loco_test::run_tool("build -o test_tool_mirror.lib --mirror-map test_tool_mirror_pairs.txt test_tool_mirror.bvh").status == 2);
+    CHECK(loco_test::run_tool("build -o test_tool_mirror.loco --mirror-map test_tool_mirror_pairs.txt test_tool_mirror.bvh").status == 2);
 
     // A skeleton that is not left/right symmetric cannot be mirrored.
     loco::motion_clip asym = c->clip;
@@ -76,12 +76,12 @@ TEST_CASE("loco build mirrors every clip by default (--mirror on|off, --mirror-m
     asym.skeleton.set_offset(r, asym.skeleton.offset(r) + Eigen::Vector3d(0, 0.1, 0));
     REQUIRE(loco::write_bvh_file("test_tool_mirror_asym.bvh", asym).ok());
     // An error with --strict; else the clip alone, with a warning.
-    CHECK(loco_test::run_tool("build -o test_tool_mirror.lib --strict test_tool_mirror_asym.bvh").status == 1);
-    const loco_test::tool_run asym_run = loco_test::run_tool("build -o test_tool_mirror.lib --cycles one test_tool_mirror_asym.bvh");
+    CHECK(loco_test::run_tool("build -o test_tool_mirror.loco --strict test_tool_mirror_asym.bvh").status == 1);
+    const loco_test::tool_run asym_run = loco_test::run_tool("build -o test_tool_mirror.loco --cycles one test_tool_mirror_asym.bvh");
     CHECK(asym_run.status == 0);
     CHECK(asym_run.lines.size() == 1);
-    CHECK(loco_test::run_tool("build -o test_tool_mirror.lib --mirror off test_tool_mirror_asym.bvh").status == 0);
-    for (const char* f : {"test_tool_mirror_syn.lib", "test_tool_mirror.lib", "test_tool_mirror.bvh", "test_tool_mirror_pairs.txt",
+    CHECK(loco_test::run_tool("build -o test_tool_mirror.loco --mirror off test_tool_mirror_asym.bvh").status == 0);
+    for (const char* f : {"test_tool_mirror_syn.loco", "test_tool_mirror.loco", "test_tool_mirror.bvh", "test_tool_mirror_pairs.txt",
                           "test_tool_mirror_asym.bvh"})
         std::remove(f);
 }

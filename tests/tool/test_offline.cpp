@@ -34,7 +34,7 @@ TEST_CASE("loco build --synthetic, loco info (with the SVG), --emit-header") {
         MESSAGE("SKIPPED: the loco tool is not built");
         return;
     }
-    const loco_test::tool_run b = loco_test::run_tool("build -o test_cmd_offline.lib --synthetic --mirror off --emit-header test_cmd_offline_lib.hpp --namespace my_lib");
+    const loco_test::tool_run b = loco_test::run_tool("build -o test_cmd_offline.loco --synthetic --mirror off --emit-header test_cmd_offline_lib.hpp --namespace my_lib");
     REQUIRE(b.status == 0);
     REQUIRE(b.lines.size() == 68);
     for (const char* k : {"sample", "name", "file", "t0", "t1", "period", "v", "omega", "v_lateral", "v_forward", "backward",
@@ -44,7 +44,7 @@ TEST_CASE("loco build --synthetic, loco info (with the SVG), --emit-header") {
     CHECK(b.lines[0].find("synthetic_straight_v0.40") != std::string::npos);
     CHECK(slurp("test_cmd_offline_lib.hpp").find("namespace my_lib") != std::string::npos);
 
-    const loco_test::tool_run i = loco_test::run_tool("info test_cmd_offline.lib --svg test_cmd_offline.svg");
+    const loco_test::tool_run i = loco_test::run_tool("info test_cmd_offline.loco --svg test_cmd_offline.svg");
     REQUIRE(i.status == 0);
     REQUIRE(i.lines.size() == 69);
     CHECK(number(i.lines[0], "samples") == 68);
@@ -55,13 +55,13 @@ TEST_CASE("loco build --synthetic, loco info (with the SVG), --emit-header") {
     CHECK(has_key(i.lines[1], "warp"));
     CHECK(i.lines[1].find("\"warp\":[[") != std::string::npos);  // registered by default: knots
     {
-        const loco_test::tool_run off = loco_test::run_tool("build -o test_cmd_offline_off.lib --synthetic --mirror off --register off");
+        const loco_test::tool_run off = loco_test::run_tool("build -o test_cmd_offline_off.loco --synthetic --mirror off --register off");
         REQUIRE(off.status == 0);
-        const loco_test::tool_run io = loco_test::run_tool("info test_cmd_offline_off.lib");
+        const loco_test::tool_run io = loco_test::run_tool("info test_cmd_offline_off.loco");
         REQUIRE(io.status == 0);
         REQUIRE(io.lines.size() == 69);
         CHECK(io.lines[1].find("\"warp\":[]") != std::string::npos);
-        CHECK(loco_test::run_tool("build -o x.lib --synthetic --register maybe").status != 0);
+        CHECK(loco_test::run_tool("build -o x.loco --synthetic --register maybe").status != 0);
     }
     const std::string svg = slurp("test_cmd_offline.svg");
     CHECK(svg.find("<svg") == 0);
@@ -70,17 +70,17 @@ TEST_CASE("loco build --synthetic, loco info (with the SVG), --emit-header") {
     CHECK(lines >= 3 * static_cast<std::size_t>(number(i.lines[0], "edges")));  // every edge in all three views
 
     // A corrupt library: an error line and exit status 2.
-    std::string bytes = slurp("test_cmd_offline.lib");
+    std::string bytes = slurp("test_cmd_offline.loco");
     bytes[bytes.size() / 2] = static_cast<char>(bytes[bytes.size() / 2] ^ 1);
-    std::ofstream("test_cmd_offline_bad.lib", std::ios::binary) << bytes;
-    const loco_test::tool_run bad = loco_test::run_tool("info test_cmd_offline_bad.lib");
+    std::ofstream("test_cmd_offline_bad.loco", std::ios::binary) << bytes;
+    const loco_test::tool_run bad = loco_test::run_tool("info test_cmd_offline_bad.loco");
     CHECK(bad.status == 2);
     REQUIRE(!bad.lines.empty());
     CHECK(bad.lines[0].find("checksum") != std::string::npos);
     CHECK(loco_test::run_tool("build --synthetic").status == 2);                  // no -o
-    CHECK(loco_test::run_tool("build -o x.lib --synthetic --harmonics 2.5").status == 2);
-    for (const char* f : {"test_cmd_offline.lib", "test_cmd_offline_lib.hpp", "test_cmd_offline.svg", "test_cmd_offline_bad.lib",
-                          "test_cmd_offline_off.lib"})
+    CHECK(loco_test::run_tool("build -o x.loco --synthetic --harmonics 2.5").status == 2);
+    for (const char* f : {"test_cmd_offline.loco", "test_cmd_offline_lib.hpp", "test_cmd_offline.svg", "test_cmd_offline_bad.loco",
+                          "test_cmd_offline_off.loco"})
         std::remove(f);
 }
 
@@ -152,7 +152,7 @@ TEST_CASE("loco build: bad clips are skipped with a warning, --strict makes them
     REQUIRE(loco::write_bvh_file("test_cmd_offline_good.bvh", good->clip).ok());
     REQUIRE(loco::write_bvh_file("test_cmd_offline_short.bvh", cut->clip).ok());
     REQUIRE(loco::write_bvh_file("test_cmd_offline_carrier.bvh", *other).ok());
-    const std::string lib = "test_cmd_offline_bad_clips.lib";
+    const std::string lib = "test_cmd_offline_bad_clips.loco";
     std::remove(lib.c_str());
     std::string err;
     std::size_t rows = 0;
@@ -212,7 +212,7 @@ TEST_CASE("loco build on all 11 CMU-16 clips: every clip used or skipped with th
         }
         files += " '" + p + "'";
     }
-    const std::string lib = "test_cmd_offline_cmu16.lib";
+    const std::string lib = "test_cmd_offline_cmu16.loco";
     std::string err;
     const loco_test::tool_run r = run_with_stderr("build -o " + lib + files, err);
     REQUIRE(r.status == 0);

@@ -160,7 +160,7 @@ TEST_CASE("loco quality: usage errors exit 2") {
     CHECK(loco_test::run_tool("quality").status == 2);
     CHECK(loco_test::run_tool("quality --synthetic --scripts nothing").status == 2);
     CHECK(loco_test::run_tool("quality --synthetic --scripts backward_1.0").status == 2);  // no backward samples
-    CHECK(loco_test::run_tool("quality /nonexistent/library.lib").status == 2);
+    CHECK(loco_test::run_tool("quality /nonexistent/library.loco").status == 2);
     CHECK(loco_test::run_tool("quality /nonexistent/clip.bvh").status == 2);
     CHECK(loco_test::run_tool("quality --synthetic --fps 1").status == 2);
     CHECK(loco_test::run_tool("quality --synthetic --foot-lock maybe").status == 2);
