@@ -7,6 +7,7 @@
 
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <dirent.h>
 #include <cstdio>
 #include <cstdlib>
@@ -165,4 +166,32 @@ TEST_CASE("loco quality: usage errors exit 2") {
     CHECK(loco_test::run_tool("quality --synthetic --fps 1").status == 2);
     CHECK(loco_test::run_tool("quality --synthetic --foot-lock maybe").status == 2);
     CHECK(loco_test::run_tool("quality a.loco b.loco").status == 2);
+}
+
+TEST_CASE("loco quality --svg DIR: one drawing per script, the corridor with both agents and its walls") {
+    if (loco_test::tool_path().empty()) {
+        MESSAGE("SKIPPED: the loco tool is not built (LOCO_BUILD_TOOLS=OFF)");
+        return;
+    }
+    const std::string dir = loco_test::make_temp_dir("tool_quality_svg");
+    const auto r = quality_run_in(dir, "quality --synthetic --scripts straight_1.0,corridor --svg .");
+    REQUIRE(r.status == 0);
+    auto names = quality_dir_entries(dir);
+    std::sort(names.begin(), names.end());
+    REQUIRE(names == std::vector<std::string>{"corridor.svg", "straight_1.0.svg"});
+    auto read = [&](const std::string& n) {
+        std::ifstream in(dir + "/" + n);
+        std::stringstream ss;
+        ss << in.rdbuf();
+        return ss.str();
+    };
+    const std::string straight = read("straight_1.0.svg"), corridor = read("corridor.svg");
+    CHECK(straight.rfind("<svg", 0) == 0);
+    CHECK(straight.find("</svg>") != std::string::npos);
+    CHECK(straight.find("straight_1.0") != std::string::npos);
+    // Two agents: the corridor's drawing holds both walkers' colours; the straight walk only the first.
+    CHECK(corridor.find("#1f77b4") != std::string::npos);
+    CHECK(corridor.find("#d62728") != std::string::npos);
+    CHECK(straight.find("#d62728") == std::string::npos);
+    CHECK(quality_run_in(dir, "quality --synthetic --scripts straight_1.0 --svg missing_folder").status == 2);
 }

@@ -6,9 +6,11 @@
 
 #include <loco/io/bvh.hpp>
 #include <loco/io/library_io.hpp>
+#include <loco/io/motion_output.hpp>
 #include <loco/offline/quality.hpp>
 #include <loco/offline/synthetic_walker.hpp>
 #include <loco/runtime/control_space.hpp>
+#include <loco/planning/scenarios.hpp>
 #include <loco/runtime/controller.hpp>
 
 #include <algorithm>
@@ -17,6 +19,7 @@
 #include <cstdio>
 #include <sstream>
 #include <string>
+#include <sys/stat.h>
 #include <vector>
 
 namespace {
@@ -41,6 +44,8 @@ const char* const k_quality_help =
     "                   left out) vs the nearest remaining sample; RMS of pelvis-relative joint positions, cm\n"
     "  --table OUT.md   write the Markdown tables to OUT.md and print JSON lines on stdout (default: the tables\n"
     "                   on stdout, nothing written)\n"
+    "  --svg DIR        also draw each script's output (top view with footprints and stick figures, side view)\n"
+    "                   as DIR/SCRIPT.svg; DIR must exist\n"
     "  --json           JSON lines on stdout instead of the tables\n"
     "  --check          exit 1 when a rule fails on a script\n"
     "measures, per motion: skating (cm/s, left / right / both: toe displacement weighted by 2 - 2^(h/3.3 cm)),\n"
@@ -197,6 +202,7 @@ struct run_setup {
     std::vector<std::string> names;
     bool json = false;
     std::string table;
+    std::string svg_dir;  // --svg DIR: one SVG per script
     bool per_clip = false, loo = false, check = false, foot_lock = true;
     double fps = 60;
     std::vector<std::string> scripts;  // empty: all
@@ -302,6 +308,18 @@ int run_measures(const loco::motion_library<Scalar>* lib, const run_setup& s) {
                 std::fprintf(stderr, "loco quality: script %s: %s\n", sc->name.c_str(), recs.err().to_string().c_str());
                 return loco_cli::exit_failure;
             }
+            if (!s.svg_dir.empty()) {
+                loco::motion_svg_options so;
+                so.title = "loco quality: " + sc->name + " (foot lock " + lock + ")";
+                if (sc->scenario) so.walls = loco::planning::corridor_scenario().walls;
+                std::vector<const loco::motion_recording<Scalar>*> drawn;
+                for (const auto& rec : *recs) drawn.push_back(&rec);
+                const std::string path = s.svg_dir + "/" + sc->name + ".svg";
+                if (auto w = loco::write_motion_svg(path, drawn, *lib, so); !w) {
+                    std::fprintf(stderr, "loco quality: %s\n", w.err().to_string().c_str());
+                    return loco_cli::exit_failure;
+                }
+            }
             for (const auto& rec : *recs) {
                 const std::string agent = sc->scenario ? rec.name : std::string();
                 const std::string name = sc->name + (agent.empty() ? "" : " " + agent);
@@ -372,7 +390,7 @@ int run_measures(const loco::motion_library<Scalar>* lib, const run_setup& s) {
 }
 
 int run_quality(int argc, char** argv) {
-    auto a = loco_cli::parse_args(argc, argv, {"--table", "--fps", "--scripts", "--foot-lock"},
+    auto a = loco_cli::parse_args(argc, argv, {"--table", "--fps", "--scripts", "--foot-lock", "--svg"},
                                   {"--synthetic", "--per-clip", "--loo", "--json", "--check"});
     if (!a.error.empty()) return loco_cli::usage_error("quality", a.error);
     run_setup s;
@@ -384,6 +402,9 @@ int run_quality(int argc, char** argv) {
     s.foot_lock = lock == "on";
     s.json = a.has("--json");
     s.table = a.get("--table");
+    s.svg_dir = a.get("--svg");
+    if (struct stat st {}; !s.svg_dir.empty() && !(::stat(s.svg_dir.c_str(), &st) == 0 && S_ISDIR(st.st_mode)))
+        return loco_cli::usage_error("quality", "--svg needs an existing folder, got '" + s.svg_dir + "'");
     s.per_clip = a.has("--per-clip");
     s.loo = a.has("--loo");
     s.check = a.has("--check");
@@ -452,5 +473,5 @@ int run_quality(int argc, char** argv) {
 
 LOCO_CLI_COMMAND("quality",
                  "quality [LIB | --synthetic] [CLIPS.bvh...] [--scripts LIST] [--fps F] [--foot-lock on|off] [--per-clip] "
-                 "[--loo] [--table OUT.md] [--json] [--check]",
+                 "[--loo] [--table OUT.md] [--svg DIR] [--json] [--check]",
                  k_quality_help, run_quality);
