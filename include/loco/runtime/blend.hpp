@@ -52,22 +52,29 @@ Scalar blended_registered_phase(const motion_library<Scalar>& lib, const blend_w
     return u;
 }
 
-// Blocks lane blocks of evaluate_blend's main loop from column j0: out[j] = sum over m of g[m] rowp[m][j], one
-// chain per column in the order of m.
-template <class Scalar, int Blocks>
-EIGEN_ALWAYS_INLINE void blend_group(const Scalar* g, const Scalar* const* rowp, std::size_t n, std::size_t j0,
-                                     Scalar* out) noexcept {
+// Four lane blocks of evaluate_blend's main loop from column j0: out[j] = sum over m of g[m] rowp[m][j], one
+// chain per column in the order of m. The four accumulators are named locals rather than an array indexed in a
+// loop: g++ -O2 does not unroll such a loop completely and then keeps the array in memory (a load and a store
+// around every add).
+template <class Scalar>
+EIGEN_ALWAYS_INLINE void blend_group4(const Scalar* g, const Scalar* const* rowp, std::size_t n, std::size_t j0,
+                                      Scalar* out) noexcept {
     constexpr std::size_t lane = motion_library<Scalar>::k_lane;
     using block = Eigen::Matrix<Scalar, static_cast<int>(lane), 1>;
     using cmap = Eigen::Map<const block>;
-    block a[Blocks];
-    for (int q = 0; q < Blocks; ++q) a[q] = block::Zero();
+    block a0 = block::Zero(), a1 = block::Zero(), a2 = block::Zero(), a3 = block::Zero();
     for (std::size_t m = 0; m < n; ++m) {
         const Scalar gm = g[m];
         const Scalar* p = rowp[m] + j0;
-        for (int q = 0; q < Blocks; ++q) a[q].noalias() += gm * cmap(p + static_cast<std::size_t>(q) * lane);
+        a0.noalias() += gm * cmap(p);
+        a1.noalias() += gm * cmap(p + lane);
+        a2.noalias() += gm * cmap(p + 2 * lane);
+        a3.noalias() += gm * cmap(p + 3 * lane);
     }
-    for (int q = 0; q < Blocks; ++q) Eigen::Map<block>(out + j0 + static_cast<std::size_t>(q) * lane) = a[q];
+    Eigen::Map<block>(out + j0) = a0;
+    Eigen::Map<block>(out + j0 + lane) = a1;
+    Eigen::Map<block>(out + j0 + 2 * lane) = a2;
+    Eigen::Map<block>(out + j0 + 3 * lane) = a3;
 }
 
 // out[j] = sum_i w_i sum_r C_i[r][j] basis_r(phi) for j < lib.stride(); phi is the phase the series are written in
@@ -109,7 +116,7 @@ void evaluate_blend(const motion_library<Scalar>& lib, const blend_weights<Scala
     // (with -march=native a separately compiled shorter group was contracted into multiply-adds differently).
     const std::size_t main_end = stride / (4 * lane) * (4 * lane);
     std::size_t j0 = 0;
-    for (; j0 < end && j0 + 4 * lane <= main_end; j0 += 4 * lane) blend_group<Scalar, 4>(g, rowp, n, j0, out);
+    for (; j0 < end && j0 + 4 * lane <= main_end; j0 += 4 * lane) blend_group4<Scalar>(g, rowp, n, j0, out);
     using block = Eigen::Matrix<Scalar, static_cast<int>(lane), 1>;
     using cmap = Eigen::Map<const block>;
     for (; j0 < end; j0 += lane) {
