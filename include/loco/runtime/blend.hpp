@@ -52,29 +52,65 @@ Scalar blended_registered_phase(const motion_library<Scalar>& lib, const blend_w
     return u;
 }
 
-// Four lane blocks of evaluate_blend's main loop from column j0: out[j] = sum over m of g[m] rowp[m][j], one
-// chain per column in the order of m. The four accumulators are named locals rather than an array indexed in a
-// loop: g++ -O2 does not unroll such a loop completely and then keeps the array in memory (a load and a store
-// around every add).
+// The samples of a blend that evaluate_blend reads: their tables and weights (those with w_i != 0), and the basis.
 template <class Scalar>
-EIGEN_ALWAYS_INLINE void blend_group4(const Scalar* g, const Scalar* const* rowp, std::size_t n, std::size_t j0,
-                                      Scalar* out) noexcept {
+struct blend_terms {
+    const Scalar* tables[4];  // motion_library::coefficients of each used sample: rows x stride, row-major
+    Scalar weights[4];
+    int count = 0;
+    std::size_t rows = 0, stride = 0;
+    Scalar basis[2 * max_harmonics + 1];
+};
+
+// Four lane blocks of evaluate_blend's main loop from column j0: out[j] = sum over (i, r) of (w_i basis_r) C_i[r][j],
+// one chain per column in the order of i then r. The four accumulators are named locals rather than an array
+// indexed in a loop: g++ -O2 does not unroll such a loop completely and then keeps the array in memory (a load and
+// a store around every add).
+template <class Scalar>
+EIGEN_ALWAYS_INLINE void blend_group4(const blend_terms<Scalar>& t, std::size_t j0, Scalar* out) noexcept {
     constexpr std::size_t lane = motion_library<Scalar>::k_lane;
     using block = Eigen::Matrix<Scalar, static_cast<int>(lane), 1>;
     using cmap = Eigen::Map<const block>;
     block a0 = block::Zero(), a1 = block::Zero(), a2 = block::Zero(), a3 = block::Zero();
-    for (std::size_t m = 0; m < n; ++m) {
-        const Scalar gm = g[m];
-        const Scalar* p = rowp[m] + j0;
-        a0.noalias() += gm * cmap(p);
-        a1.noalias() += gm * cmap(p + lane);
-        a2.noalias() += gm * cmap(p + 2 * lane);
-        a3.noalias() += gm * cmap(p + 3 * lane);
+    for (int i = 0; i < t.count; ++i) {
+        const Scalar w = t.weights[i];
+        const Scalar* p = t.tables[i] + j0;
+        for (std::size_t r = 0; r < t.rows; ++r, p += t.stride) {
+            const Scalar g = w * t.basis[r];
+            a0.noalias() += g * cmap(p);
+            a1.noalias() += g * cmap(p + lane);
+            a2.noalias() += g * cmap(p + 2 * lane);
+            a3.noalias() += g * cmap(p + 3 * lane);
+        }
     }
     Eigen::Map<block>(out + j0) = a0;
     Eigen::Map<block>(out + j0 + lane) = a1;
     Eigen::Map<block>(out + j0 + 2 * lane) = a2;
     Eigen::Map<block>(out + j0 + 3 * lane) = a3;
+}
+
+// One lane block from column j0 (the columns after the groups of four): the same sum with four chains over the
+// rows of each sample (row r in chain r mod 4).
+template <class Scalar>
+EIGEN_ALWAYS_INLINE void blend_block(const blend_terms<Scalar>& t, std::size_t j0, Scalar* out) noexcept {
+    constexpr std::size_t lane = motion_library<Scalar>::k_lane;
+    using block = Eigen::Matrix<Scalar, static_cast<int>(lane), 1>;
+    using cmap = Eigen::Map<const block>;
+    const std::size_t s = t.stride;
+    block a0 = block::Zero(), a1 = block::Zero(), a2 = block::Zero(), a3 = block::Zero();
+    for (int i = 0; i < t.count; ++i) {
+        const Scalar w = t.weights[i];
+        const Scalar* p = t.tables[i] + j0;
+        std::size_t r = 0;
+        for (; r + 4 <= t.rows; r += 4, p += 4 * s) {
+            a0.noalias() += (w * t.basis[r]) * cmap(p);
+            a1.noalias() += (w * t.basis[r + 1]) * cmap(p + s);
+            a2.noalias() += (w * t.basis[r + 2]) * cmap(p + 2 * s);
+            a3.noalias() += (w * t.basis[r + 3]) * cmap(p + 3 * s);
+        }
+        for (; r < t.rows; ++r, p += s) a0.noalias() += (w * t.basis[r]) * cmap(p);
+    }
+    Eigen::Map<block>(out + j0) = (a0 + a1) + (a2 + a3);
 }
 
 // out[j] = sum_i w_i sum_r C_i[r][j] basis_r(phi) for j < lib.stride(); phi is the phase the series are written in
@@ -86,51 +122,33 @@ void evaluate_blend(const motion_library<Scalar>& lib, const blend_weights<Scala
                     std::size_t columns = static_cast<std::size_t>(-1)) noexcept {
     constexpr std::size_t lane = motion_library<Scalar>::k_lane;  // `end` is a whole number of lanes
     const int k = lib.harmonics() < max_harmonics ? lib.harmonics() : max_harmonics;
-    const std::size_t rows = 2 * static_cast<std::size_t>(k) + 1, stride = lib.stride();
+    blend_terms<Scalar> t;
+    t.rows = 2 * static_cast<std::size_t>(k) + 1;
+    t.stride = lib.stride();
+    const std::size_t stride = t.stride;
     const std::size_t end = columns >= stride ? stride : (columns + lane - 1) / lane * lane;
-    Scalar basis[2 * max_harmonics + 1];
     // The harmonics by the angle-addition recurrence of signal/fourier_series.hpp (one sin/cos pair); row 0 of the
     // library's tables already holds a0/2, so its basis entry is 1 rather than 1/2.
-    fourier_basis(phi, static_cast<std::size_t>(k), span<Scalar>(basis, rows));
-    basis[0] = Scalar(1);
-    // Scaled basis g[n] = w_i basis_r and the table row it multiplies, for every (i, r) with w_i != 0.
-    Scalar g[4 * (2 * max_harmonics + 1)];
-    const Scalar* rowp[4 * (2 * max_harmonics + 1)];
-    std::size_t n = 0;
+    fourier_basis(phi, static_cast<std::size_t>(k), span<Scalar>(t.basis, t.rows));
+    t.basis[0] = Scalar(1);
     for (int i = 0; i < b.count && i < 4; ++i) {
         const Scalar w = b.weights[static_cast<std::size_t>(i)];
         if (w == Scalar(0)) continue;
-        const Scalar* c = lib.coefficients(static_cast<std::size_t>(b.samples[static_cast<std::size_t>(i)]));
-        for (std::size_t r = 0; r < rows; ++r) {
-            g[n] = w * basis[r];
-            rowp[n] = c + r * stride;
-            ++n;
-        }
+        t.tables[t.count] = lib.coefficients(static_cast<std::size_t>(b.samples[static_cast<std::size_t>(i)]));
+        t.weights[t.count] = w;
+        ++t.count;
     }
     // Columns [0, main_end) in groups of 4 lane blocks held in registers (fixed-size Eigen vectors: explicit SIMD
-    // packets at any -O level), accumulating g[m] * row_m over every (sample, row) pair m: 4 (2K+1) multiply-adds
-    // per column, four independent accumulator chains so the adds' latency overlaps; the lane blocks after them
-    // with four chains over m each. The split depends on the stride alone, not on `columns`, and a group that
+    // packets at any -O level), accumulating (w_i basis_r) * C_i[r] over every (sample, row) pair: 4 (2K+1)
+    // multiply-adds per column, four independent accumulator chains so the adds' latency overlaps; the lane blocks
+    // after them with four chains each. The split depends on the stride alone, not on `columns`, and a group that
     // `end` cuts is computed whole by the same loop: a partial evaluation (the root residual of controller::advance)
     // runs the very instructions of the full one on its columns, so it gives their bits with any compiler flags
     // (with -march=native a separately compiled shorter group was contracted into multiply-adds differently).
     const std::size_t main_end = stride / (4 * lane) * (4 * lane);
     std::size_t j0 = 0;
-    for (; j0 < end && j0 + 4 * lane <= main_end; j0 += 4 * lane) blend_group4<Scalar>(g, rowp, n, j0, out);
-    using block = Eigen::Matrix<Scalar, static_cast<int>(lane), 1>;
-    using cmap = Eigen::Map<const block>;
-    for (; j0 < end; j0 += lane) {
-        block a0 = block::Zero(), a1 = block::Zero(), a2 = block::Zero(), a3 = block::Zero();
-        std::size_t m = 0;
-        for (; m + 4 <= n; m += 4) {
-            a0.noalias() += g[m] * cmap(rowp[m] + j0);
-            a1.noalias() += g[m + 1] * cmap(rowp[m + 1] + j0);
-            a2.noalias() += g[m + 2] * cmap(rowp[m + 2] + j0);
-            a3.noalias() += g[m + 3] * cmap(rowp[m + 3] + j0);
-        }
-        for (; m < n; ++m) a0.noalias() += g[m] * cmap(rowp[m] + j0);
-        Eigen::Map<block>(out + j0) = (a0 + a1) + (a2 + a3);
-    }
+    for (; j0 < end && j0 + 4 * lane <= main_end; j0 += 4 * lane) blend_group4(t, j0, out);
+    for (; j0 < end; j0 += lane) blend_block(t, j0, out);
 }
 
 // sum_i w_i trend_i[j] for the drifting channels only (lib.drifting_channels()), added times dphi into acc[j]
