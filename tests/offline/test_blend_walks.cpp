@@ -194,7 +194,7 @@ void bw_check_library(const std::string& label, const loco::motion_library<doubl
         const bool stop = c.v == 0 && c.omega == 0 && c.v_lateral == 0;
         const std::string what = label + ", " + c.name + ": ";
         if (stop && stands) {
-            MESSAGE(what << (o.walks ? "WALKS" : "stands") << " (a stop on a library that stands); " << o.text);
+            MESSAGE(what << std::string(o.walks ? "WALKS" : "stands") << " (a stop on a library that stands); " << o.text);
             CHECK_MESSAGE(!o.walks, what << "a stop walks on a library with a standing sample");
             continue;
         }
@@ -245,14 +245,16 @@ TEST_CASE("blends stay walks: the real libraries") {
     std::vector<std::string> diagonals;
     for (const auto& f : bw_files(dir + "/bandai"))
         if (f.find("walk-left") != std::string::npos || f.find("walk-right") != std::string::npos) diagonals.push_back(f);
-    // The listed cases (docs/quality.md, "Blends that do not walk"): on the diagonal-steps-only library the slow left
-    // side step and the slow turn blend three quarters of the standing sample with one diagonal step; on Bandai
-    // normal the turns on the spot lie far outside the hull and project next to the standing vertex.
+    // The listed cases (docs/quality.md, "Blends that do not walk"): on Bandai and the diagonal-steps-only library,
+    // slow side steps and turns whose swing toe the foot lock's swing lift raises while it is fast and lets down when
+    // it slows mid-swing (a second contact of that foot per cycle); on Bandai normal the turns on the spot lie far
+    // outside the hull and project next to the standing vertex.
     const std::vector<real_set> sets = {
-        {"Bandai (10 clips)", bw_files(dir + "/bandai"), {}},
+        {"Bandai (10 clips)", bw_files(dir + "/bandai"), {"side step left 0.3", "turn on the spot right 0.5"}},
         {"Bandai without walk-back (9 clips)", bw_files(dir + "/bandai", "walk-back"), {}},
         {"Bandai diagonal steps only (4 clips)", diagonals,
-         {"side step left 0.3", "turns on the spot left/right: 0.25 left"}},
+         {"side step left 0.3", "side step right 0.3", "side steps left/right: 0.1 left",
+          "turns on the spot left/right: 0.25 left"}},
         {"Bandai normal (42 clips)", bw_files(dir + "/bandai_normal"),
          {"turn on the spot left 0.5", "turn on the spot right 0.5", "turns on the spot left/right: 0.25 left"}},
         {"CMU 16", bw_files(dir + "/cmu16_retarget30"), {}},
