@@ -225,7 +225,7 @@ TEST_CASE("corridor: on the real libraries B stops on the derived standing sampl
     const std::vector<std::pair<const char*, std::string>> sets{{"CMU-16 (11)", dir + "/cmu16_retarget30"},
                                                                 {"Bandai without walk-back (9)", dir + "/bandai"}};
     for (const auto& s : sets) {
-        const std::vector<std::string> files = bvh_files(s.second, "walk-back");
+        const std::vector<std::string> files = loco_test::bvh_files(s.second, "walk-back");
         if (files.empty()) {
             MESSAGE("SKIPPED: no clips in " << s.second);
             continue;
