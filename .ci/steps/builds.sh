@@ -9,7 +9,9 @@
 set -eu
 cd "$(dirname "$0")/../.."
 J=${JOBS:-2}
-common=(-DLOCO_BUILD_BENCHMARKS=OFF -DLOCO_BUILD_EXAMPLES=OFF -DLOCO_BUILD_TESTS=ON -DLOCO_HEADER_CHECK=OFF)
+# The allocation-counting tests are the test preset's: these builds check the code paths their flags select.
+common=(-DLOCO_BUILD_BENCHMARKS=OFF -DLOCO_BUILD_EXAMPLES=OFF -DLOCO_BUILD_TESTS=ON -DLOCO_HEADER_CHECK=OFF
+        -DLOCO_TEST_ALLOCATION_COUNTS=OFF)
 
 echo "-- clang++ plain Release, LOCO_NO_LANE_VECTORS"
 B=build/ci-clang-portable
