@@ -10,6 +10,7 @@
 #include <loco/offline/library_builder.hpp>
 #include <loco/offline/mirror.hpp>
 #include <loco/offline/quality.hpp>
+#include <loco/offline/standing.hpp>
 #include <loco/offline/synthetic_library.hpp>
 #include <loco/offline/synthetic_walker.hpp>
 
@@ -18,7 +19,6 @@
 #include <doctest/doctest.h>
 
 #include <algorithm>
-#include <cmath>
 #include <cstdio>
 #include <dirent.h>
 #include <memory>
@@ -169,18 +169,14 @@ std::vector<std::string> bw_files(const std::string& dir, const char* exclude = 
 }
 
 // Runs every case on a library; `expect_fail` names the cases known not to walk there (docs/quality.md). Each case
-// must walk, or fail exactly when it is listed; the command 0 on a library with a standing sample (velocities within
-// 1e-3 of 0, as the controller tells them) must stand instead.
+// must walk, or fail exactly when it is listed; the command 0 on a library with a standing sample
+// (offline::has_standing_sample) must stand instead.
 void bw_check_library(const std::string& label, const loco::motion_library<double>& lib, const bw_off::raw_baseline& base,
                       const std::vector<std::string>& expect_fail) {
     loco::control_space_options<double> so;
     bool backward = false;
-    bool stands = false;
-    for (std::size_t i = 0; i < lib.sample_count(); ++i) {
-        const auto& sm = lib.sample(i);
-        backward = backward || sm.backward;
-        stands = stands || (std::abs(sm.v) < 1e-3 && std::abs(sm.omega) < 1e-3 && std::abs(sm.v_lateral) < 1e-3);
-    }
+    for (std::size_t i = 0; i < lib.sample_count(); ++i) backward = backward || lib.sample(i).backward;
+    const bool stands = bw_off::has_standing_sample(lib.data());
     if (backward) so.parametrization = loco::control_parametrization::signed_forward;
     auto space = loco::control_space<double>::build(lib, so);
     REQUIRE_MESSAGE(space.ok(), space.err().to_string());
