@@ -78,10 +78,7 @@ loco::motion_library<Scalar> library_of(const std::vector<loco::motion_clip>& cl
 // paper's (v, omega, v_lateral) otherwise. REQUIREs that it builds.
 template <class Scalar>
 loco::control_space<Scalar> space_of(const loco::motion_library<Scalar>& lib) {
-    loco::control_space_options<Scalar> o;
-    for (std::size_t i = 0; i < lib.sample_count(); ++i)
-        if (lib.sample(i).backward) o.parametrization = loco::control_parametrization::signed_forward;
-    auto cs = loco::control_space<Scalar>::build(lib, o);
+    auto cs = loco::control_space<Scalar>::build(lib, loco::control_space_options_for(lib));
     REQUIRE_MESSAGE(cs.ok(), cs.err().to_string());
     return std::move(cs).value();
 }

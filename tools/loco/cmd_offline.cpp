@@ -506,10 +506,8 @@ int info_as(const std::string& file, const loco::library_file_info& fi, const st
         loco_cli::json_object().add("file", file).add("error", lib.err().to_string()).print();
         return loco_cli::exit_usage;
     }
-    bool any_backward = false;
-    for (std::size_t i = 0; i < lib->sample_count(); ++i) any_backward = any_backward || lib->sample(i).backward;
-    loco::control_space_options<Scalar> co;
-    co.parametrization = any_backward ? loco::control_parametrization::signed_forward : loco::control_parametrization::speed;
+    const loco::control_space_options<Scalar> co = loco::control_space_options_for(*lib);
+    const bool any_backward = co.parametrization == loco::control_parametrization::signed_forward;
     auto cs = loco::control_space<Scalar>::build(*lib, co);
     std::set<std::pair<int, int>> edge_set;
     int dimension = -1;

@@ -70,14 +70,6 @@ std::string num(double v, int digits = 2) {
     return b;
 }
 
-template <class Scalar>
-loco::result<loco::control_space<Scalar>> space_for(const loco::motion_library<Scalar>& lib) {
-    loco::control_space_options<Scalar> o;
-    for (std::size_t i = 0; i < lib.sample_count(); ++i)
-        if (lib.sample(i).backward) o.parametrization = loco::control_parametrization::signed_forward;
-    return loco::control_space<Scalar>::build(lib, o);
-}
-
 struct measured {
     off::motion_measures m;
     std::string script, agent;
@@ -273,7 +265,7 @@ int run_measures(const loco::motion_library<Scalar>* lib, const run_setup& s) {
     bool all_pass = true;
     int status = loco_cli::exit_ok;
     if (lib) {
-        auto space = space_for(*lib);
+        auto space = loco::control_space<Scalar>::build(*lib, loco::control_space_options_for(*lib));
         if (!space) {
             std::fprintf(stderr, "loco quality: %s\n", space.err().to_string().c_str());
             return loco_cli::exit_failure;

@@ -105,13 +105,10 @@ bool load_as(const char* cmd, const std::string& path, loco::motion_library<Scal
     return info->scalar_size == 4 ? load(0.0f) : load(0.0);
 }
 
-// The control space of a library: signed_forward when it has backward samples, the paper's (v, omega, v_l) otherwise.
+// The control space of a library, with loco::control_space_options_for (signed_forward when it has backward samples).
 template <class Scalar>
 loco::result<loco::control_space<Scalar>> make_space(const loco::motion_library<Scalar>& lib) {
-    loco::control_space_options<Scalar> o;
-    for (std::size_t i = 0; i < lib.sample_count(); ++i)
-        if (lib.sample(i).backward) o.parametrization = loco::control_parametrization::signed_forward;
-    return loco::control_space<Scalar>::build(lib, o);
+    return loco::control_space<Scalar>::build(lib, loco::control_space_options_for(lib));
 }
 
 bool write_outputs(const char* cmd, const loco::motion_library<double>& lib, const std::vector<const loco::motion_recording<double>*>& recs,

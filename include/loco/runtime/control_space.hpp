@@ -182,6 +182,17 @@ private:
     std::optional<triangulation_type> m_tri;  // engaged after build()
 };
 
+// The options `loco` builds a library's control space with: signed_forward when one of its samples walks backwards
+// (the first input is then the signed forward speed, so that no cell joins a backward step to a forward one through
+// v = |velocity|), the paper's speed parametrisation otherwise; scale and outside policy at their defaults.
+template <class Scalar>
+control_space_options<Scalar> control_space_options_for(const motion_library<Scalar>& lib) noexcept {
+    control_space_options<Scalar> o;
+    for (std::size_t i = 0; i < lib.sample_count(); ++i)
+        if (lib.sample(i).backward) o.parametrization = control_parametrization::signed_forward;
+    return o;
+}
+
 }  // namespace loco
 
 #endif
