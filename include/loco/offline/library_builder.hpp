@@ -20,7 +20,14 @@
 //      so that the encoded cycle is exactly periodic and stays centred on the data. Of d, the whole turns 2 pi k
 //      (rotation channels only: a drifting channel, e.g. an Euler channel that turns through +-180 degrees) are
 //      stored as the channel's trend per cycle; the remainder (the clip's own non-periodicity) is not stored;
-//   5. branches: a rotation channel's mean is moved by a multiple of 2 pi to within pi of the first sample's mean;
+//   5. branches: a joint with three rotation channels about three axes, R_i(a) R_j(b) R_k(c), is written on one of
+//      its two Euler solutions, (a, b, c) or (a + pi, pi - b, c + pi) at every sample of the cycle (the same
+//      rotations): the one whose cycle means, halfway blended with the first sample's (each channel modulo 2 pi),
+//      give the rotation nearer the geodesic halfway rotation between the two. Near the middle angle's +-90 degrees
+//      the two writings of nearby rotations sit on either side (a mirrored or re-exported spine at b = 95 degrees
+//      where the others have 85, its a and c 180 degrees away), and their linear blend twists the body by degrees
+//      that no sample has, so that a blend's shoulders no longer face where its velocities say. Then a rotation
+//      channel's mean is moved by a multiple of 2 pi to within pi of the first sample's mean;
 //   6. K harmonics per channel with loco::real_dft (signal/dft.hpp), stored as motion_library expects
 //      (row 0 = a0/2, rows 2k-1, 2k = a_k, b_k);
 //   7. velocities: v, omega, v_lateral as measured; v_forward as measured for a backward cycle, else max(v_forward, 0)
@@ -664,11 +671,39 @@ private:
             m_ref_mean.assign(C, 0.0);
         }
 
+        // Euler solution of each joint with three rotation channels (header comment, step 5): the cycle as
+        // recorded, or rewritten on the joint's other solution, whichever blends better with the first sample
+        // (judged on the cycle means). x' = sign x + offset per column.
+        const bool first_sample = m_data.samples.empty();
+        std::vector<double> sign(C, 1.0), offset(C, 0.0);
+        if (!first_sample) {
+            std::vector<int> column_of(dofs, -1);
+            for (std::size_t j = 0; j < joint_dofs.size(); ++j) column_of[static_cast<std::size_t>(joint_dofs[j])] = static_cast<int>(6 + j);
+            for (const auto& ej : euler_joints(sk, column_of)) {
+                std::array<double, 3> ref{}, same{}, other{};
+                for (std::size_t q = 0; q < 3; ++q) {
+                    const std::size_t c = ej.columns[q];
+                    double mean = 0;
+                    for (double v : col[c]) mean += v / static_cast<double>(Nu);
+                    ref[q] = m_ref_mean[c];
+                    same[q] = align_branch(mean, ref[q]);
+                    other[q] = align_branch(q == 1 ? pi - mean : mean + pi, ref[q]);
+                }
+                if (!(midpoint_error(ej.order, ref, other) < midpoint_error(ej.order, ref, same))) continue;
+                for (std::size_t q = 0; q < 3; ++q) {
+                    const std::size_t c = ej.columns[q];
+                    sign[c] = q == 1 ? -1.0 : 1.0;
+                    offset[c] = pi;
+                    for (double& v : col[c]) v = sign[c] * v + offset[c];
+                    col_end[c] = sign[c] * col_end[c] + offset[c];
+                }
+            }
+        }
+
         // Closure, trend, branch alignment, DFT.
         const std::size_t K = static_cast<std::size_t>(m_opt.harmonics), rows_k = 2 * K + 1;
         std::vector<double> trend(C, 0.0), ramp(C, 0.0), shift(C, 0.0);
         std::vector<double> a(K + 1), b(K + 1), coef(rows_k * C);
-        const bool first_sample = m_data.samples.empty();
         for (std::size_t c = 0; c < C; ++c) {
             const double d = col_end[c] - col[c][0];
             if (col_rot[c]) trend[c] = two_pi * std::round(d / two_pi);
@@ -717,8 +752,8 @@ private:
                     }
                     const double rec = fourier_value<double>(span<const double>(ak), span<const double>(bk), ph) + trend[c] * ph;
                     const double closing = (ramp[c] - trend[c]) * (ph - 0.5);
-                    const double closed = chan[static_cast<std::size_t>(joint_dofs[c - 6])][f] + shift[c] - closing -
-                                          trend[c] * 0.5;
+                    const double closed = sign[c] * chan[static_cast<std::size_t>(joint_dofs[c - 6])][f] + offset[c] +
+                                          shift[c] - closing - trend[c] * 0.5;
                     const double e = rec - closed;
                     ss += e * e;
                     css += closing * closing;
@@ -787,6 +822,49 @@ private:
         return b;
     }
 
+    // A joint with exactly three rotation channels about three different axes (a Tait-Bryan order): their library
+    // columns (in the joint's channel order) and the order. Its rotation R_i(a) R_j(b) R_k(c) is also
+    // R_i(a + pi) R_j(pi - b) R_k(c + pi), its other Euler solution.
+    struct euler_joint {
+        std::array<std::size_t, 3> columns{};
+        std::string order;
+    };
+
+    // The joints above (column_of: skeleton DOF -> library column, -1 for none; joints with a rotation channel
+    // that is not a column are left out).
+    static std::vector<euler_joint> euler_joints(const skeleton& sk, const std::vector<int>& column_of) {
+        std::vector<euler_joint> out;
+        for (int j = 0; j < sk.joint_count(); ++j) {
+            const auto ch = sk.channels(j);
+            euler_joint e;
+            int n = 0, axes = 0;
+            bool ok = true;
+            for (std::size_t k = 0; k < ch.size() && ok; ++k) {
+                if (!is_rotation(ch[k])) continue;
+                const int c = column_of[static_cast<std::size_t>(sk.first_dof(j)) + k];
+                ok = n < 3 && c >= 0;
+                if (ok) e.columns[static_cast<std::size_t>(n++)] = static_cast<std::size_t>(c);
+                axes |= 1 << channel_axis(ch[k]);
+            }
+            if (!ok || n != 3 || axes != 7) continue;
+            e.order = sk.rotation_order(j);
+            out.push_back(std::move(e));
+        }
+        return out;
+    }
+
+    // How far the halfway point of the linear blend of two Euler triplets (radians, rotation order `order`) is from
+    // the halfway point of the rotation between them (the geodesic), in radians: 0 for triplets that differ about
+    // one axis, large for two writings of nearby rotations on the two sides of the middle angle's +-90 degrees.
+    static double midpoint_error(const std::string& order, const std::array<double, 3>& x, const std::array<double, 3>& y) {
+        const std::array<double, 3> m{{(x[0] + y[0]) / 2, (x[1] + y[1]) / 2, (x[2] + y[2]) / 2}};
+        const Eigen::Quaterniond qx = euler_ordered<double>(order.c_str(), x);
+        const Eigen::Quaterniond qy = euler_ordered<double>(order.c_str(), y);
+        const Eigen::Quaterniond half = qx.slerp(0.5, qy);
+        return half.angularDistance(euler_ordered<double>(order.c_str(), m));
+    }
+
+    static constexpr double pi = 3.14159265358979323846264338327950288;
     static constexpr double two_pi = 6.28318530717958647692528676655900577;
     builder_options m_opt;
     std::vector<std::string> m_warnings;
