@@ -3,6 +3,7 @@
 // branch alignment, contact phases, skeleton mismatch errors, save -> load bit-identical, speed per clip.
 #include <loco/io/library_io.hpp>
 #include <loco/offline/library_builder.hpp>
+#include <loco/offline/quality.hpp>
 #include <loco/offline/synthetic_library.hpp>
 #include <loco/runtime/root_motion.hpp>
 #include <loco/signal/dft.hpp>
@@ -208,6 +209,66 @@ TEST_CASE("a drifting channel keeps its whole turns as a trend; branches are ali
     for (std::size_t j = 0; j < lib->joint_dof_map().size(); ++j)
         if (lib->joint_dof_map()[j] == sk.rotation_dof(hip, 0)) hip_col = 6 + j;
     CHECK(std::abs(lib->coefficients(1)[hip_col] - lib->coefficients(0)[hip_col]) < 0.5);
+}
+
+TEST_CASE("a joint written on its other Euler solution is put back on the library's: same library, same blends") {
+    // R_z(a) R_x(b) R_y(c) = R_z(a + pi) R_x(pi - b) R_y(c + pi): the same motion written on the joint's other Euler
+    // solution, as a mirror or another exporter may write it. Linear blends of the two writings are other rotations.
+    auto a = off::synthesize_walk({1.0, 0, 0}, "a");
+    auto b = off::synthesize_walk({1.2, 0.3, 0.1}, "b");
+    REQUIRE(a.ok());
+    REQUIRE(b.ok());
+    const loco::skeleton& sk = a->clip.skeleton;
+    const int spine = sk.find_joint("Spine1");
+    REQUIRE(sk.rotation_count(spine) == 3);
+    auto other_solution = [&](loco::motion_clip c) {
+        for (std::size_t f = 0; f < c.frame_count(); ++f)
+            for (int i = 0; i < 3; ++i) {
+                double& x = c.frame(f)[static_cast<std::size_t>(sk.rotation_dof(spine, i))];
+                x = i == 1 ? M_PI - x : x + M_PI;
+            }
+        return c;
+    };
+    const loco::motion_clip a2 = other_solution(a->clip), b2 = other_solution(b->clip);
+    {  // the rewritten clip is the same motion
+        const auto ra = loco::joint_local_rotation<double>(sk, spine, a->clip.frame(10));
+        const auto rb = loco::joint_local_rotation<double>(sk, spine, a2.frame(10));
+        REQUIRE((ra - rb).norm() < 1e-12);
+    }
+    auto build = [](const loco::motion_clip& x, const loco::motion_clip& y) {
+        off::builder_options o;
+        o.derive_standing = false;
+        off::library_builder<double> builder(o);
+        off::builder_clip cx, cy;
+        cx.name = "x";
+        cx.clip = &x;
+        cy.name = "y";
+        cy.clip = &y;
+        REQUIRE(builder.add(cx).ok());
+        REQUIRE(builder.add(cy).ok());
+        auto lib = builder.finish();
+        REQUIRE_MESSAGE(lib.ok(), lib.err().to_string());
+        return *lib;
+    };
+    const auto plain = build(a->clip, b->clip);
+    // The second sample on the other solution: put back on the first one's, so the library is the same.
+    const auto second = build(a->clip, b2);
+    REQUIRE(second.data().coefficients.size() == plain.data().coefficients.size());
+    double worst = 0;
+    for (std::size_t k = 0; k < plain.data().coefficients.size(); ++k)
+        worst = std::max(worst, std::abs(second.data().coefficients[k] - plain.data().coefficients[k]));
+    CHECK(worst < 1e-9);
+    // The first sample (the reference) on the other solution: the second follows it, and every blend of the two
+    // gives the same pose as the plain library's.
+    const auto first = build(a2, b->clip);
+    for (double w : {0.25, 0.5, 0.75}) {
+        loco::blend_weights<double> bw;
+        bw.count = 2;
+        bw.samples = {{0, 1, 0, 0}};
+        bw.weights = {{w, 1 - w, 0, 0}};
+        CHECK(off::pose_rms_cm(first, bw, plain, bw, 16) < 1e-7);
+        CHECK(off::pose_rms_cm(second, bw, plain, bw, 16) < 1e-7);
+    }
 }
 
 TEST_CASE("clips with another skeleton are rejected with both names; other errors name the clip") {
