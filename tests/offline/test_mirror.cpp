@@ -1,6 +1,7 @@
 // Left/right mirror of a motion clip (offline/mirror.hpp): pairs from names and files, the reflection in several
-// skeleton conventions (rest orientations, rotation orders, carrier roots, position channels on every joint), the
-// measured velocities of mirrored turns, and the shared real clips when present.
+// skeleton conventions (rest orientations, rotation orders, carrier roots, position channels on every joint), a head
+// without an end-site offset turned with its neck, the measured velocities of mirrored turns, and the shared real
+// clips when present.
 #include <loco/io/bvh.hpp>
 #include <loco/offline/cycle.hpp>
 #include <loco/offline/mirror.hpp>
@@ -344,6 +345,40 @@ TEST_CASE("mirror: twice gives the original; positions are the mirror images of 
         MESSAGE(cv.name << ": |W' - true mirror|_F max " << rot_err);
     }
   }
+}
+
+TEST_CASE("mirror: a head without an end site offset, turned with its neck by 70 degrees, mirrors as the head") {
+    // Nothing of the head's own fixes its plane; the body's heading frame would see the neck's and the head's twist
+    // together (70 degrees, beyond the 45-degree snap) and reflect the head across the wrong axis.
+    off::synthetic_clip walk = mir_walk(1.2, 0.0, 0.0);
+    motion_clip& c = walk.clip;
+    const int neck = c.skeleton.find_joint("Neck"), head = c.skeleton.find_joint("Head");
+    REQUIRE(neck >= 0);
+    REQUIRE(head >= 0);
+    c.skeleton.set_end_site(head, Eigen::Vector3d::Zero());
+    const Eigen::Matrix3d twist(Eigen::AngleAxisd(35 * mir_pi / 180, Eigen::Vector3d::UnitY()));  // about the bone
+    for (std::size_t f = 0; f < c.frame_count(); ++f)
+        for (int j : {neck, head}) {
+            const std::string order = c.skeleton.rotation_order(j);
+            const Eigen::Matrix3d r = loco::joint_local_rotation<double>(c.skeleton, j, c.frame(f)) * twist;
+            const auto e = loco::to_euler_ordered<double>(order.c_str(), r);
+            for (int i = 0; i < 3; ++i) c.frame(f)[static_cast<std::size_t>(c.skeleton.rotation_dof(j, i))] = e[static_cast<std::size_t>(i)];
+        }
+    auto map = off::make_mirror_map(c.skeleton);
+    REQUIRE(map.ok());
+    auto m = off::mirror_clip(c, *map);
+    REQUIRE_MESSAGE(m.ok(), m.err().to_string());
+    // The rest pose is a symmetric T-pose: the true mirror of a joint on the sagittal plane is W'_j = M W_j S.
+    const Eigen::Matrix3d M = Eigen::Vector3d(1, -1, 1).asDiagonal();
+    const Eigen::Matrix3d S = c.skeleton.file_to_world().transpose() * M * c.skeleton.file_to_world();
+    double err_neck = 0, err_head = 0;
+    for (std::size_t f = 0; f < c.frame_count(); f += 7) {
+        const auto w = mir_fk(c, f), wm = mir_fk(*m, f);
+        err_neck = std::max(err_neck, (wm[static_cast<std::size_t>(neck)].linear() - M * w[static_cast<std::size_t>(neck)].linear() * S).norm());
+        err_head = std::max(err_head, (wm[static_cast<std::size_t>(head)].linear() - M * w[static_cast<std::size_t>(head)].linear() * S).norm());
+    }
+    CHECK(err_neck < 1e-9);
+    CHECK(err_head < 1e-9);
 }
 
 TEST_CASE("mirror: a left turn measures as a right turn; the mirrored cycle starts at its own left toe-off") {

@@ -31,7 +31,9 @@
 //     chest and everything above it, and of their bisector for the spine between (so that a torso twisted on the
 //     pelvis, as in diagonal steps, still looks symmetric);
 //   - made exact with the offsets: a joint on the sagittal plane reflects across a plane with normal n, parallel to
-//     o_c - o_pi(c) for a pair of children, else perpendicular to its children on the plane (n from L0 otherwise);
+//     o_c - o_pi(c) for a pair of children, else perpendicular to its children on the plane (n from L0 otherwise;
+//     a joint with no child or end site off its origin, e.g. a head, takes its parent's normal turned by its own
+//     mean local rotation instead of L0's, which would add the twist of the joints between it and the chest);
 //     a paired joint maps its children's offsets onto its partner's children's (orthogonal Procrustes with det -1;
 //     with one child, the shortest rotation applied to L0; with none, L0);
 //   - snapped to the nearest signed permutation matrix (or axis normal) that satisfies the same offsets, when one is
@@ -433,6 +435,7 @@ inline result<mirror_reflections> find_mirror_reflections(const motion_clip& cli
             for (int a = s.parent(chest); a >= 0 && a != pelvis; a = s.parent(a)) group[static_cast<std::size_t>(a)] = 1;
     }
     std::vector<Eigen::Vector4d> qsum(static_cast<std::size_t>(n), Eigen::Vector4d::Zero());
+    std::vector<Eigen::Vector4d> qlocal(static_cast<std::size_t>(n), Eigen::Vector4d::Zero());  // local rotations
     std::vector<Eigen::Isometry3d> world(static_cast<std::size_t>(n));
     const std::size_t frames = clip.frame_count();
     const std::size_t step = std::max<std::size_t>(1, frames / 400);
@@ -463,6 +466,14 @@ inline result<mirror_reflections> find_mirror_reflections(const motion_clip& cli
             Eigen::Vector4d& acc = qsum[static_cast<std::size_t>(j)];
             if (acc.dot(v) < 0) v = -v;
             acc += v;
+            const int p = s.parent(j);
+            if (p < 0) continue;
+            Eigen::Vector4d w = Eigen::Quaterniond(Eigen::Matrix3d(world[static_cast<std::size_t>(p)].linear().transpose() *
+                                                                   world[static_cast<std::size_t>(j)].linear()))
+                                    .coeffs();
+            Eigen::Vector4d& lacc = qlocal[static_cast<std::size_t>(j)];
+            if (lacc.dot(w) < 0) w = -w;
+            lacc += w;
         }
     }
     std::vector<Eigen::Matrix3d> rest(static_cast<std::size_t>(n), Eigen::Matrix3d::Identity());
@@ -501,6 +512,20 @@ inline result<mirror_reflections> find_mirror_reflections(const motion_clip& cli
         if (k == j) {
             // A plane reflection I - 2 n n^T.
             Eigen::Vector3d nrm = rest[static_cast<std::size_t>(j)].transpose() * Eigen::Vector3d::UnitY();
+            const int up = s.parent(j);
+            if (across.empty() && on_plane.empty() && up >= 0 && partner(up) == up && done[static_cast<std::size_t>(up)] &&
+                qlocal[static_cast<std::size_t>(j)].norm() > 0) {
+                // Nothing of j's own fixes the plane (a head whose end site is at its origin): its parent's plane,
+                // seen through j's mean rotation on the parent. (The body's heading frame would add the twist of
+                // every joint from the chest up: a head turned with the neck by more than 45 degrees towards a
+                // diagonal step snapped to the wrong axis, the mirrored head then turned 180 degrees on its neck.)
+                const Eigen::Matrix3d np = Eigen::Matrix3d::Identity() - out.local[static_cast<std::size_t>(up)];  // 2 n n^T
+                Eigen::Index col = 0;
+                np.colwise().norm().maxCoeff(&col);
+                const Eigen::Quaterniond mean_local(Eigen::Vector4d(qlocal[static_cast<std::size_t>(j)].normalized()));
+                if (np.col(col).norm() > 1e-9)
+                    nrm = mean_local.toRotationMatrix().transpose() * np.col(col).normalized();
+            }
             if (!across.empty()) {
                 Eigen::Vector3d sum = Eigen::Vector3d::Zero();
                 for (const auto& d : across) sum += sum.dot(d) < 0 ? Eigen::Vector3d(-d) : d;
