@@ -70,6 +70,14 @@ namespace loco::geometry {
 
 namespace detail {
 
+// max / min of two doubles by value (same results as std::max / std::min, NaN aside): g++ -O2 turns these into
+// maxsd / minsd, but std::max's reference result into compares and branches, which mispredict on data like these.
+inline double max_of(double a, double b) noexcept { return a < b ? b : a; }
+inline double min_of(double a, double b) noexcept { return b < a ? b : a; }
+inline double max_abs4(double a, double b, double c, double d) noexcept {
+    return max_of(max_of(std::fabs(a), std::fabs(b)), max_of(std::fabs(c), std::fabs(d)));
+}
+
 // ---- error-free transformations -------------------------------------------------------------------------------
 inline void two_sum(double a, double b, double& x, double& y) noexcept {
     x = a + b;
@@ -683,11 +691,8 @@ inline bool insphere_filter_semi(const double* a, const double* b, const double*
     const double clift = cex * cex + cey * cey + cez * cez;
     const double dlift = dex * dex + dey * dey + dez * dez;
     det = (dlift * abc - clift * dab) + (blift * cda - alift * bcd);
-    auto max4 = [](double p, double q, double r, double s) noexcept {
-        return std::max(std::max(std::fabs(p), std::fabs(q)), std::max(std::fabs(r), std::fabs(s)));
-    };
-    const double mx = max4(aex, bex, cex, dex), my = max4(aey, bey, cey, dey), mz = max4(aez, bez, cez, dez);
-    const double ml = max4(alift, blift, clift, dlift);
+    const double mx = max_abs4(aex, bex, cex, dex), my = max_abs4(aey, bey, cey, dey);
+    const double mz = max_abs4(aez, bez, cez, dez), ml = max_abs4(alift, blift, clift, dlift);
     constexpr double k = 24.0 * k_isp_bound_a * (1.0 + 1e-12);
     const double bound = k * (((mx * my) * mz) * ml);
     return det > bound || -det > bound;

@@ -126,10 +126,8 @@ struct cell_complex {
         o[1] = -(Z[0] * mcd - Z[2] * mad + Z[3] * mac);
         o[2] = Z[0] * mbd - Z[1] * mad + Z[3] * mab;
         o[3] = -(Z[0] * mbc - Z[1] * mac + Z[2] * mab);
-        auto max_abs = [](const double* v) noexcept {
-            return std::max(std::max(std::fabs(v[0]), std::fabs(v[1])), std::max(std::fabs(v[2]), std::fabs(v[3])));
-        };
-        const double mx = max_abs(X), my = max_abs(Y), mz = max_abs(Z);
+        const double mx = max_abs4(X[0], X[1], X[2], X[3]), my = max_abs4(Y[0], Y[1], Y[2], Y[3]);
+        const double mz = max_abs4(Z[0], Z[1], Z[2], Z[3]);
         constexpr double k = 6.0 * k_o3d_bound_a * (1.0 + 1e-9);
         return k * (mx * my * mz);
     }

@@ -150,7 +150,7 @@ inline bool hint_far3(const cell_complex& cx, const cell& C, const double* q) no
     bool far = false;
     for (int k = 0; k < 3; ++k) {
         const double a = cx.P(C.v[0])[k], b = cx.P(C.v[1])[k], c = cx.P(C.v[2])[k], d = cx.P(C.v[3])[k];
-        const double lo = std::min(std::min(a, b), std::min(c, d)), hi = std::max(std::max(a, b), std::max(c, d));
+        const double lo = min_of(min_of(a, b), min_of(c, d)), hi = max_of(max_of(a, b), max_of(c, d));
         far = far || std::fabs(2 * q[k] - (lo + hi)) > 2 * (hi - lo);
     }
     return far;
