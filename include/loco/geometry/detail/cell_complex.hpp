@@ -78,14 +78,14 @@ struct cell_complex {
         return det;
     }
 
-    // The vertices of tetrahedron c relative to q (D = 3): X[i], Y[i], Z[i] = P(v[i]) - q, per axis.
+    // The vertices of tetrahedron c relative to q (D = 3): X[i], Y[i], Z[i] = P(v[i]) - q, per axis. Written out,
+    // not as a loop: g++ -O2 does not unroll one, and X, Y, Z then stay in memory instead of registers.
     void relative_to(const cell& c, const double* q, double (&X)[4], double (&Y)[4], double (&Z)[4]) const noexcept {
-        for (int i = 0; i < 4; ++i) {
-            const double* p = P(c.v[i]);
-            X[i] = p[0] - q[0];
-            Y[i] = p[1] - q[1];
-            Z[i] = p[2] - q[2];
-        }
+        const double *a = P(c.v[0]), *b = P(c.v[1]), *d = P(c.v[2]), *e = P(c.v[3]);
+        X[0] = a[0] - q[0], Y[0] = a[1] - q[1], Z[0] = a[2] - q[2];
+        X[1] = b[0] - q[0], Y[1] = b[1] - q[1], Z[1] = b[2] - q[2];
+        X[2] = d[0] - q[0], Y[2] = d[1] - q[1], Z[2] = d[2] - q[2];
+        X[3] = e[0] - q[0], Y[3] = e[1] - q[1], Z[3] = e[2] - q[2];
     }
 
     // All four orientations of a tetrahedron with each vertex in turn replaced by q (D = 3), sharing the 2x2

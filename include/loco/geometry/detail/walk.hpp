@@ -213,28 +213,23 @@ inline location<Scalar> locate_walk(const cell_complex& cx, const jump_grid& gri
         while (steps <= max_steps) {
             const cell& C = cx.cells[idx(c)];
             int cand[4], nc = 0, und[4], nu = 0, came = -1;
-            {  // semi-static filter first
-                const double b = cx.orient_all3_semi(C, q, o);
-                for (int i = 0; i < 4; ++i) {
-                    bnd[i] = b;
-                    if (C.n[i] == prev) {
-                        came = i;
-                        continue;
-                    }
-                    if (o[i] < -b) cand[nc++] = i;
-                    else if (!(o[i] > b)) und[nu++] = i;
-                }
-            }
+            // Facet i (not the one the walk came through) into cand (q certainly beyond it) or und (undecided).
+            // Called once per facet, not in a loop: g++ -O2 would keep a loop, with one shared branch per test.
+            auto sort_facet = [&](int i) noexcept {
+                if (i == came) return;
+                if (o[i] < -bnd[i]) cand[nc++] = i;
+                else if (!(o[i] > bnd[i])) und[nu++] = i;
+            };
+            // semi-static filter first
+            bnd[0] = bnd[1] = bnd[2] = bnd[3] = cx.orient_all3_semi(C, q, o);
+            came = C.n[0] == prev ? 0 : C.n[1] == prev ? 1 : C.n[2] == prev ? 2 : C.n[3] == prev ? 3 : -1;
+            sort_facet(0), sort_facet(1), sort_facet(2), sort_facet(3);
             if (nc == 0 && (nu > 0 || !(4 * bnd[0] <= 1e-13 * ((o[0] + o[1]) + (o[2] + o[3]))))) {
                 // no facet certainly crossed, and undecided ones or weights needing accuracy (slivers):
                 // Shewchuk's per-orientation bounds
                 cx.orient_all3(C, q, o, bnd);
                 nc = nu = 0;
-                for (int i = 0; i < 4; ++i) {
-                    if (i == came) continue;
-                    if (o[i] < -bnd[i]) cand[nc++] = i;
-                    else if (!(o[i] > bnd[i])) und[nu++] = i;
-                }
+                sort_facet(0), sort_facet(1), sort_facet(2), sort_facet(3);
             }
             if (nc == 0)
                 for (int u = 0; u < nu; ++u) {  // filter undecided: exact sign
