@@ -25,7 +25,9 @@
 // triangulation, detail/jump_grid.hpp, whose buckets hold the cell of their centre; a hint cell that a query is
 // outside of and more than about one cell away from is replaced by the grid's cell too), with exact signs where the
 // floating-point filters cannot decide. A step cap (options::max_walk_steps) falls back to a brute-force scan of all
-// cells, which still returns the right answer.
+// cells, which still returns the right answer. In 3D a hinted query is first tried against the hint cell's
+// precomputed barycentric frame (detail/cell_frame.hpp, options::cell_frames): when that certifies the query strictly
+// inside, its weights are the answer (the walk would stop there at once; weights within 1e-13 of the exact ones).
 //   * Inside the hull: status inside, the cell, barycentric weights (each in [0, 1], sum 1), point = the query.
 //   * Outside the hull: status clamped, point = the nearest point of the hull (Euclidean, in the triangulation's
 //     coordinates), found by a descent over hull facets (detail/hull_projection.hpp); the cell is the finite cell
@@ -48,6 +50,7 @@
 #include <loco/core/span.hpp>
 #include <loco/core/strict_fp.hpp>
 #include <loco/geometry/detail/cell_complex.hpp>
+#include <loco/geometry/detail/cell_frame.hpp>
 #include <loco/geometry/detail/insertion.hpp>
 #include <loco/geometry/detail/jump_grid.hpp>
 #include <loco/geometry/detail/spatial_sort.hpp>
@@ -89,6 +92,8 @@ public:
         std::uint64_t seed = 0x6c6f636f2d67656full;  // BRIO shuffle and walk face order (deterministic)
         int max_walk_steps = 0;                     // locate's step cap before the brute-force fallback; 0 = auto
         bool spatial_sort = true;                   // BRIO + Hilbert insertion order (false: input order)
+        bool cell_frames = true;  // 3D, at most 2^17 cells: per-cell barycentric frames (104 bytes each) that answer
+                                  // a hinted query inside its hint cell without the walk (same answer)
     };
 
     triangulation() = default;
@@ -171,11 +176,13 @@ private:
     int m_max_steps = 0;
     detail::subspace_frame m_frame;  // coordinates of the affine hull (dimension 1, 2)
     detail::jump_grid m_grid;        // start cells of cold queries
+    std::vector<detail::cell_frame> m_frames;  // D = 3: frame of each finite cell, or empty (cell_frame.hpp)
 
     template <int D>
     location<Scalar> locate_d(const double* q, const std::array<double, 3>& q3, int hint,
                               bool on_subspace) const noexcept {
-        return detail::locate_walk<D, Scalar>(m_cx, m_grid, m_options.seed, m_max_steps, q, q3, hint, on_subspace);
+        return detail::locate_walk<D, Scalar>(m_cx, m_grid, m_frames, m_options.seed, m_max_steps, q, q3, hint,
+                                              on_subspace);
     }
 
     // Input checks, duplicate merging, affine dimension and subspace coordinates; then build_d.
@@ -333,6 +340,7 @@ private:
         m_grid.build<D>(m_cx.pts, m_options.seed, [this](const double* q, int c, splitmix64& rng) noexcept {
             return detail::walk_near<D>(m_cx, q, c, rng, m_max_steps);
         });
+        if (D == 3 && m_options.cell_frames) m_frames = detail::make_frames(m_cx);
         return {};
     }
 

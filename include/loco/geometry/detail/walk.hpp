@@ -15,6 +15,7 @@
 #include <loco/core/rng.hpp>
 #include <loco/core/strict_fp.hpp>
 #include <loco/geometry/detail/cell_complex.hpp>
+#include <loco/geometry/detail/cell_frame.hpp>
 #include <loco/geometry/detail/hull_projection.hpp>
 #include <loco/geometry/detail/jump_grid.hpp>
 #include <loco/geometry/location.hpp>
@@ -24,6 +25,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <vector>
 
 namespace loco::geometry::detail {
 
@@ -170,11 +172,17 @@ template <class Scalar>
 // Location of q (subspace coordinates; q3 the query in the input space) by a visibility walk from `hint` (a cell id,
 // or -1: the jump grid's cell), with the face order drawn from SplitMix64 streams seeded by `seed` and at most
 // max_steps steps before a brute-force scan of every cell; on_subspace false: the query was projected onto the
-// affine hull (status clamped even inside).
+// affine hull (status clamped even inside). D = 3: a hint cell with a frame (cell_frame.hpp; `frames` empty: none)
+// first tries that, which answers as the walk would when it answers at all.
 template <int D, class Scalar>
-inline location<Scalar> locate_walk(const cell_complex& cx, const jump_grid& grid, std::uint64_t seed, int max_steps,
-                             const double* q, const std::array<double, 3>& q3, int hint, bool on_subspace) noexcept {
+inline location<Scalar> locate_walk(const cell_complex& cx, const jump_grid& grid,
+                                    const std::vector<cell_frame>& frames, std::uint64_t seed, int max_steps,
+                                    const double* q, const std::array<double, 3>& q3, int hint,
+                                    bool on_subspace) noexcept {
     location<Scalar> loc;
+    if (D == 3 && hint >= 0 && static_cast<std::size_t>(hint) < frames.size() &&
+        locate_in_frame(cx, frames[idx(hint)], hint, q, loc))
+        return loc;
     const int ncells = static_cast<int>(cx.cells.size());
     int c = (hint >= 0 && hint < ncells) ? hint : grid.cell_at<D>(q);
     // A hint far from the query: start from the jump grid instead. In 1D / 2D: about a vertex spacing away. In
