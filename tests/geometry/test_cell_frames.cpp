@@ -1,0 +1,224 @@
+// Per-cell barycentric frames (geometry/detail/cell_frame.hpp), the shortcut of hinted 3D locate, against the walk
+// they stand in for: a frame accepts a query only when exact orientations put it strictly inside the cell, with
+// weights within k_frame_accuracy of the exact ones; and a triangulation with frames answers every query as the same
+// triangulation without them (options::cell_frames = false: always the walk).
+#include <loco/core/rng.hpp>
+#include <loco/geometry/detail/cell_frame.hpp>
+#include <loco/geometry/predicates.hpp>
+#include <loco/geometry/triangulation.hpp>
+
+#include <doctest/doctest.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace {
+
+using loco::geometry::triangulation;
+namespace gd = loco::geometry::detail;
+using P3 = std::array<double, 3>;
+
+// A complex holding the one tetrahedron (a, b, c, d), positively oriented (swapping a and b if needed).
+gd::cell_complex frame_tetra(P3 a, P3 b, const P3& c, const P3& d) {
+    if (loco::geometry::orient3d(a, b, c, d) < 0) std::swap(a, b);
+    gd::cell_complex cx;
+    cx.pts = {a, b, c, d};
+    cx.pts3 = cx.pts;
+    cx.input_of_vertex = {0, 1, 2, 3};
+    cx.cells.push_back(gd::cell{{0, 1, 2, 3}, {-1, -1, -1, -1}});
+    cx.finite = 1;
+    return cx;
+}
+
+// Exact inside test and weights from exact orientations rounded once (independent of the frame's arithmetic).
+struct exact_answer {
+    bool strictly_inside;
+    double w[4];
+};
+exact_answer exact_weights(const gd::cell_complex& cx, const double* q) {
+    exact_answer r{true, {0, 0, 0, 0}};
+    double sum = 0;
+    for (int i = 0; i < 4; ++i) {
+        r.strictly_inside = r.strictly_inside && cx.orient_with<3>(cx.cells[0], i, q) > 0;
+        r.w[i] = cx.orient_accurate<3>(cx.cells[0], i, q);
+        sum += r.w[i];
+    }
+    for (double& x : r.w) x /= sum;
+    return r;
+}
+
+// Queries at and around a tetrahedron: random interior points, the vertices, edge and facet points (convex
+// combinations, often rounded off the exact edge or facet), points just outside and far away.
+std::vector<P3> frame_queries(const gd::cell_complex& cx, loco::splitmix64& rng) {
+    std::vector<P3> out;
+    auto comb = [&](const double* w) {  // the point of weights w / sum(w)
+        const double s = (w[0] + w[1]) + (w[2] + w[3]);
+        P3 q{{0, 0, 0}};
+        for (std::size_t k = 0; k < 3; ++k)
+            for (int i = 0; i < 4; ++i) q[k] += w[i] / s * cx.pts[static_cast<std::size_t>(i)][k];
+        return q;
+    };
+    for (int t = 0; t < 400; ++t) {
+        double w[4];
+        for (double& x : w) x = rng.uniform01();
+        out.push_back(comb(w));
+        const int zero = static_cast<int>(rng.below(4));  // on a facet
+        w[zero] = 0;
+        out.push_back(comb(w));
+        w[(zero + 1) % 4] = 0;  // on an edge
+        out.push_back(comb(w));
+        w[zero] = -1e-10 * (1 + rng.uniform01());  // just outside
+        out.push_back(comb(w));
+        w[zero] = -3 * rng.uniform01();  // far outside
+        out.push_back(comb(w));
+    }
+    for (const P3& p : cx.pts) out.push_back(p);
+    return out;
+}
+
+// Checks every query of frame_queries against the exact answer. Counts: accepted, clearly inside (every exact
+// weight > 1e-12), clearly inside and not accepted.
+struct frame_counts {
+    int accepted = 0, clearly_inside = 0, clearly_inside_rejected = 0;
+};
+frame_counts check_frame(const gd::cell_complex& cx, loco::splitmix64& rng) {
+    const gd::cell_frame f = gd::make_frame(cx, cx.cells[0]);
+    frame_counts n;
+    int& accepted = n.accepted;
+    for (const P3& q : frame_queries(cx, rng)) {
+        loco::geometry::location<double> loc;
+        const bool ok = gd::locate_in_frame(cx, f, 0, q.data(), loc);
+        const exact_answer ex = exact_weights(cx, q.data());
+        const bool clear = ex.strictly_inside && std::min(std::min(ex.w[0], ex.w[1]), std::min(ex.w[2], ex.w[3])) > 1e-12;
+        n.clearly_inside += clear ? 1 : 0;
+        n.clearly_inside_rejected += clear && !ok ? 1 : 0;
+        if (!ok) continue;
+        ++accepted;
+        REQUIRE(ex.strictly_inside);
+        CHECK(loc.cell == 0);
+        CHECK(loc.steps == 0);
+        CHECK(loc.status == loco::geometry::locate_status::inside);
+        for (std::size_t i = 0; i < 4; ++i) {
+            CHECK(loc.vertices[i] == static_cast<int>(i));
+            CHECK(std::fabs(loc.weights[i] - ex.w[i]) <= gd::k_frame_accuracy);
+            CHECK(loc.weights[i] > 0);
+        }
+    }
+    return n;
+}
+
+}  // namespace
+
+TEST_CASE("cell frames: accepted queries are strictly inside, weights within the accuracy bound") {
+    loco::splitmix64 rng(77);
+    SUBCASE("well-shaped tetrahedra at several scales and offsets: interior points are accepted") {
+        for (double scale : {1.0, 1e-6, 1e6})
+            for (double offset : {0.0, 1.0, 1e6}) {
+                const auto cx = frame_tetra({{offset, offset, offset}}, {{offset + scale, offset, offset}},
+                                            {{offset, offset + scale, offset}}, {{offset, offset, offset + scale}});
+                const frame_counts n = check_frame(cx, rng);
+                INFO("scale " << scale << " offset " << offset);
+                CHECK(n.clearly_inside >= 390);  // of the 400 random interior points (the others: rounding)
+                CHECK(n.clearly_inside_rejected == 0);
+                CHECK(n.accepted >= n.clearly_inside);
+            }
+    }
+    SUBCASE("random tetrahedra") {
+        for (int t = 0; t < 200; ++t) {
+            P3 p[4];
+            for (auto& v : p)
+                for (double& c : v) c = rng.uniform01();
+            if (loco::geometry::orient3d(p[0], p[1], p[2], p[3]) == 0) continue;
+            check_frame(frame_tetra(p[0], p[1], p[2], p[3]), rng);
+        }
+    }
+    SUBCASE("slivers and flat cells have no frame (every query left to the walk)") {
+        const auto sliver = frame_tetra({{0, 0, 0}}, {{1, 0, 0}}, {{0, 1, 0}}, {{0.5, 0.5, 1e-9}});
+        CHECK(std::isinf(gd::make_frame(sliver, sliver.cells[0]).tau0));
+        CHECK(check_frame(sliver, rng).accepted == 0);
+        const auto needle = frame_tetra({{0, 0, 0}}, {{1, 0, 0}}, {{0, 1e-8, 0}}, {{0, 0, 1e-8}});
+        check_frame(needle, rng);  // may keep a frame: whatever it accepts is checked exactly
+        auto flat = frame_tetra({{0, 0, 0}}, {{1, 0, 0}}, {{0, 1, 0}}, {{1, 1, 0}});
+        CHECK(std::isinf(gd::make_frame(flat, flat.cells[0]).tau0));
+    }
+}
+
+namespace {
+
+std::vector<P3> frames_cube(std::size_t n, std::uint64_t seed) {
+    loco::splitmix64 rng(seed);
+    std::vector<P3> p(n);
+    for (auto& x : p) x = {{rng.uniform01(), rng.uniform01(), rng.uniform01()}};
+    return p;
+}
+
+// Every query answered identically (status, cell, vertices, steps, point; weights within the two bounds) by `a`
+// (frames) and `b` (walk only), each hinted by b's previous cell, or by a random cell every 7th query.
+void same_answers(const triangulation<double>& a, const triangulation<double>& b, const std::vector<P3>& qs,
+                  loco::splitmix64& rng) {
+    int hint = -1;
+    for (std::size_t t = 0; t < qs.size(); ++t) {
+        if (t % 7 == 3) hint = static_cast<int>(rng.below(a.cell_count()));
+        const auto la = a.locate(qs[t], hint), lb = b.locate(qs[t], hint);
+        REQUIRE(la.status == lb.status);
+        REQUIRE(la.cell == lb.cell);
+        CHECK(la.vertices == lb.vertices);
+        CHECK(la.steps == lb.steps);
+        CHECK(la.point == lb.point);
+        // frame weights within 1e-13 of the exact ones, the walk's within 1.25e-13 (cell_frame.hpp)
+        for (std::size_t i = 0; i < 4; ++i) CHECK(std::fabs(la.weights[i] - lb.weights[i]) <= 2.5e-13);
+        hint = lb.cell;
+    }
+}
+
+}  // namespace
+
+TEST_CASE("cell frames: a triangulation with frames answers as the walk alone, on drifting and random streams") {
+    triangulation<double>::options walk_only;
+    walk_only.cell_frames = false;
+    std::vector<std::vector<P3>> sets;
+    sets.push_back(frames_cube(300, 5));
+    sets.push_back(frames_cube(3000, 6));
+    std::vector<P3> grid;  // cospherical everywhere: many queries on shared facets, edges and vertices
+    for (int i = 0; i < 6; ++i)
+        for (int j = 0; j < 6; ++j)
+            for (int k = 0; k < 6; ++k) grid.push_back({{double(i), double(j), double(k)}});
+    sets.push_back(grid);
+    std::vector<P3> offset = frames_cube(500, 7);  // huge offset: large |q|, small cells
+    for (auto& p : offset)
+        for (double& c : p) c = 1e6 + 1e-3 * c;
+    sets.push_back(offset);
+    loco::splitmix64 rng(99);
+    for (const auto& pts : sets) {
+        const loco::span<const P3> in(pts.data(), pts.size());
+        const auto a = triangulation<double>::build(in), b = triangulation<double>::build(in, walk_only);
+        REQUIRE(a.ok());
+        REQUIRE(b.ok());
+        REQUIRE(a->cell_count() == b->cell_count());
+        for (std::size_t c = 0; c < a->cell_count(); ++c) REQUIRE(a->cell_vertices(c) == b->cell_vertices(c));
+        P3 lo = pts[0], hi = pts[0];
+        for (const auto& p : pts)
+            for (std::size_t k = 0; k < 3; ++k) lo[k] = std::min(lo[k], p[k]), hi[k] = std::max(hi[k], p[k]);
+        std::vector<P3> qs;
+        P3 x = pts[pts.size() / 2], v{{0, 0, 0}};
+        for (int t = 0; t < 6000; ++t) {  // drift, reflected at the bounding box (queries outside the hull included)
+            for (std::size_t k = 0; k < 3; ++k) {
+                v[k] = 0.9 * v[k] + 0.1 * (2 * rng.uniform01() - 1) * 0.01 * (hi[k] - lo[k]);
+                if (x[k] + v[k] < lo[k] || x[k] + v[k] > hi[k]) v[k] = -v[k];
+                x[k] += v[k];
+            }
+            qs.push_back(x);
+        }
+        for (int t = 0; t < 2000; ++t) {  // random in the box enlarged by 10 %, and input points exactly
+            P3 q;
+            for (std::size_t k = 0; k < 3; ++k) q[k] = lo[k] + (hi[k] - lo[k]) * (1.2 * rng.uniform01() - 0.1);
+            qs.push_back(q);
+            qs.push_back(pts[rng.below(pts.size())]);
+        }
+        same_answers(*a, *b, qs, rng);
+    }
+}
