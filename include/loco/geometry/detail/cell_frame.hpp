@@ -106,9 +106,10 @@ inline std::vector<cell_frame> make_frames(const cell_complex& cx) {
 }
 
 // Locates q (3D) in finite cell c by its frame alone: true and loc set (status inside, steps 0) when q is certainly
-// strictly inside c; false (loc untouched) when the walk has to decide.
+// strictly inside c; false (loc untouched) when the walk has to decide. Out of line: inlined into locate_walk, g++
+// -O3 compiles the walk's loop worse (15 % slower walks that take steps).
 template <class Scalar>
-inline bool locate_in_frame(const cell_complex& cx, const cell_frame& f, int c, const double* q,
+[[gnu::noinline]] inline bool locate_in_frame(const cell_complex& cx, const cell_frame& f, int c, const double* q,
                             location<Scalar>& loc) noexcept {
     const cell& C = cx.cells[idx(c)];
     const double* p0 = cx.P(C.v[0]);
