@@ -92,7 +92,7 @@ public:
         std::uint64_t seed = 0x6c6f636f2d67656full;  // BRIO shuffle and walk face order (deterministic)
         int max_walk_steps = 0;                     // locate's step cap before the brute-force fallback; 0 = auto
         bool spatial_sort = true;                   // BRIO + Hilbert insertion order (false: input order)
-        bool cell_frames = true;  // 3D, at most 2^17 cells: per-cell barycentric frames (104 bytes each) that answer
+        bool cell_frames = true;  // 3D, at most 2^17 cells: per-cell barycentric frames (88 bytes each) that answer
                                   // a hinted query inside its hint cell without the walk (same answer)
     };
 
@@ -340,7 +340,8 @@ private:
         m_grid.build<D>(m_cx.pts, m_options.seed, [this](const double* q, int c, splitmix64& rng) noexcept {
             return detail::walk_near<D>(m_cx, q, c, rng, m_max_steps);
         });
-        if (D == 3 && m_options.cell_frames) m_frames = detail::make_frames(m_cx);
+        if constexpr (D == 3)
+            if (m_options.cell_frames) m_frames = detail::make_frames(m_cx);
         return {};
     }
 

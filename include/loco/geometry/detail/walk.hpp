@@ -180,9 +180,10 @@ inline location<Scalar> locate_walk(const cell_complex& cx, const jump_grid& gri
                                     const double* q, const std::array<double, 3>& q3, int hint,
                                     bool on_subspace) noexcept {
     location<Scalar> loc;
-    if (D == 3 && hint >= 0 && static_cast<std::size_t>(hint) < frames.size() &&
-        locate_in_frame(cx, frames[idx(hint)], hint, q, loc))
-        return loc;
+    if constexpr (D == 3)
+        if (hint >= 0 && static_cast<std::size_t>(hint) < frames.size() &&
+            locate_in_frame(cx, frames[idx(hint)], hint, q, loc))
+            return loc;
     const int ncells = static_cast<int>(cx.cells.size());
     int c = (hint >= 0 && hint < ncells) ? hint : grid.cell_at<D>(q);
     // A hint far from the query: start from the jump grid instead. In 1D / 2D: about a vertex spacing away. In
