@@ -78,14 +78,14 @@ struct cell_complex {
         return det;
     }
 
-    // The vertices of tetrahedron c relative to q (D = 3): X[i], Y[i], Z[i] = P(v[i]) - q, per axis.
+    // The vertices of tetrahedron c relative to q (D = 3): X[i], Y[i], Z[i] = P(v[i]) - q, per axis. Written out,
+    // not as a loop: g++ -O2 does not unroll one, and X, Y, Z then stay in memory instead of registers.
     void relative_to(const cell& c, const double* q, double (&X)[4], double (&Y)[4], double (&Z)[4]) const noexcept {
-        for (int i = 0; i < 4; ++i) {
-            const double* p = P(c.v[i]);
-            X[i] = p[0] - q[0];
-            Y[i] = p[1] - q[1];
-            Z[i] = p[2] - q[2];
-        }
+        const double *a = P(c.v[0]), *b = P(c.v[1]), *d = P(c.v[2]), *e = P(c.v[3]);
+        X[0] = a[0] - q[0], Y[0] = a[1] - q[1], Z[0] = a[2] - q[2];
+        X[1] = b[0] - q[0], Y[1] = b[1] - q[1], Z[1] = b[2] - q[2];
+        X[2] = d[0] - q[0], Y[2] = d[1] - q[1], Z[2] = d[2] - q[2];
+        X[3] = e[0] - q[0], Y[3] = e[1] - q[1], Z[3] = e[2] - q[2];
     }
 
     // All four orientations of a tetrahedron with each vertex in turn replaced by q (D = 3), sharing the 2x2
@@ -126,10 +126,8 @@ struct cell_complex {
         o[1] = -(Z[0] * mcd - Z[2] * mad + Z[3] * mac);
         o[2] = Z[0] * mbd - Z[1] * mad + Z[3] * mab;
         o[3] = -(Z[0] * mbc - Z[1] * mac + Z[2] * mab);
-        auto max_abs = [](const double* v) noexcept {
-            return std::max(std::max(std::fabs(v[0]), std::fabs(v[1])), std::max(std::fabs(v[2]), std::fabs(v[3])));
-        };
-        const double mx = max_abs(X), my = max_abs(Y), mz = max_abs(Z);
+        const double mx = max_abs4(X[0], X[1], X[2], X[3]), my = max_abs4(Y[0], Y[1], Y[2], Y[3]);
+        const double mz = max_abs4(Z[0], Z[1], Z[2], Z[3]);
         constexpr double k = 6.0 * k_o3d_bound_a * (1.0 + 1e-9);
         return k * (mx * my * mz);
     }

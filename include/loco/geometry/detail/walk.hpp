@@ -15,6 +15,7 @@
 #include <loco/core/rng.hpp>
 #include <loco/core/strict_fp.hpp>
 #include <loco/geometry/detail/cell_complex.hpp>
+#include <loco/geometry/detail/cell_frame.hpp>
 #include <loco/geometry/detail/hull_projection.hpp>
 #include <loco/geometry/detail/jump_grid.hpp>
 #include <loco/geometry/location.hpp>
@@ -24,6 +25,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <vector>
 
 namespace loco::geometry::detail {
 
@@ -150,7 +152,7 @@ inline bool hint_far3(const cell_complex& cx, const cell& C, const double* q) no
     bool far = false;
     for (int k = 0; k < 3; ++k) {
         const double a = cx.P(C.v[0])[k], b = cx.P(C.v[1])[k], c = cx.P(C.v[2])[k], d = cx.P(C.v[3])[k];
-        const double lo = std::min(std::min(a, b), std::min(c, d)), hi = std::max(std::max(a, b), std::max(c, d));
+        const double lo = min_of(min_of(a, b), min_of(c, d)), hi = max_of(max_of(a, b), max_of(c, d));
         far = far || std::fabs(2 * q[k] - (lo + hi)) > 2 * (hi - lo);
     }
     return far;
@@ -170,11 +172,18 @@ template <class Scalar>
 // Location of q (subspace coordinates; q3 the query in the input space) by a visibility walk from `hint` (a cell id,
 // or -1: the jump grid's cell), with the face order drawn from SplitMix64 streams seeded by `seed` and at most
 // max_steps steps before a brute-force scan of every cell; on_subspace false: the query was projected onto the
-// affine hull (status clamped even inside).
+// affine hull (status clamped even inside). D = 3: a hint cell with a frame (cell_frame.hpp; `frames` empty: none)
+// first tries that, which answers as the walk would when it answers at all.
 template <int D, class Scalar>
-inline location<Scalar> locate_walk(const cell_complex& cx, const jump_grid& grid, std::uint64_t seed, int max_steps,
-                             const double* q, const std::array<double, 3>& q3, int hint, bool on_subspace) noexcept {
+inline location<Scalar> locate_walk(const cell_complex& cx, const jump_grid& grid,
+                                    const std::vector<cell_frame>& frames, std::uint64_t seed, int max_steps,
+                                    const double* q, const std::array<double, 3>& q3, int hint,
+                                    bool on_subspace) noexcept {
     location<Scalar> loc;
+    if constexpr (D == 3)
+        if (hint >= 0 && static_cast<std::size_t>(hint) < frames.size() &&
+            locate_in_frame(cx, frames[idx(hint)], hint, q, loc))
+            return loc;
     const int ncells = static_cast<int>(cx.cells.size());
     int c = (hint >= 0 && hint < ncells) ? hint : grid.cell_at<D>(q);
     // A hint far from the query: start from the jump grid instead. In 1D / 2D: about a vertex spacing away. In
@@ -213,28 +222,23 @@ inline location<Scalar> locate_walk(const cell_complex& cx, const jump_grid& gri
         while (steps <= max_steps) {
             const cell& C = cx.cells[idx(c)];
             int cand[4], nc = 0, und[4], nu = 0, came = -1;
-            {  // semi-static filter first
-                const double b = cx.orient_all3_semi(C, q, o);
-                for (int i = 0; i < 4; ++i) {
-                    bnd[i] = b;
-                    if (C.n[i] == prev) {
-                        came = i;
-                        continue;
-                    }
-                    if (o[i] < -b) cand[nc++] = i;
-                    else if (!(o[i] > b)) und[nu++] = i;
-                }
-            }
+            // Facet i (not the one the walk came through) into cand (q certainly beyond it) or und (undecided).
+            // Called once per facet, not in a loop: g++ -O2 would keep a loop, with one shared branch per test.
+            auto sort_facet = [&](int i) noexcept {
+                if (i == came) return;
+                if (o[i] < -bnd[i]) cand[nc++] = i;
+                else if (!(o[i] > bnd[i])) und[nu++] = i;
+            };
+            // semi-static filter first
+            bnd[0] = bnd[1] = bnd[2] = bnd[3] = cx.orient_all3_semi(C, q, o);
+            came = C.n[0] == prev ? 0 : C.n[1] == prev ? 1 : C.n[2] == prev ? 2 : C.n[3] == prev ? 3 : -1;
+            sort_facet(0), sort_facet(1), sort_facet(2), sort_facet(3);
             if (nc == 0 && (nu > 0 || !(4 * bnd[0] <= 1e-13 * ((o[0] + o[1]) + (o[2] + o[3]))))) {
                 // no facet certainly crossed, and undecided ones or weights needing accuracy (slivers):
                 // Shewchuk's per-orientation bounds
                 cx.orient_all3(C, q, o, bnd);
                 nc = nu = 0;
-                for (int i = 0; i < 4; ++i) {
-                    if (i == came) continue;
-                    if (o[i] < -bnd[i]) cand[nc++] = i;
-                    else if (!(o[i] > bnd[i])) und[nu++] = i;
-                }
+                sort_facet(0), sort_facet(1), sort_facet(2), sort_facet(3);
             }
             if (nc == 0)
                 for (int u = 0; u < nu; ++u) {  // filter undecided: exact sign
