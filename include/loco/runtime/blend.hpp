@@ -52,14 +52,15 @@ Scalar blended_registered_phase(const motion_library<Scalar>& lib, const blend_w
     return u;
 }
 
-// The samples of a blend that evaluate_blend reads: their tables and weights (those with w_i != 0), and the basis.
+// The samples of a blend that evaluate_blend reads (those with w_i != 0): their tables, the basis, and the gains
+// w_i basis_r (computed once per call rather than once per lane group).
 template <class Scalar>
 struct blend_terms {
     const Scalar* tables[4];  // motion_library::coefficients of each used sample: rows x stride, row-major
-    Scalar weights[4];
     int count = 0;
     std::size_t rows = 0, stride = 0;
     Scalar basis[2 * max_harmonics + 1];
+    Scalar gains[4][2 * max_harmonics + 1];  // gains[i][r] = w_i basis[r]: the factor of row r of tables[i]
 };
 
 // Four lane blocks of evaluate_blend's main loop from column j0: out[j] = sum over (i, r) of (w_i basis_r) C_i[r][j],
@@ -73,10 +74,10 @@ EIGEN_ALWAYS_INLINE void blend_group4(const blend_terms<Scalar>& t, std::size_t 
     using cmap = Eigen::Map<const block>;
     block a0 = block::Zero(), a1 = block::Zero(), a2 = block::Zero(), a3 = block::Zero();
     for (int i = 0; i < t.count; ++i) {
-        const Scalar w = t.weights[i];
+        const Scalar* gain = t.gains[i];
         const Scalar* p = t.tables[i] + j0;
         for (std::size_t r = 0; r < t.rows; ++r, p += t.stride) {
-            const Scalar g = w * t.basis[r];
+            const Scalar g = gain[r];
             a0.noalias() += g * cmap(p);
             a1.noalias() += g * cmap(p + lane);
             a2.noalias() += g * cmap(p + 2 * lane);
@@ -99,16 +100,16 @@ EIGEN_ALWAYS_INLINE void blend_block(const blend_terms<Scalar>& t, std::size_t j
     const std::size_t s = t.stride;
     block a0 = block::Zero(), a1 = block::Zero(), a2 = block::Zero(), a3 = block::Zero();
     for (int i = 0; i < t.count; ++i) {
-        const Scalar w = t.weights[i];
+        const Scalar* gain = t.gains[i];
         const Scalar* p = t.tables[i] + j0;
         std::size_t r = 0;
         for (; r + 4 <= t.rows; r += 4, p += 4 * s) {
-            a0.noalias() += (w * t.basis[r]) * cmap(p);
-            a1.noalias() += (w * t.basis[r + 1]) * cmap(p + s);
-            a2.noalias() += (w * t.basis[r + 2]) * cmap(p + 2 * s);
-            a3.noalias() += (w * t.basis[r + 3]) * cmap(p + 3 * s);
+            a0.noalias() += gain[r] * cmap(p);
+            a1.noalias() += gain[r + 1] * cmap(p + s);
+            a2.noalias() += gain[r + 2] * cmap(p + 2 * s);
+            a3.noalias() += gain[r + 3] * cmap(p + 3 * s);
         }
-        for (; r < t.rows; ++r, p += s) a0.noalias() += (w * t.basis[r]) * cmap(p);
+        for (; r < t.rows; ++r, p += s) a0.noalias() += gain[r] * cmap(p);
     }
     Eigen::Map<block>(out + j0) = (a0 + a1) + (a2 + a3);
 }
@@ -135,7 +136,7 @@ void evaluate_blend(const motion_library<Scalar>& lib, const blend_weights<Scala
         const Scalar w = b.weights[static_cast<std::size_t>(i)];
         if (w == Scalar(0)) continue;
         t.tables[t.count] = lib.coefficients(static_cast<std::size_t>(b.samples[static_cast<std::size_t>(i)]));
-        t.weights[t.count] = w;
+        for (std::size_t r = 0; r < t.rows; ++r) t.gains[t.count][r] = w * t.basis[r];
         ++t.count;
     }
     // Columns [0, main_end) in groups of 4 lane blocks held in registers (fixed-size Eigen vectors: explicit SIMD
