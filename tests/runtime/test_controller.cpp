@@ -3,6 +3,7 @@
 #include "runtime/controller_fixture.hpp"
 #include "support/test_support.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -239,4 +240,33 @@ TEST_CASE("controller: fill_root_channels writes the root DOFs consistent with t
     const Eigen::Vector3d p = f * Eigen::Vector3d(w.channels[0], w.channels[1], w.channels[2]);
     CHECK((p - w.root.position).norm() < 1e-12);
     CHECK(w.channels[1] == doctest::Approx(w.root.position.z()));  // file y is up
+}
+
+TEST_CASE("controller: the joint channels land on joint_dof_map's DOFs, for a map in several runs") {
+    // Joint DOFs 6.. reordered: [a block moved to the end, a swapped pair, the rest in order], so that the map has
+    // runs of several lengths; every step each DOF map[j] must hold the blend output's joint column j.
+    auto data = loco_test::analytic_library_data<double>(opts(38, 20, 8));
+    std::vector<int> dofs;
+    for (int j = 0; j < 20; ++j) dofs.push_back(6 + j);
+    std::rotate(dofs.begin(), dofs.begin() + 7, dofs.end());
+    std::swap(dofs[3], dofs[4]);
+    for (std::size_t j = 0; j < 20; ++j) data.channels[6 + j].skeleton_dof = dofs[j];
+    auto lib = loco::motion_library<double>::create(std::move(data));
+    REQUIRE_MESSAGE(lib.ok(), lib.err().to_string());
+    auto space = loco::control_space<double>::build(lib.value());
+    REQUIRE_MESSAGE(space.ok(), space.err().to_string());
+    const loco::controller<double> ctrl(lib.value(), space.value());
+    loco::controller_context<double> ctx;
+    REQUIRE(ctrl.resize(ctx));
+    const auto map = lib.value().joint_dof_map();
+    REQUIRE(map.size() == 20);
+    CHECK(map[0] == 13);
+    std::vector<double> channels(lib.value().dof_count(), -1.0);
+    loco::root_transform<double> root;
+    for (int f = 0; f < 50; ++f) {
+        ctrl.step(ctx, 1.0 / 60, {{1.0, 0.3 * std::sin(f * 0.1), 0.05}}, loco::span<double>(channels), root);
+        for (std::size_t j = 0; j < map.size(); ++j)
+            REQUIRE(channels[static_cast<std::size_t>(map[j])] == ctx.blended()[loco::root_residual_channels + j]);
+        for (std::size_t d = 0; d < 6; ++d) CHECK(channels[d] == -1.0);  // root DOFs untouched without fill_root_channels
+    }
 }

@@ -57,6 +57,7 @@
 #include <loco/runtime/root_motion.hpp>
 #include <loco/skeleton/skeleton_policy.hpp>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstddef>
@@ -219,6 +220,15 @@ public:
         m_parent_inv = cr.conjugate() * m_file_to_world.conjugate();
         const auto& cp = lib.data().carrier_position;
         m_parent_inv_position = cr.conjugate() * typename scalar_traits<Scalar>::vec3(cp[0], cp[1], cp[2]);
+        // The joint channels' scatter (joint_dof_map) as runs of consecutive DOFs: one copy per run.
+        const auto map = lib.joint_dof_map();
+        for (std::size_t j = 0; j < map.size(); ++j) {
+            if (!m_runs.empty() && m_runs.back().from + m_runs.back().count == j &&
+                m_runs.back().to + m_runs.back().count == static_cast<std::size_t>(map[j]))
+                ++m_runs.back().count;
+            else
+                m_runs.push_back({j, static_cast<std::size_t>(map[j]), 1});
+        }
         m_is_standing.assign(lib.sample_count(), 0);
         for (std::size_t i = 0; i < lib.sample_count(); ++i) {
             const auto& si = lib.sample(i);
@@ -391,9 +401,9 @@ private:
         }
         root = compose_root(ctx.m_ground, out, m_base);
         if (channels) {
-            const auto map = m_lib->joint_dof_map();
-            for (std::size_t j = 0; j < map.size(); ++j)
-                channels[static_cast<std::size_t>(map[j])] = out[root_residual_channels + j];
+            // channels[map[j]] = out[root_residual_channels + j] for every joint column j (map = joint_dof_map).
+            for (const channel_run& r : m_runs)
+                std::copy_n(out + root_residual_channels + r.from, r.count, channels + r.to);
             if (m_foot_lock_on)  // the report written in place (foot_lock::apply(rep, ...): a copy would stall)
                 m_foot_lock.apply(rep.foot_lock, ctx.m_foot_lock, b, u, dt, root, span<Scalar>(channels, m_lib->dof_count()));
             if (m_options.fill_root_channels) write_root_channels(root, span<Scalar>(channels, m_lib->dof_count()));
@@ -506,6 +516,11 @@ private:
     // carrier_position]: L = m_parent_inv * W - m_parent_inv_position.
     typename scalar_traits<Scalar>::quat m_parent_inv = scalar_traits<Scalar>::quat::Identity();
     typename scalar_traits<Scalar>::vec3 m_parent_inv_position = scalar_traits<Scalar>::vec3::Zero();
+    // Joint columns [from, from + count) of the blend output go to DOFs [to, to + count) (joint_dof_map in runs).
+    struct channel_run {
+        std::size_t from, to, count;
+    };
+    std::vector<channel_run> m_runs;
     std::vector<char> m_is_standing;  // per sample: a standing sample (velocities (0, 0, 0))
     bool m_has_standing = false;
     loco::foot_lock<Scalar> m_foot_lock;  // immutable once built; refers to *m_lib

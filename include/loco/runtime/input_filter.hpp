@@ -57,12 +57,13 @@ public:
             const Scalar tc = m_options.time_constant[a];
             Scalar x = target[a], xd = 0;
             if (tc > Scalar(0)) {
-                const Scalar w = Scalar(1) / tc, e = m_value[a] - target[a], xd0 = m_rate[a];
                 if (!(dt == m_decay_dt[a] && tc == m_decay_tc[a])) {  // exp only when dt or the time constant changes
-                    m_decay[a] = std::exp(-w * dt);
+                    m_inverse_tc[a] = Scalar(1) / tc;
+                    m_decay[a] = std::exp(-m_inverse_tc[a] * dt);
                     m_decay_dt[a] = dt;
                     m_decay_tc[a] = tc;
                 }
+                const Scalar w = m_inverse_tc[a], e = m_value[a] - target[a], xd0 = m_rate[a];
                 const Scalar decay = m_decay[a], h = xd0 + w * e;
                 x = target[a] + (e + h * dt) * decay;
                 xd = (xd0 - w * h * dt) * decay;
@@ -94,6 +95,7 @@ private:
     std::array<Scalar, 3> m_rate{{0, 0, 0}};
     bool m_primed = false;
     std::array<Scalar, 3> m_decay{{1, 1, 1}};      // exp(-dt / time_constant) for the cached (dt, time constant)
+    std::array<Scalar, 3> m_inverse_tc{{1, 1, 1}};  // 1 / time_constant for the cached time constant
     std::array<Scalar, 3> m_decay_dt{{-1, -1, -1}};
     std::array<Scalar, 3> m_decay_tc{{-1, -1, -1}};
 };
