@@ -136,7 +136,9 @@ void evaluate_blend(const motion_library<Scalar>& lib, const blend_weights<Scala
         const Scalar w = b.weights[static_cast<std::size_t>(i)];
         if (w == Scalar(0)) continue;
         t.tables[t.count] = lib.coefficients(static_cast<std::size_t>(b.samples[static_cast<std::size_t>(i)]));
-        for (std::size_t r = 0; r < t.rows; ++r) t.gains[t.count][r] = w * t.basis[r];
+        using row = Eigen::Array<Scalar, Eigen::Dynamic, 1>;  // gains[count][r] = w basis[r], r < rows (in packets)
+        Eigen::Map<row>(t.gains[t.count], static_cast<Eigen::Index>(t.rows)) =
+            w * Eigen::Map<const row>(t.basis, static_cast<Eigen::Index>(t.rows));
         ++t.count;
     }
     // Columns [0, main_end) in groups of 4 lane blocks held in registers (fixed-size Eigen vectors: explicit SIMD
