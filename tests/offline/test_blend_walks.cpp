@@ -246,7 +246,7 @@ TEST_CASE("blends stay walks: the real libraries") {
     // it slows mid-swing (a second contact of that foot per cycle); on Bandai normal the turns on the spot lie far
     // outside the hull and project next to the standing vertex.
     const std::vector<real_set> sets = {
-        {"Bandai (10 clips)", bw_files(dir + "/bandai"), {"side step left 0.3", "turn on the spot right 0.5"}},
+        {"Bandai (10 clips)", bw_files(dir + "/bandai"), {}},
         {"Bandai without walk-back (9 clips)", bw_files(dir + "/bandai", "walk-back"), {}},
         {"Bandai diagonal steps only (4 clips)", diagonals,
          {"side step left 0.3", "side step right 0.3", "side steps left/right: 0.1 left",

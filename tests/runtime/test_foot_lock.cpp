@@ -40,6 +40,29 @@ struct segment {
     double t, v, omega, v_lateral;
 };
 
+// A walker at 1 m/s (60 steps/s, the foot lock of `fx` applied by hand after each step), walked until one of its feet
+// (`side`) is locked.
+template <class Scalar>
+struct fl_walk_to_lock {
+    loco::controller_context<Scalar> ctx;
+    loco::foot_lock_state<Scalar> fls;
+    std::vector<Scalar> ch;
+    loco::root_transform<Scalar> root;
+    Scalar dt = Scalar(1) / Scalar(60);
+    int side = -1;
+
+    explicit fl_walk_to_lock(const quality_fixture<Scalar>& fx) : ch(fx.lib.dof_count(), Scalar(0)) {
+        REQUIRE(fx.ctrl->resize(ctx));
+        for (int f = 0; f < 300 && side < 0; ++f) {
+            const auto rep = fx.ctrl->step(ctx, dt, {{Scalar(1), Scalar(0), Scalar(0)}}, loco::span<Scalar>(ch), root);
+            fx.lock->apply(fls, rep.blend, rep.phase, dt, root, loco::span<Scalar>(ch));
+            for (int s = 0; s < 2; ++s)
+                if (fls.feet[static_cast<std::size_t>(s)].mode == loco::foot_lock_mode::locked) side = s;
+        }
+        REQUIRE(side >= 0);
+    }
+};
+
 template <class Scalar>
 locked_run<Scalar> run_locked(const quality_fixture<Scalar>& fx, const std::vector<segment>& cmds, double seconds,
                               double fps = 60) {
@@ -224,21 +247,13 @@ TEST_CASE_TEMPLATE("foot lock: an unreachable target releases the lock instead o
     loco::foot_lock_options<Scalar> fo;
     fo.max_correction = Scalar(10);  // so that reach, not the correction cap, is what releases
     quality_fixture<Scalar> fx({}, fo);
-    loco::controller_context<Scalar> ctx;
-    REQUIRE(fx.ctrl->resize(ctx));
-    loco::foot_lock_state<Scalar> fls;
-    std::vector<Scalar> ch(fx.lib.dof_count(), Scalar(0));
-    loco::root_transform<Scalar> root;
-    const Scalar dt = Scalar(1) / Scalar(60);
-    // Walk until a foot is locked.
-    int side = -1;
-    for (int f = 0; f < 300 && side < 0; ++f) {
-        const auto rep = fx.ctrl->step(ctx, dt, {{Scalar(1), Scalar(0), Scalar(0)}}, loco::span<Scalar>(ch), root);
-        fx.lock->apply(fls, rep.blend, rep.phase, dt, root, loco::span<Scalar>(ch));
-        for (int s = 0; s < 2; ++s)
-            if (fls.feet[static_cast<std::size_t>(s)].mode == loco::foot_lock_mode::locked) side = s;
-    }
-    REQUIRE(side >= 0);
+    fl_walk_to_lock<Scalar> w(fx);
+    loco::controller_context<Scalar>& ctx = w.ctx;
+    loco::foot_lock_state<Scalar>& fls = w.fls;
+    std::vector<Scalar>& ch = w.ch;
+    loco::root_transform<Scalar>& root = w.root;
+    const Scalar dt = w.dt;
+    const int side = w.side;
     const auto su = static_cast<std::size_t>(side);
     // The body is pulled 0.6 m back in one frame while the foot is held: the ankle would have to leave its reach.
     auto rep = fx.ctrl->step(ctx, Scalar(0), {{Scalar(1), Scalar(0), Scalar(0)}}, loco::span<Scalar>(ch), root);
@@ -276,20 +291,13 @@ TEST_CASE_TEMPLATE("foot lock: an anchor slightly out of reach raises the foot o
     fo.max_correction = Scalar(10);  // so that only reach and max_raise decide
     fo.raise_reach = Scalar(1);
     quality_fixture<Scalar> fx({}, fo);
-    loco::controller_context<Scalar> ctx;
-    REQUIRE(fx.ctrl->resize(ctx));
-    loco::foot_lock_state<Scalar> fls;
-    std::vector<Scalar> ch(fx.lib.dof_count(), Scalar(0));
-    loco::root_transform<Scalar> root;
-    const Scalar dt = Scalar(1) / Scalar(60);
-    int side = -1;
-    for (int f = 0; f < 300 && side < 0; ++f) {
-        const auto rep = fx.ctrl->step(ctx, dt, {{Scalar(1), Scalar(0), Scalar(0)}}, loco::span<Scalar>(ch), root);
-        fx.lock->apply(fls, rep.blend, rep.phase, dt, root, loco::span<Scalar>(ch));
-        for (int s = 0; s < 2; ++s)
-            if (fls.feet[static_cast<std::size_t>(s)].mode == loco::foot_lock_mode::locked) side = s;
-    }
-    REQUIRE(side >= 0);
+    fl_walk_to_lock<Scalar> w(fx);
+    loco::controller_context<Scalar>& ctx = w.ctx;
+    loco::foot_lock_state<Scalar>& fls = w.fls;
+    std::vector<Scalar>& ch = w.ch;
+    loco::root_transform<Scalar>& root = w.root;
+    const Scalar dt = w.dt;
+    const int side = w.side;
     const auto su = static_cast<std::size_t>(side);
     const auto rep = fx.ctrl->step(ctx, Scalar(0), {{Scalar(1), Scalar(0), Scalar(0)}}, loco::span<Scalar>(ch), root);
     const Scalar c = std::cos(ctx.ground().theta), sn = std::sin(ctx.ground().theta);

@@ -152,6 +152,7 @@ struct foot_lock_foot {
     bool toe_valid = false;         // `toe` holds the animated toe of the previous frame
     Scalar floor = 0;               // world z of the toe joint in the last stance (its lowest while locked), m
     Scalar hold_elapsed = 0;        // s the lock has held the toe since its stance ended
+    Scalar settle = 0;              // vertical correction (<= 0) of the lock at the last frame of its stance, m
     bool raised = false;            // released early while raised: the rise is kept until the stance ends
     Scalar toe[2] = {0, 0};         // animated toe joint (world x, y) of the previous frame, m
 };
@@ -238,6 +239,12 @@ enum class foot_lock_path : std::uint8_t {
                       // solving leg meets a degenerate case of the IK)
 };
 struct foot_lock_access;
+// Registered phase (cycles) over which the progress lift (foot_lock::swing_lift) rises after a stance, and falls
+// before the next.
+template <class Scalar>
+constexpr Scalar swing_ramp() noexcept {
+    return Scalar(0.1);
+}
 }  // namespace detail
 
 template <class Scalar>
@@ -418,15 +425,7 @@ private:
     friend struct detail::foot_lock_access;
     using path_t = detail::foot_lock_path;
 
-    struct chain_joint {
-        vec3 offset = vec3::Zero();
-        int position_dof[3] = {-1, -1, -1};
-        int rotations = 0;
-        int axis[3] = {0, 0, 0};
-        int dof[3] = {-1, -1, -1};
-        bool has_position = false;  // some position channel replaces a component of the offset
-        int order_code = -1;        // 9 axis[0] + 3 axis[1] + axis[2] for three rotations, else -1
-    };
+    using chain_joint = detail::foot_chain_joint<Scalar>;
     struct leg {
         std::array<chain_joint, max_chain> joints{};
         int count = 0;
@@ -556,6 +555,15 @@ private:
             active[si] = 1;
         }
         if (!active[0] && !active[1]) return;
+        // The progress lift's envelope b in [0, 1] of the active swinging feet (swing_lift), else 0.
+        Scalar swing[2] = {Scalar(0), Scalar(0)};
+        for (std::size_t si = 0; si < 2; ++si) {
+            Scalar done = 0, left = 0;
+            if (active[si] && !stance_now[si] && lift_on() && st.feet[si].floor_valid &&
+                swing_progress(b, static_cast<int>(si), phase, done, left))
+                swing[si] = detail::smoothstep01(done / detail::swing_ramp<Scalar>()) *
+                            detail::smoothstep01(left / detail::swing_ramp<Scalar>());
+        }
         Scalar reach[2] = {0, 0}, d[2][3] = {{0, 0, 0}, {0, 0, 0}};
         int solve[2] = {0, 0};  // the legs that end the frame locked, fading or lifted
 #if defined(LOCO_LANE_VECTORS)
@@ -570,7 +578,7 @@ private:
                 thigh = len[si].l1;
                 shin = len[si].l2;
             };
-            if (!lock_legs(st, lf[0].p, lf[1].p, active, dt, rep, reach, d, solve, lengths)) return;
+            if (!lock_legs(st, lf[0].p, lf[1].p, active, dt, swing, rep, reach, d, solve, lengths)) return;
             rep.paired = m_fast.template solve<Path == path_t::paired_fallback>(lf, bt, pf, paired, solve, d, reach, len, ch);
             return;
         }
@@ -582,7 +590,7 @@ private:
             thigh = L.fixed_lengths ? L.thigh : std::sqrt((p.knee - p.hip).squaredNorm());
             shin = L.fixed_lengths ? L.shin : std::sqrt((p.ankle - p.knee).squaredNorm());
         };
-        if (!lock_legs(st, fr.p[0], fr.p[1], active, dt, rep, reach, d, solve, lengths)) return;
+        if (!lock_legs(st, fr.p[0], fr.p[1], active, dt, swing, rep, reach, d, solve, lengths)) return;
         reference_solve(fr, solve, d, reach, ch);
     }
 
@@ -591,7 +599,8 @@ private:
     // lengths(si, points, thigh, shin)); solve: the legs that end the frame locked or fading. Returns whether any does.
     template <class Lengths>
     EIGEN_ALWAYS_INLINE bool lock_legs(foot_lock_state<Scalar>& st, const leg_points& p0, const leg_points& p1,
-                                       const int (&active)[2], Scalar dt, foot_lock_report<Scalar>& rep,
+                                       const int (&active)[2], Scalar dt, const Scalar (&swing)[2],
+                                       foot_lock_report<Scalar>& rep,
                                        Scalar (&reach)[2], Scalar (&d)[2][3], int (&solve)[2],
                                        const Lengths& lengths) const noexcept {
         bool any_solve = false;
@@ -601,7 +610,7 @@ private:
             Scalar thigh = 0, shin = 0;
             lengths(si, p, thigh, shin);
             reach[si] = m_options.max_reach * (thigh + shin);
-            if (!update_state(st.feet[si], p, reach[si], dt, rep, si, d[si])) continue;
+            if (!update_state(st.feet[si], p, reach[si], dt, swing[si], rep, si, d[si])) continue;
             solve[si] = 1;
             any_solve = true;
         }
@@ -668,7 +677,8 @@ private:
     // The lock state machine of one active foot (header comment: lock, release), from the animated leg's points.
     // Writes the horizontal correction to apply into d; returns false when the foot ends the frame free.
     EIGEN_ALWAYS_INLINE bool update_state(foot_lock_foot<Scalar>& f, const leg_points& p, Scalar reach, Scalar dt,
-                      foot_lock_report<Scalar>& rep, std::size_t si, Scalar* d) const noexcept {
+                                          Scalar swing, foot_lock_report<Scalar>& rep, std::size_t si,
+                                          Scalar* d) const noexcept {
         const bool stance = rep.stance[si];
         const Scalar sole = m_options.sole_depth;
         if (f.mode == foot_lock_mode::releasing && f.raised && !stance) end_raised(f);
@@ -687,13 +697,16 @@ private:
             // Lock: the anchor is where the support point is now, with what is applied now (continuity).
             f.toe_support = p.toe.z() - sole < p.heel.z();
             const vec3& s = f.toe_support ? p.toe : p.heel;
-            const Scalar cur[2] = {f.mode == foot_lock_mode::releasing ? f.offset[0] * f.fade : Scalar(0),
-                                   f.mode == foot_lock_mode::releasing ? f.offset[1] * f.fade : Scalar(0)};
+            const Scalar cur[3] = {f.mode == foot_lock_mode::releasing ? f.offset[0] * f.fade : Scalar(0),
+                                   f.mode == foot_lock_mode::releasing ? f.offset[1] * f.fade : Scalar(0),
+                                   f.mode == foot_lock_mode::releasing && !f.raised ? f.offset[2] * f.fade : Scalar(0)};
             f.anchor[0] = s.x() + cur[0];
             f.anchor[1] = s.y() + cur[1];
-            f.anchor[2] = s.z();
+            // A settle still fading goes on from where it is (a raise fading does not: the foot lands).
+            f.anchor[2] = s.z() + (cur[2] < Scalar(0) ? cur[2] : Scalar(0));
             f.mode = foot_lock_mode::locked;
             f.fade = Scalar(1);
+            f.settle = Scalar(0);
             f.last_release = foot_lock_release::none;
         }
         d[0] = d[1] = d[2] = Scalar(0);
@@ -707,17 +720,29 @@ private:
             const bool to_heel = f.toe_support && p.heel.z() < p.toe.z() - sole - h;
             if (to_toe || to_heel) {
                 const vec3& old_s = f.toe_support ? p.toe : p.heel;
-                const Scalar ox = f.anchor[0] - old_s.x(), oy = f.anchor[1] - old_s.y();
+                const Scalar ox = f.anchor[0] - old_s.x(), oy = f.anchor[1] - old_s.y(), oz = f.anchor[2] - old_s.z();
                 f.toe_support = to_toe;
                 const vec3& ns = f.toe_support ? p.toe : p.heel;
                 f.anchor[0] = ns.x() + ox;
                 f.anchor[1] = ns.y() + oy;
-                f.anchor[2] = ns.z();
+                f.anchor[2] = ns.z() + oz;
             }
             const vec3& s = f.toe_support ? p.toe : p.heel;
             d[0] = f.anchor[0] - s.x();
             d[1] = f.anchor[1] - s.y();
-            const vec3 target(p.ankle.x() + d[0], p.ankle.y() + d[1], p.ankle.z());
+            // Settle: while the stance lasts the support point is not let rise above the lowest it has been in this
+            // lock (a blend of samples at different moments of their stances lifts a stance foot in mid-stance); once
+            // the stance has ended (the toe hold) that pull-down fades out over release_time.
+            if (stance) {
+                if (s.z() < f.anchor[2]) f.anchor[2] = s.z();
+                f.settle = f.anchor[2] - s.z();
+                d[2] = f.settle;
+            } else {
+                d[2] = m_options.release_time > Scalar(0)
+                           ? f.settle * (Scalar(1) - detail::smoothstep01(f.hold_elapsed / m_options.release_time))
+                           : Scalar(0);
+            }
+            const vec3 target(p.ankle.x() + d[0], p.ankle.y() + d[1], p.ankle.z() + d[2]);
             const bool too_far = d[0] * d[0] + d[1] * d[1] > m_options.max_correction * m_options.max_correction;
             bool out_of_reach = (target - p.hip).squaredNorm() > reach * reach;
             if (out_of_reach && !too_far) {
@@ -729,7 +754,7 @@ private:
                 const Scalar hr = m_options.raise_reach * reach / m_options.max_reach;  // x (thigh + shin)
                 if (r2 > Scalar(0) && h2 <= hr * hr) {
                     const Scalar dz = (p.hip.z() - std::sqrt(r2)) - p.ankle.z();
-                    if (dz > Scalar(0) && dz <= m_options.max_raise) {
+                    if (dz > d[2] && dz <= m_options.max_raise) {
                         d[2] = dz;
                         out_of_reach = false;
                     }
@@ -745,10 +770,7 @@ private:
         f.applied[0] = d[0];
         f.applied[1] = d[1];
         f.applied[2] = d[2];
-        if (!stance && lift_on() && f.floor_valid) {
-            const Scalar lift = swing_lift(f, p, d, dt);
-            if (lift > d[2]) d[2] = lift;
-        }
+        if (!stance && lift_on() && f.floor_valid) d[2] += swing_lift(f, p, d, dt, swing);
         f.toe[0] = p.toe.x() + d[0];
         f.toe[1] = p.toe.y() + d[1];
         f.toe_valid = true;
@@ -760,18 +782,73 @@ private:
     }
 
     bool lift_on() const noexcept { return m_options.swing_clearance > Scalar(0); }
-    // The swing clearance lift of a swinging foot (foot_lock_options::swing_clearance), m: w (c - h) for h < c, with h
-    // the animated toe joint's height above the stance level, w the smoothstep of its horizontal speed as shown (the
-    // animated toe moved by this frame's horizontal correction d, against the previous frame's) from swing_speed to
-    // 2 swing_speed; at most c. 0 without a previous frame.
-    Scalar swing_lift(const foot_lock_foot<Scalar>& f, const leg_points& p, const Scalar* d, Scalar dt) const noexcept {
+
+    // Where in its swing foot `foot` is at registered phase u: done = the phase since its last stance ended, left = the
+    // phase until the next starts (both in cycles); false when the blend has no stance for it. The blended stance
+    // indicator is a step function of u whose steps are the contact boundaries of the blend's samples (at most
+    // swing_points of them are used); the swing is the run of steps below the threshold that holds u, by the same
+    // test as stance_now (blended_stance).
+    static constexpr int swing_points = 16;
+    bool swing_progress(const blend_weights<Scalar>& b, int foot, Scalar u, Scalar& done, Scalar& left) const noexcept {
+        Scalar pt[swing_points];
+        int n = 0;
+        const std::size_t fi = foot == 0 ? 0 : 1;
+        for (int i = 0; i < b.count && i < 4; ++i) {
+            const auto k = static_cast<std::size_t>(i);
+            const int sample = b.samples[k];
+            if (!(b.weights[k] > Scalar(0)) || sample < 0 || static_cast<std::size_t>(sample) >= m_lib->sample_count()) continue;
+            for (const auto& iv : m_lib->sample(static_cast<std::size_t>(sample)).contacts[fi])
+                for (const Scalar x : {iv.start, iv.end}) {
+                    // Sorted insertion without duplicates.
+                    int j = 0;
+                    while (j < n && pt[j] < x) ++j;
+                    if (n == swing_points || (j < n && pt[j] == x)) continue;
+                    for (int q = n; q > j; --q) pt[q] = pt[q - 1];
+                    pt[j] = x;
+                    ++n;
+                }
+        }
+        if (n == 0) return false;
+        const auto on = [&](int k) {
+            return blended_stance(*m_lib, b, foot, pt[(k % n + n) % n]) >= m_options.contact_threshold;
+        };
+        int j = n - 1;  // the step that holds u: [pt[j], pt[j + 1]), circularly
+        for (int k = 0; k < n; ++k)
+            if (pt[k] <= u) j = k;
+        int end = -1, start = -1;
+        for (int k = 1; k <= n && end < 0; ++k)
+            if (on(j + k)) end = (j + k) % n;
+        for (int k = 0; k < n && start < 0; ++k)
+            if (on(j - k - 1)) start = ((j - k) % n + n) % n;
+        if (end < 0 || start < 0) return false;
+        const auto wrap = [](Scalar x) { return x < Scalar(0) ? x + Scalar(1) : x; };
+        done = wrap(u - pt[start]);
+        left = wrap(pt[end] - u);
+        return true;
+    }
+    // The swing clearance lift of a swinging foot (foot_lock_options::swing_clearance), m, the larger of two, with h the
+    // animated toe joint's height above the stance level and c = swing_clearance:
+    //  - by the swing's progress: c b - h, b = smoothstep(done / r) smoothstep(left / r) (swing_progress; r =
+    //    detail::swing_ramp() cycles): the toe is kept at least c b high, which rises once after the stance and
+    //    falls once before the next, so a blend whose toe dips in mid-swing still lands once per cycle (and a
+    //    swing of a few frames, where the blend's contact phases disagree, is hardly lifted);
+    //  - by the toe's speed: w (c - h), w the smoothstep of its horizontal speed as shown (the animated toe moved by
+    //    this frame's horizontal correction d, against the previous frame's) from swing_speed to 2 swing_speed (0
+    //    without a previous frame): a fast toe near either end of the swing is kept off the floor.
+    // 0 when h >= c; at most c.
+    Scalar swing_lift(const foot_lock_foot<Scalar>& f, const leg_points& p, const Scalar* d, Scalar dt,
+                      Scalar bump) const noexcept {
         const Scalar c = m_options.swing_clearance;
-        const Scalar h = p.toe.z() - f.floor;
-        if (!f.toe_valid || !(h < c) || !(dt > Scalar(0))) return Scalar(0);
-        const Scalar vx = (p.toe.x() + d[0]) - f.toe[0], vy = (p.toe.y() + d[1]) - f.toe[1];
-        const Scalar v = std::sqrt(vx * vx + vy * vy) / dt;
-        const Scalar w = detail::smoothstep01((v - m_options.swing_speed) / m_options.swing_speed);
-        const Scalar lift = w * (c - h);
+        const Scalar h = p.toe.z() + d[2] - f.floor;
+        if (!(h < c)) return Scalar(0);
+        Scalar lift = 0;
+        if (f.toe_valid && dt > Scalar(0)) {
+            const Scalar vx = (p.toe.x() + d[0]) - f.toe[0], vy = (p.toe.y() + d[1]) - f.toe[1];
+            const Scalar v = std::sqrt(vx * vx + vy * vy) / dt;
+            lift = detail::smoothstep01((v - m_options.swing_speed) / m_options.swing_speed) * (c - h);
+        }
+        const Scalar by_progress = c * bump - h;
+        if (by_progress > lift) lift = by_progress;
         return lift < c ? lift : c;
     }
 

@@ -50,14 +50,7 @@ public:
     static constexpr int max_chain = MaxChain;
 
 private:
-    struct chain_joint {
-        vec3 offset = vec3::Zero();
-        int position_dof[3] = {-1, -1, -1};
-        int rotations = 0;
-        int axis[3] = {0, 0, 0};
-        int dof[3] = {-1, -1, -1};
-        bool has_position = false;  // some position channel replaces a component of the offset
-        int order_code = -1;        // 9 axis[0] + 3 axis[1] + axis[2] for three rotations, else -1
+    struct chain_joint : foot_chain_joint<Scalar> {
         // Where rotation channel i of this joint of leg si sits in the sin/cos batch: lane + lane_stride i + si
         // (assign_lanes(): hip, knee, ankle and one joint above the hip in the rows of the Euler batch, others after
         // them).
@@ -150,19 +143,8 @@ public:
             L.heel_offset = from.heel_offset;
             L.fixed_lengths = from.fixed_lengths;
             for (int a = 0; a < 3; ++a) L.toe_position_dof[a] = from.toe_position_dof[a];
-            for (std::size_t k = 0; k < static_cast<std::size_t>(from.count); ++k) {
-                const auto& f = from.joints[k];
-                chain_joint& c = L.joints[k];
-                c.offset = f.offset;
-                c.rotations = f.rotations;
-                c.has_position = f.has_position;
-                c.order_code = f.order_code;
-                for (int a = 0; a < 3; ++a) {
-                    c.position_dof[a] = f.position_dof[a];
-                    c.axis[a] = f.axis[a];
-                    c.dof[a] = f.dof[a];
-                }
-            }
+            for (std::size_t k = 0; k < static_cast<std::size_t>(from.count); ++k)
+                static_cast<foot_chain_joint<Scalar>&>(L.joints[k]) = from.joints[k];
             L.lengths = two_bone_lengths<Scalar>::from_squares(L.joints[static_cast<std::size_t>(L.knee)].offset.squaredNorm(),
                                                                L.joints[static_cast<std::size_t>(L.ankle)].offset.squaredNorm());
         }

@@ -17,6 +17,18 @@ template <class Scalar>
 constexpr Scalar knee_forward() noexcept {
     return Scalar(0.1);
 }
+// One joint of a foot lock leg chain (root -> ankle), as foot_lock::create finds it: the reference path's (foot_lock.hpp)
+// and, with its lane layout added, the fast path's (foot_lock_fast.hpp).
+template <class Scalar>
+struct foot_chain_joint {
+    typename scalar_traits<Scalar>::vec3 offset = scalar_traits<Scalar>::vec3::Zero();  // from the parent, m
+    int position_dof[3] = {-1, -1, -1};
+    int rotations = 0;
+    int axis[3] = {0, 0, 0};
+    int dof[3] = {-1, -1, -1};
+    bool has_position = false;  // some position channel replaces a component of the offset
+    int order_code = -1;        // 9 axis[0] + 3 axis[1] + axis[2] for three rotations, else -1
+};
 }  // namespace detail
 }  // namespace loco
 
