@@ -222,9 +222,7 @@ TEST_CASE("blends stay walks: the synthetic library") {
         REQUIRE(c.ok());
         if (!c->standing) raw.push_back(c->clip);
     }
-    // Slow turns on the spot blend the standing sample (no gait events, feet still) with a turning cycle: 79 % standing
-    // at 0.25 rad/s, and the feet of the blend never lift far enough to be seen leaving the ground.
-    bw_check_library("synthetic", *lib, bw_baseline(raw), {"turns on the spot left/right: 0.25 left"});
+    bw_check_library("synthetic", *lib, bw_baseline(raw), {});
 }
 
 TEST_CASE("blends stay walks: the real libraries") {
@@ -241,16 +239,12 @@ TEST_CASE("blends stay walks: the real libraries") {
     std::vector<std::string> diagonals;
     for (const auto& f : bw_files(dir + "/bandai"))
         if (f.find("walk-left") != std::string::npos || f.find("walk-right") != std::string::npos) diagonals.push_back(f);
-    // The listed cases (docs/quality.md, "Blends that do not walk"): on Bandai and the diagonal-steps-only library,
-    // slow side steps and turns whose swing toe the foot lock's swing lift raises while it is fast and lets down when
-    // it slows mid-swing (a second contact of that foot per cycle); on Bandai normal the turns on the spot lie far
-    // outside the hull and project next to the standing vertex.
+    // The listed cases (docs/quality.md, "Blends that do not walk"): on Bandai normal the turns on the spot lie far
+    // outside the hull and project next to the standing vertex (93-98 % standing).
     const std::vector<real_set> sets = {
         {"Bandai (10 clips)", bw_files(dir + "/bandai"), {}},
         {"Bandai without walk-back (9 clips)", bw_files(dir + "/bandai", "walk-back"), {}},
-        {"Bandai diagonal steps only (4 clips)", diagonals,
-         {"side step left 0.3", "side step right 0.3", "side steps left/right: 0.1 left",
-          "turns on the spot left/right: 0.25 left"}},
+        {"Bandai diagonal steps only (4 clips)", diagonals, {}},
         {"Bandai normal (42 clips)", bw_files(dir + "/bandai_normal"),
          {"turn on the spot left 0.5", "turn on the spot right 0.5", "turns on the spot left/right: 0.25 left"}},
         {"CMU 16", bw_files(dir + "/cmu16_retarget30"), {}},

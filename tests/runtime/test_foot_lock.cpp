@@ -296,7 +296,6 @@ TEST_CASE_TEMPLATE("foot lock: an anchor slightly out of reach raises the foot o
     loco::foot_lock_state<Scalar>& fls = w.fls;
     std::vector<Scalar>& ch = w.ch;
     loco::root_transform<Scalar>& root = w.root;
-    const Scalar dt = w.dt;
     const int side = w.side;
     const auto su = static_cast<std::size_t>(side);
     const auto rep = fx.ctrl->step(ctx, Scalar(0), {{Scalar(1), Scalar(0), Scalar(0)}}, loco::span<Scalar>(ch), root);

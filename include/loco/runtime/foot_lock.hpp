@@ -194,6 +194,45 @@ Scalar blended_stance(const motion_library<Scalar>& lib, const blend_weights<Sca
     return s;
 }
 
+// Whether sample `s` is steady: both feet stand through its whole cycle (a standing sample), so its contacts say
+// nothing about the phase of a step.
+template <class Scalar>
+bool steady_sample(const sample_info<Scalar>& s) noexcept {
+    const Scalar gap = Scalar(1e-3);  // of a cycle, the most a whole-cycle stance may miss (e.g. [0, 1 - 1e-6))
+    for (const auto& foot : s.contacts) {
+        bool whole = false;
+        for (const auto& iv : foot)
+            whole = whole || (iv.start <= iv.end ? iv.start <= gap && iv.end >= Scalar(1) - gap : iv.start - iv.end <= gap);
+        if (!whole) return false;
+    }
+    return true;
+}
+
+// The foot lock's stance test of foot `foot` (0 left, 1 right) at phase phi: over the blend's stepping samples (not
+// steady_sample), sum_i w_i [phi in stance_i] >= threshold sum_i w_i; true when those weights sum to less than
+// detail::gait_weight_min() (the blend stands). A standing sample blended in thus scales the steps without hiding their
+// swings: its contacts (stance all through) would otherwise outweigh a step's swing.
+template <class Scalar>
+bool gait_stance(const motion_library<Scalar>& lib, const blend_weights<Scalar>& b, int foot, Scalar phi,
+                 Scalar threshold) noexcept {
+    Scalar s = 0, w = 0;
+    const std::size_t f = foot == 0 ? 0 : 1;
+    for (int i = 0; i < b.count && i < 4; ++i) {
+        const auto k = static_cast<std::size_t>(i);
+        const int sample = b.samples[k];
+        if (sample < 0 || static_cast<std::size_t>(sample) >= lib.sample_count()) continue;
+        const sample_info<Scalar>& m = lib.sample(static_cast<std::size_t>(sample));
+        if (steady_sample(m)) continue;
+        w += b.weights[k];
+        for (const auto& iv : m.contacts[f])
+            if (iv.contains(phi)) {
+                s += b.weights[k];
+                break;
+            }
+    }
+    return !(w >= detail::gait_weight_min<Scalar>()) || s >= threshold * w;
+}
+
 // Heel point of a foot in the ankle joint's frame (metres, file axes): the point straight below the ankle (world
 // vertical of the rest pose) at the sole level, `sole_depth` metres below the toe joint's rest height. All joints
 // of a rest pose share the orientation file_to_world, so the point is F^T (0, 0, h_toe - h_ankle - sole_depth).
@@ -239,6 +278,11 @@ enum class foot_lock_path : std::uint8_t {
                       // solving leg meets a degenerate case of the IK)
 };
 struct foot_lock_access;
+// The stepping weight (foot_lock::stepping_weight) from which the progress lift has its full height (smoothstep from 0).
+template <class Scalar>
+constexpr Scalar swing_full_weight() noexcept {
+    return Scalar(0.3);
+}
 // Registered phase (cycles) over which the progress lift (foot_lock::swing_lift) rises after a stance, and falls
 // before the next.
 template <class Scalar>
@@ -364,7 +408,9 @@ public:
         }
 
 #if defined(LOCO_LANE_VECTORS)
-        fl.m_fast.build(fl.m_legs, lib, options.contact_threshold);
+        std::vector<char> steady(lib.sample_count());
+        for (std::size_t i = 0; i < lib.sample_count(); ++i) steady[i] = steady_sample(lib.sample(i)) ? 1 : 0;
+        fl.m_fast.build(fl.m_legs, lib, options.contact_threshold, steady);
 #endif
         return fl;
     }
@@ -521,7 +567,7 @@ private:
 #if defined(LOCO_LANE_VECTORS)
         m_fast.stance_both(b, phi, stance);
 #else
-        for (int si = 0; si < 2; ++si) stance[si] = blended_stance(*m_lib, b, si, phi) >= m_options.contact_threshold;
+        for (int si = 0; si < 2; ++si) stance[si] = gait_stance(*m_lib, b, si, phi, m_options.contact_threshold);
 #endif
     }
 
@@ -534,7 +580,7 @@ private:
         int active[2] = {0, 0};  // the legs locked or fading at the start of the frame, or about to lock
         bool stance_now[2];
         if constexpr (Path == path_t::reference) {
-            for (int si = 0; si < 2; ++si) stance_now[si] = blended_stance(*m_lib, b, si, phase) >= m_options.contact_threshold;
+            for (int si = 0; si < 2; ++si) stance_now[si] = gait_stance(*m_lib, b, si, phase, m_options.contact_threshold);
         } else {
             stance_both(b, phase, stance_now);
         }
@@ -555,14 +601,16 @@ private:
             active[si] = 1;
         }
         if (!active[0] && !active[1]) return;
-        // The progress lift's envelope b in [0, 1] of the active swinging feet (swing_lift), else 0.
+        // The progress lift's envelope b in [0, 1] of the active swinging feet (swing_lift), else 0: a bump over the
+        // swing, scaled down where the blend's stepping samples weigh little (their steps are small).
         Scalar swing[2] = {Scalar(0), Scalar(0)};
         for (std::size_t si = 0; si < 2; ++si) {
             Scalar done = 0, left = 0;
             if (active[si] && !stance_now[si] && lift_on() && st.feet[si].floor_valid &&
                 swing_progress(b, static_cast<int>(si), phase, done, left))
                 swing[si] = detail::smoothstep01(done / detail::swing_ramp<Scalar>()) *
-                            detail::smoothstep01(left / detail::swing_ramp<Scalar>());
+                            detail::smoothstep01(left / detail::swing_ramp<Scalar>()) *
+                            detail::smoothstep01(stepping_weight(b) / detail::swing_full_weight<Scalar>());
         }
         Scalar reach[2] = {0, 0}, d[2][3] = {{0, 0, 0}, {0, 0, 0}};
         int solve[2] = {0, 0};  // the legs that end the frame locked, fading or lifted
@@ -789,6 +837,18 @@ private:
     // swing_points of them are used); the swing is the run of steps below the threshold that holds u, by the same
     // test as stance_now (blended_stance).
     static constexpr int swing_points = 16;
+    // The sum of the blend's weights on stepping samples (not steady_sample).
+    Scalar stepping_weight(const blend_weights<Scalar>& b) const noexcept {
+        Scalar w = 0;
+        for (int i = 0; i < b.count && i < 4; ++i) {
+            const auto k = static_cast<std::size_t>(i);
+            const int sample = b.samples[k];
+            if (sample >= 0 && static_cast<std::size_t>(sample) < m_lib->sample_count() &&
+                !steady_sample(m_lib->sample(static_cast<std::size_t>(sample))))
+                w += b.weights[k];
+        }
+        return w;
+    }
     bool swing_progress(const blend_weights<Scalar>& b, int foot, Scalar u, Scalar& done, Scalar& left) const noexcept {
         Scalar pt[swing_points];
         int n = 0;
@@ -810,7 +870,7 @@ private:
         }
         if (n == 0) return false;
         const auto on = [&](int k) {
-            return blended_stance(*m_lib, b, foot, pt[(k % n + n) % n]) >= m_options.contact_threshold;
+            return gait_stance(*m_lib, b, foot, pt[(k % n + n) % n], m_options.contact_threshold);
         };
         int j = n - 1;  // the step that holds u: [pt[j], pt[j + 1]), circularly
         for (int k = 0; k < n; ++k)

@@ -130,8 +130,11 @@ public:
     // From the legs create() found (Leg: the foot lock's chain description, the same fields as leg above, without
     // the lane layout) and the library (its stance intervals); threshold: options.contact_threshold.
     template <class Leg>
-    void build(const std::array<Leg, 2>& legs, const motion_library<Scalar>& lib, Scalar threshold) {
+    void build(const std::array<Leg, 2>& legs, const motion_library<Scalar>& lib, Scalar threshold,
+               const std::vector<char>& steady) {
         m_threshold = threshold;
+        m_stance_steady.assign(std::max<std::size_t>(lib.sample_count(), 1), 0);
+        for (std::size_t i = 0; i < steady.size() && i < lib.sample_count(); ++i) m_stance_steady[i] = steady[i];
         for (std::size_t si = 0; si < 2; ++si) {
             const Leg& from = legs[si];
             leg& L = m_legs[si];
@@ -211,9 +214,9 @@ public:
     // Whether both legs have the same chain structure (the paired path).
     bool paired() const noexcept { return m_paired; }
 
-    // blended_stance() >= threshold of both feet, the same sums in the same order: both feet side by side (lane 0
-    // left, 1 right), four samples always (a missing or invalid one with weight 0, its row 0 read), no branch; a
-    // weight not counted adds +0, which leaves every sum as blended_stance's (the sums start at +0).
+    // loco::gait_stance() of both feet, the same sums in the same order: both feet side by side (lane 0 left, 1
+    // right), four samples always (a missing, invalid or steady one with weight 0, its row 0 read), no branch; a
+    // weight not counted adds +0, which leaves every sum as gait_stance's (the sums start at +0).
     void stance_both(const blend_weights<Scalar>& b, Scalar phi, bool* stance) const noexcept {
         if (m_stance_slots == 1)
             stance_lanes<1>(b, phi, stance);
@@ -415,11 +418,14 @@ private:
         V ph;
         detail::pair_splat<Scalar>(ph, phi);
         V sum{};
+        Scalar total = 0;  // the weight on stepping samples
         for (std::size_t k = 0; k < 4; ++k) {
             const int sample = b.samples[k];
-            const bool ok = (static_cast<int>(k) < b.count) & (static_cast<std::size_t>(sample) < n);  // sample >= 0 too
+            bool ok = (static_cast<int>(k) < b.count) & (static_cast<std::size_t>(sample) < n);  // sample >= 0 too
+            ok = ok && !m_stance_steady[ok ? static_cast<std::size_t>(sample) : 0];
             V w;
             detail::pair_splat<Scalar>(w, ok ? b.weights[k] : Scalar(0));
+            total += ok ? b.weights[k] : Scalar(0);
             constexpr std::size_t pw = pair_width;
             const Scalar* iv = m_stance_pairs.data() + (ok ? static_cast<std::size_t>(sample) : 0) * 2 * pw * slots;
             M in{};
@@ -432,8 +438,9 @@ private:
             }
             sum += in ? w : V{};
         }
-        stance[0] = sum[0] >= m_threshold;
-        stance[1] = sum[1] >= m_threshold;
+        const bool stands = !(total >= gait_weight_min<Scalar>());
+        stance[0] = stands || sum[0] >= m_threshold * total;
+        stance[1] = stands || sum[1] >= m_threshold * total;
     }
 
     // R <- R R_axis(angle) from the angle's cosine and sine (post_rotate_axis of skeleton/kinematics.hpp), with the
@@ -854,6 +861,7 @@ private:
     std::size_t m_stance_slots = 0;
     std::size_t m_stance_rows = 0;  // the library's sample count
     std::vector<Scalar> m_stance_pairs;
+    std::vector<char> m_stance_steady;  // per sample (at least one row): loco::steady_sample, not counted
     // The paired path: both legs with the same chain (joint count, rotation axes per joint, no position
     // channels in it or at the toe, bone lengths above place_two_bone's tolerance); their constants side by side,
     // [..][0] left, [..][1] right.
