@@ -18,8 +18,11 @@
 //     fls.reset();                                                   // whenever ctx.reset() teleports the walker
 //
 // What it does, per foot and frame:
-//   stance   = sum_i w_i [phi in stance_i(foot)] >= options.contact_threshold: the library's per-sample contact
-//              phases blended by the step's weights at the step's phase (blended_stance()).
+//   stance   = sum_i w_i [phi in stance_i(foot)] >= options.contact_threshold x sum_i w_i over the blend's stepping
+//              samples (not steady_sample(): a standing sample's whole-cycle stance would hide the swings of the
+//              steps it is blended with): the library's per-sample contact phases blended by the step's weights at
+//              the step's phase (gait_stance()); both feet stand when the stepping weights sum to less than
+//              detail::gait_weight_min().
 //   support  = the lower of two sole points of the foot: the ball (the toe joint, taken options.sole_depth below its
 //              centre) and the heel (a point fixed in the ankle's frame, heel_proxy_offset(): straight below the ankle,
 //              at the ball's sole level in the rest pose), with options.support_hysteresis against chatter. A foot that
@@ -34,6 +37,9 @@
 //              the foot (toe - ankle), so that a straight or slightly backward-bent animated knee bends forwards and
 //              its plane does not flip between frames. When the support point changes (heel -> toe) the anchor is re-recorded so
 //              that d is continuous.
+//   settle   = while the stance lasts the support point is not let rise above the lowest it has been in the lock (the
+//              ankle target is lowered by as much: blends of samples at different moments of their stances lift a
+//              stance foot in mid-stance); after the stance (the hold) that pull-down fades out over release_time.
 //   raise    = when the ankle target is farther from the hip than options.max_reach x (thigh + shin) (a trailing leg
 //              at heel-off), it is moved straight up onto that sphere: the foot stays over its anchor and leaves the
 //              ground early instead of sliding back, while the rise is at most options.max_raise and the target is
@@ -48,11 +54,12 @@
 //              fades out with a smoothstep over options.release_time seconds. A new lock taken while fading starts
 //              from the current (corrected) foot position, so the correction eases in from what is applied: no pop at
 //              lock or release. A target out of reach while fading is pulled back inside max_reach.
-//   lift     = a swinging foot (no stance) whose animated toe joint is h < options.swing_clearance above its last
-//              stance level (the lowest toe joint height of its last lock) is raised by w (swing_clearance - h), w the
-//              smoothstep of the toe's horizontal speed as shown from options.swing_speed to twice that: blends of
-//              clips lower the swing's toe clearance, and a toe that passes fast just above the floor reads as a
-//              skating foot. A slow toe (lift-off, landing) is left alone, so the lift is 0 where a lock starts or ends.
+//   lift     = a swinging foot (no stance) whose toe joint is h < c = options.swing_clearance above its last stance
+//              level (the lowest toe joint height of its last lock) is raised by the larger of c b - h, b a bump over
+//              the swing's progress from the blend's contact phases (swing_lift), and w (c - h), w the smoothstep of
+//              the toe's horizontal speed as shown from options.swing_speed to twice that: blends of clips lower the
+//              swing's toe clearance (a toe dipping in mid-swing lands twice), and a toe that passes fast just above
+//              the floor reads as a skating foot. Both are 0 where a lock starts or ends.
 //   channels = hip: R_parent^T R_thigh'; knee: R_thigh'^T R_shin'; ankle: R_shin'^T R_foot (animated world foot);
 //              each decomposed in the joint's own channel order, on the Euler solution and 2 pi branch closest to
 //              the animated values, so channel values never jump.
