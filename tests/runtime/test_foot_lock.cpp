@@ -33,7 +33,8 @@ struct locked_run {
     std::vector<loco::root_transform<Scalar>> root;
     std::vector<loco::foot_lock_report<Scalar>> report;
     std::vector<loco::foot_lock_state<Scalar>> state;  // after the frame
-    std::vector<std::array<bool, 2>> stance_ref;       // blended_stance() >= threshold (the reference stance test)
+    std::vector<std::array<bool, 2>> stance_ref;       // gait_stance() (the reference stance test)
+    std::vector<double> phase;                         // the phase given to apply()
 };
 
 struct segment {
@@ -82,8 +83,9 @@ locked_run<Scalar> run_locked(const quality_fixture<Scalar>& fx, const std::vect
         const auto rep = fx.ctrl->step(ctx, dt, {{Scalar(c.v), Scalar(c.omega), Scalar(c.v_lateral)}}, loco::span<Scalar>(ch), root);
         r.off.push_back(ch);
         const Scalar thr = fx.lock->options().contact_threshold;
-        r.stance_ref.push_back({{loco::blended_stance(fx.lib, rep.blend, 0, rep.phase) >= thr,
-                                 loco::blended_stance(fx.lib, rep.blend, 1, rep.phase) >= thr}});
+        r.stance_ref.push_back({{loco::gait_stance(fx.lib, rep.blend, 0, rep.phase, thr),
+                                 loco::gait_stance(fx.lib, rep.blend, 1, rep.phase, thr)}});
+        r.phase.push_back(static_cast<double>(rep.phase));
         r.report.push_back(fx.lock->apply(fls, rep.blend, rep.phase, dt, root, loco::span<Scalar>(ch)));
         r.on.push_back(ch);
         r.root.push_back(root);
@@ -174,7 +176,7 @@ TEST_CASE_TEMPLATE("foot lock: the locked foot holds still during stance", Scala
     CHECK(anim_slide > 0.05);  // the unlocked motion does slide: the check above is not vacuous
 }
 
-TEST_CASE_TEMPLATE("foot lock: the per-frame stance test (flat table) agrees with blended_stance", Scalar, float, double) {
+TEST_CASE_TEMPLATE("foot lock: the per-frame stance test (flat table) agrees with gait_stance", Scalar, float, double) {
     quality_fixture<Scalar> fx;
     const auto r = run_locked(fx, k_mixed, 11.0);
     std::size_t mismatches = 0, in_stance = 0;
@@ -248,12 +250,7 @@ TEST_CASE_TEMPLATE("foot lock: an unreachable target releases the lock instead o
     fo.max_correction = Scalar(10);  // so that reach, not the correction cap, is what releases
     quality_fixture<Scalar> fx({}, fo);
     fl_walk_to_lock<Scalar> w(fx);
-    loco::controller_context<Scalar>& ctx = w.ctx;
-    loco::foot_lock_state<Scalar>& fls = w.fls;
-    std::vector<Scalar>& ch = w.ch;
-    loco::root_transform<Scalar>& root = w.root;
-    const Scalar dt = w.dt;
-    const int side = w.side;
+    auto& [ctx, fls, ch, root, dt, side] = w;
     const auto su = static_cast<std::size_t>(side);
     // The body is pulled 0.6 m back in one frame while the foot is held: the ankle would have to leave its reach.
     auto rep = fx.ctrl->step(ctx, Scalar(0), {{Scalar(1), Scalar(0), Scalar(0)}}, loco::span<Scalar>(ch), root);
@@ -292,11 +289,8 @@ TEST_CASE_TEMPLATE("foot lock: an anchor slightly out of reach raises the foot o
     fo.raise_reach = Scalar(1);
     quality_fixture<Scalar> fx({}, fo);
     fl_walk_to_lock<Scalar> w(fx);
-    loco::controller_context<Scalar>& ctx = w.ctx;
-    loco::foot_lock_state<Scalar>& fls = w.fls;
-    std::vector<Scalar>& ch = w.ch;
-    loco::root_transform<Scalar>& root = w.root;
-    const int side = w.side;
+    auto& [ctx, fls, ch, root, dt, side] = w;
+    (void)dt;
     const auto su = static_cast<std::size_t>(side);
     const auto rep = fx.ctrl->step(ctx, Scalar(0), {{Scalar(1), Scalar(0), Scalar(0)}}, loco::span<Scalar>(ch), root);
     const Scalar c = std::cos(ctx.ground().theta), sn = std::sin(ctx.ground().theta);
@@ -356,15 +350,21 @@ TEST_CASE_TEMPLATE("foot lock: an anchor slightly out of reach raises the foot o
     CHECK(lr2.released[su] == loco::foot_lock_release::reach);
 }
 
-TEST_CASE_TEMPLATE("foot lock: the swing lift holds a fast low toe at the clearance and leaves a slow one alone", Scalar,
-                   float, double) {
+// The swing lift's two parts, from the frames alone: the speed part w (c - h) (w from the shown toe's speed) and the
+// progress part c b - h, b = smoothstep(done / r) smoothstep(left / r) with done and left bracketed by the phases of
+// the frames around the swing's ends (the stance flags of the report; a boundary lies between two frames).
+TEST_CASE_TEMPLATE("foot lock: the swing lift holds a low toe by its speed and by the swing's progress", Scalar, float,
+                   double) {
     loco::foot_lock_options<Scalar> fo;
     fo.swing_clearance = Scalar(0.09);  // above the synthetic walker's toe through part of every swing
     quality_fixture<Scalar> fx({}, fo);
     const auto r = run_locked(fx, k_mixed, 11.0);
     const double c = static_cast<double>(fo.swing_clearance), v0 = static_cast<double>(fo.swing_speed), dt = 1.0 / 60;
-    std::size_t fast_low = 0, slow_free = 0, partial = 0;
+    std::size_t fast_low = 0, slow_free = 0, partial = 0, bumped = 0;
     double worst_fast = 0, worst_slow = 0, worst_partial = 0, worst_floor = 0, worst_plan = 0, highest = 0;
+    const double ramp = loco::detail::swing_ramp<double>;
+    const auto ss = [](double x) { x = std::min(1.0, std::max(0.0, x)); return x * x * (3 - 2 * x); };
+    const auto cycles = [](double x) { return x < 0 ? x + 1 : x; };
     for (int side = 0; side < 2; ++side) {
         const auto s = static_cast<std::size_t>(side);
         double floor = 0;
@@ -394,25 +394,35 @@ TEST_CASE_TEMPLATE("foot lock: the swing lift holds a fast low toe at the cleara
             const double v = hdist(p.toe, p0.toe) / dt;
             const double h = static_cast<double>(a.toe.z()) - floor, lifted = static_cast<double>(p.toe.z()) - floor;
             highest = std::max(highest, lifted - h);
-            if (v >= 2 * v0 && h < c) {
-                ++fast_low;
-                worst_fast = std::max(worst_fast, std::abs(lifted - c));
-            } else if (v <= v0) {
+            // The swing around frame f: its stance ended between fs - 1 and fs, the next starts between fe - 1 and fe.
+            std::size_t fs = f, fe = f;
+            while (fs > 0 && !r.report[fs - 1].stance[s]) --fs;
+            while (fe < r.on.size() && !r.report[fe].stance[s]) ++fe;
+            if (fs == 0 || fe == r.on.size()) continue;
+            const double done_lo = cycles(r.phase[f] - r.phase[fs]), done_hi = cycles(r.phase[f] - r.phase[fs - 1]);
+            const double left_lo = cycles(r.phase[fe - 1] - r.phase[f]), left_hi = cycles(r.phase[fe] - r.phase[f]);
+            const double b_lo = ss(done_lo / ramp) * ss(left_lo / ramp), b_hi = ss(done_hi / ramp) * ss(left_hi / ramp);
+            const double x = (v - v0) / v0, by_speed = h < c ? h + ss(x) * (c - h) : h;
+            const double lo = std::min(h + c, std::max(by_speed, c * b_lo)), hi = std::max(by_speed, c * b_hi);
+            if (h >= c) {
                 ++slow_free;
-                worst_slow = std::max(worst_slow, std::abs(lifted - h));
-            } else if (h < c) {
-                ++partial;
-                const double x = (v - v0) / v0, w = x * x * (3 - 2 * x);
-                worst_partial = std::max(worst_partial, std::abs(lifted - (h + w * (c - h))));
+                worst_slow = std::max(worst_slow, std::abs(lifted - h));  // a toe at the clearance is left alone
+            } else if (c * b_hi <= by_speed) {
+                (v >= 2 * v0 ? fast_low : partial) += 1;  // the speed part decides
+                worst_partial = std::max(worst_partial, std::abs(lifted - by_speed));
+            } else {
+                ++bumped;
+                worst_fast = std::max(worst_fast, std::max(lo - lifted, lifted - hi));
             }
         }
     }
-    MESSAGE(fast_low << " fast low frames (toe off the clearance by <= " << worst_fast * 1000 << " mm), " << partial
-                     << " partly lifted (off by " << worst_partial * 1000 << " mm), " << slow_free
-                     << " slow free frames (moved up " << worst_slow * 1000 << " mm); stance level off by " << worst_floor * 1000
-                     << " mm; horizontal toe change " << worst_plan * 1000 << " mm; largest lift " << highest * 100 << " cm");
-    CHECK(fast_low > 20);
-    CHECK(partial > 5);
+    MESSAGE(fast_low << " fast and " << partial << " slower low frames lifted by the speed part (off by " << worst_partial * 1000
+                     << " mm), " << bumped << " by the progress part (outside its bracket by " << worst_fast * 1000 << " mm), "
+                     << slow_free << " frames above the clearance (moved up " << worst_slow * 1000 << " mm); stance level off by "
+                     << worst_floor * 1000 << " mm; horizontal toe change " << worst_plan * 1000 << " mm; largest lift "
+                     << highest * 100 << " cm");
+    CHECK(fast_low + partial > 20);
+    CHECK(bumped > 20);
     CHECK(slow_free > 10);
     CHECK(worst_fast < 1e-4);
     CHECK(worst_partial < 1e-4);
@@ -430,8 +440,8 @@ TEST_CASE_TEMPLATE("foot lock: with swing_clearance 0 a swinging leg stays as an
     std::size_t free_frames = 0, changed = 0;
     for (std::size_t f = 0; f < r.on.size(); ++f)
         for (std::size_t s = 0; s < 2; ++s) {
-            CHECK(r.report[f].lift[s] == Scalar(0));
             if (r.report[f].mode[s] != loco::foot_lock_mode::free) continue;
+            CHECK(r.report[f].lift[s] == Scalar(0));
             ++free_frames;
             const auto a = points(fx, r, f, static_cast<int>(s), false), p = points(fx, r, f, static_cast<int>(s), true);
             changed += (a.ankle - p.ankle).norm() > Scalar(0) ? 1 : 0;

@@ -22,7 +22,7 @@
 //              samples (not steady_sample(): a standing sample's whole-cycle stance would hide the swings of the
 //              steps it is blended with): the library's per-sample contact phases blended by the step's weights at
 //              the step's phase (gait_stance()); both feet stand when the stepping weights sum to less than
-//              detail::gait_weight_min().
+//              detail::gait_weight_min.
 //   support  = the lower of two sole points of the foot: the ball (the toe joint, taken options.sole_depth below its
 //              centre) and the heel (a point fixed in the ankle's frame, heel_proxy_offset(): straight below the ankle,
 //              at the ball's sole level in the rest pose), with options.support_hysteresis against chatter. A foot that
@@ -38,8 +38,9 @@
 //              its plane does not flip between frames. When the support point changes (heel -> toe) the anchor is re-recorded so
 //              that d is continuous.
 //   settle   = while the stance lasts the support point is not let rise above the lowest it has been in the lock (the
-//              ankle target is lowered by as much: blends of samples at different moments of their stances lift a
-//              stance foot in mid-stance); after the stance (the hold) that pull-down fades out over release_time.
+//              ankle target is lowered by as much, the pull-down growing at most at detail::settle_speed: blends of
+//              samples at different moments of their stances lift a stance foot in mid-stance); after the stance (the
+//              hold) that pull-down fades out over release_time.
 //   raise    = when the ankle target is farther from the hip than options.max_reach x (thigh + shin) (a trailing leg
 //              at heel-off), it is moved straight up onto that sphere: the foot stays over its anchor and leaves the
 //              ground early instead of sliding back, while the rise is at most options.max_raise and the target is
@@ -159,7 +160,8 @@ struct foot_lock_foot {
     bool toe_valid = false;         // `toe` holds the animated toe of the previous frame
     Scalar floor = 0;               // world z of the toe joint in the last stance (its lowest while locked), m
     Scalar hold_elapsed = 0;        // s the lock has held the toe since its stance ended
-    Scalar settle = 0;              // vertical correction (<= 0) of the lock at the last frame of its stance, m
+    Scalar settle = 0;              // vertical correction (<= 0) of the lock during its stance (the settle), m
+    Scalar settle_elapsed = 0;      // s since the settle began to fade (the stance ended)
     bool raised = false;            // released early while raised: the rise is kept until the stance ends
     Scalar toe[2] = {0, 0};         // animated toe joint (world x, y) of the previous frame, m
 };
@@ -217,7 +219,7 @@ bool steady_sample(const sample_info<Scalar>& s) noexcept {
 
 // The foot lock's stance test of foot `foot` (0 left, 1 right) at phase phi: over the blend's stepping samples (not
 // steady_sample), sum_i w_i [phi in stance_i] >= threshold sum_i w_i; true when those weights sum to less than
-// detail::gait_weight_min() (the blend stands). A standing sample blended in thus scales the steps without hiding their
+// detail::gait_weight_min (the blend stands). A standing sample blended in thus scales the steps without hiding their
 // swings: its contacts (stance all through) would otherwise outweigh a step's swing.
 template <class Scalar>
 bool gait_stance(const motion_library<Scalar>& lib, const blend_weights<Scalar>& b, int foot, Scalar phi,
@@ -237,7 +239,7 @@ bool gait_stance(const motion_library<Scalar>& lib, const blend_weights<Scalar>&
                 break;
             }
     }
-    return !(w >= detail::gait_weight_min<Scalar>()) || s >= threshold * w;
+    return !(w >= detail::gait_weight_min<Scalar>) || s >= threshold * w;
 }
 
 // Heel point of a foot in the ankle joint's frame (metres, file axes): the point straight below the ankle (world
@@ -285,17 +287,16 @@ enum class foot_lock_path : std::uint8_t {
                       // solving leg meets a degenerate case of the IK)
 };
 struct foot_lock_access;
-// The stepping weight (foot_lock::stepping_weight) from which the progress lift has its full height (smoothstep from 0).
+// The progress lift (foot_lock::swing_lift): the registered phase (cycles) over which it rises after a stance and
+// falls before the next, and the stepping weight (foot_lock::stepping_weight) from which it has its full height.
 template <class Scalar>
-constexpr Scalar swing_full_weight() noexcept {
-    return Scalar(0.3);
-}
-// Registered phase (cycles) over which the progress lift (foot_lock::swing_lift) rises after a stance, and falls
-// before the next.
+constexpr Scalar swing_ramp = Scalar(0.1);
 template <class Scalar>
-constexpr Scalar swing_ramp() noexcept {
-    return Scalar(0.1);
-}
+constexpr Scalar swing_full_weight = Scalar(0.3);
+// m/s, the fastest the settle (the lock's pull-down of a stance foot that the animation lifts) may grow: a foot that
+// the animation lifts faster (a lift-off the blended contacts call late) rises, slowed by as much.
+template <class Scalar>
+constexpr Scalar settle_speed = Scalar(0.2);
 }  // namespace detail
 
 template <class Scalar>
@@ -615,9 +616,9 @@ private:
             Scalar done = 0, left = 0;
             if (active[si] && !stance_now[si] && lift_on() && st.feet[si].floor_valid &&
                 swing_progress(b, static_cast<int>(si), phase, done, left))
-                swing[si] = detail::smoothstep01(done / detail::swing_ramp<Scalar>()) *
-                            detail::smoothstep01(left / detail::swing_ramp<Scalar>()) *
-                            detail::smoothstep01(stepping_weight(b) / detail::swing_full_weight<Scalar>());
+                swing[si] = detail::smoothstep01(done / detail::swing_ramp<Scalar>) *
+                            detail::smoothstep01(left / detail::swing_ramp<Scalar>) *
+                            detail::smoothstep01(stepping_weight(b) / detail::swing_full_weight<Scalar>);
         }
         Scalar reach[2] = {0, 0}, d[2][3] = {{0, 0, 0}, {0, 0, 0}};
         int solve[2] = {0, 0};  // the legs that end the frame locked, fading or lifted
@@ -762,6 +763,7 @@ private:
             f.mode = foot_lock_mode::locked;
             f.fade = Scalar(1);
             f.settle = Scalar(0);
+            f.settle_elapsed = Scalar(0);
             f.last_release = foot_lock_release::none;
         }
         d[0] = d[1] = d[2] = Scalar(0);
@@ -786,16 +788,19 @@ private:
             d[0] = f.anchor[0] - s.x();
             d[1] = f.anchor[1] - s.y();
             // Settle: while the stance lasts the support point is not let rise above the lowest it has been in this
-            // lock (a blend of samples at different moments of their stances lifts a stance foot in mid-stance); once
-            // the stance has ended (the toe hold) that pull-down fades out over release_time.
-            if (stance) {
+            // lock (a blend of samples at different moments of their stances lifts a stance foot in mid-stance), the
+            // pull-down growing at most at detail::settle_speed; once the stance has ended (the toe hold) it fades
+            // out over release_time.
+            if (stance && !(f.settle_elapsed > Scalar(0))) {
                 if (s.z() < f.anchor[2]) f.anchor[2] = s.z();
-                f.settle = f.anchor[2] - s.z();
+                const Scalar target = f.anchor[2] - s.z(), slowest = f.settle - detail::settle_speed<Scalar> * dt;
+                f.settle = target > slowest ? target : slowest;
                 d[2] = f.settle;
             } else {
                 d[2] = m_options.release_time > Scalar(0)
-                           ? f.settle * (Scalar(1) - detail::smoothstep01(f.hold_elapsed / m_options.release_time))
+                           ? f.settle * (Scalar(1) - detail::smoothstep01(f.settle_elapsed / m_options.release_time))
                            : Scalar(0);
+                f.settle_elapsed += dt;
             }
             const vec3 target(p.ankle.x() + d[0], p.ankle.y() + d[1], p.ankle.z() + d[2]);
             const bool too_far = d[0] * d[0] + d[1] * d[1] > m_options.max_correction * m_options.max_correction;
@@ -896,7 +901,7 @@ private:
     // The swing clearance lift of a swinging foot (foot_lock_options::swing_clearance), m, the larger of two, with h the
     // animated toe joint's height above the stance level and c = swing_clearance:
     //  - by the swing's progress: c b - h, b = smoothstep(done / r) smoothstep(left / r) (swing_progress; r =
-    //    detail::swing_ramp() cycles): the toe is kept at least c b high, which rises once after the stance and
+    //    detail::swing_ramp cycles): the toe is kept at least c b high, which rises once after the stance and
     //    falls once before the next, so a blend whose toe dips in mid-swing still lands once per cycle (and a
     //    swing of a few frames, where the blend's contact phases disagree, is hardly lifted);
     //  - by the toe's speed: w (c - h), w the smoothstep of its horizontal speed as shown (the animated toe moved by

@@ -438,7 +438,7 @@ private:
             }
             sum += in ? w : V{};
         }
-        const bool stands = !(total >= gait_weight_min<Scalar>());
+        const bool stands = !(total >= gait_weight_min<Scalar>);
         stance[0] = stands || sum[0] >= m_threshold * total;
         stance[1] = stands || sum[1] >= m_threshold * total;
     }

@@ -20,9 +20,7 @@ constexpr Scalar knee_forward() noexcept {
 // The least sum of the weights on a blend's stepping samples (loco::steady_sample: not a standing sample) for the
 // foot lock to follow their contact phases (loco::gait_stance); below it the blend stands (both feet in stance).
 template <class Scalar>
-constexpr Scalar gait_weight_min() noexcept {
-    return Scalar(0.05);
-}
+constexpr Scalar gait_weight_min = Scalar(0.05);
 // One joint of a foot lock leg chain (root -> ankle), as foot_lock::create finds it: the reference path's (foot_lock.hpp)
 // and, with its lane layout added, the fast path's (foot_lock_fast.hpp).
 template <class Scalar>
