@@ -759,10 +759,10 @@ private:
             f.anchor[0] = s.x() + cur[0];
             f.anchor[1] = s.y() + cur[1];
             // A settle still fading goes on from where it is (a raise fading does not: the foot lands).
-            f.anchor[2] = s.z() + (cur[2] < Scalar(0) ? cur[2] : Scalar(0));
+            f.settle = cur[2] < Scalar(0) ? cur[2] : Scalar(0);
+            f.anchor[2] = s.z() + f.settle;
             f.mode = foot_lock_mode::locked;
             f.fade = Scalar(1);
-            f.settle = Scalar(0);
             f.settle_elapsed = Scalar(0);
             f.last_release = foot_lock_release::none;
         }
