@@ -18,8 +18,11 @@
 //     fls.reset();                                                   // whenever ctx.reset() teleports the walker
 //
 // What it does, per foot and frame:
-//   stance   = sum_i w_i [phi in stance_i(foot)] >= options.contact_threshold: the library's per-sample contact
-//              phases blended by the step's weights at the step's phase (blended_stance()).
+//   stance   = sum_i w_i [phi in stance_i(foot)] >= options.contact_threshold x sum_i w_i over the blend's stepping
+//              samples (not steady_sample(): a standing sample's whole-cycle stance would hide the swings of the
+//              steps it is blended with): the library's per-sample contact phases blended by the step's weights at
+//              the step's phase (gait_stance()); both feet stand when the stepping weights sum to less than
+//              detail::gait_weight_min.
 //   support  = the lower of two sole points of the foot: the ball (the toe joint, taken options.sole_depth below its
 //              centre) and the heel (a point fixed in the ankle's frame, heel_proxy_offset(): straight below the ankle,
 //              at the ball's sole level in the rest pose), with options.support_hysteresis against chatter. A foot that
@@ -34,6 +37,10 @@
 //              the foot (toe - ankle), so that a straight or slightly backward-bent animated knee bends forwards and
 //              its plane does not flip between frames. When the support point changes (heel -> toe) the anchor is re-recorded so
 //              that d is continuous.
+//   settle   = while the stance lasts the support point is not let rise above the lowest it has been in the lock (the
+//              ankle target is lowered by as much, the pull-down growing at most at detail::settle_speed: blends of
+//              samples at different moments of their stances lift a stance foot in mid-stance); after the stance (the
+//              hold) that pull-down fades out over release_time.
 //   raise    = when the ankle target is farther from the hip than options.max_reach x (thigh + shin) (a trailing leg
 //              at heel-off), it is moved straight up onto that sphere: the foot stays over its anchor and leaves the
 //              ground early instead of sliding back, while the rise is at most options.max_raise and the target is
@@ -48,11 +55,12 @@
 //              fades out with a smoothstep over options.release_time seconds. A new lock taken while fading starts
 //              from the current (corrected) foot position, so the correction eases in from what is applied: no pop at
 //              lock or release. A target out of reach while fading is pulled back inside max_reach.
-//   lift     = a swinging foot (no stance) whose animated toe joint is h < options.swing_clearance above its last
-//              stance level (the lowest toe joint height of its last lock) is raised by w (swing_clearance - h), w the
-//              smoothstep of the toe's horizontal speed as shown from options.swing_speed to twice that: blends of
-//              clips lower the swing's toe clearance, and a toe that passes fast just above the floor reads as a
-//              skating foot. A slow toe (lift-off, landing) is left alone, so the lift is 0 where a lock starts or ends.
+//   lift     = a swinging foot (no stance) whose toe joint is h < c = options.swing_clearance above its last stance
+//              level (the lowest toe joint height of its last lock) is raised by the larger of c b - h, b a bump over
+//              the swing's progress from the blend's contact phases (swing_lift), and w (c - h), w the smoothstep of
+//              the toe's horizontal speed as shown from options.swing_speed to twice that: blends of clips lower the
+//              swing's toe clearance (a toe dipping in mid-swing lands twice), and a toe that passes fast just above
+//              the floor reads as a skating foot. Both are 0 where a lock starts or ends.
 //   channels = hip: R_parent^T R_thigh'; knee: R_thigh'^T R_shin'; ankle: R_shin'^T R_foot (animated world foot);
 //              each decomposed in the joint's own channel order, on the Euler solution and 2 pi branch closest to
 //              the animated values, so channel values never jump.
@@ -152,6 +160,8 @@ struct foot_lock_foot {
     bool toe_valid = false;         // `toe` holds the animated toe of the previous frame
     Scalar floor = 0;               // world z of the toe joint in the last stance (its lowest while locked), m
     Scalar hold_elapsed = 0;        // s the lock has held the toe since its stance ended
+    Scalar settle = 0;              // vertical correction (<= 0) of the lock during its stance (the settle), m
+    Scalar settle_elapsed = 0;      // s since the settle began to fade (the stance ended)
     bool raised = false;            // released early while raised: the rise is kept until the stance ends
     Scalar toe[2] = {0, 0};         // animated toe joint (world x, y) of the previous frame, m
 };
@@ -191,6 +201,45 @@ Scalar blended_stance(const motion_library<Scalar>& lib, const blend_weights<Sca
             }
     }
     return s;
+}
+
+// Whether sample `s` is steady: both feet stand through its whole cycle (a standing sample), so its contacts say
+// nothing about the phase of a step.
+template <class Scalar>
+bool steady_sample(const sample_info<Scalar>& s) noexcept {
+    const Scalar gap = Scalar(1e-3);  // of a cycle, the most a whole-cycle stance may miss (e.g. [0, 1 - 1e-6))
+    for (const auto& foot : s.contacts) {
+        bool whole = false;
+        for (const auto& iv : foot)
+            whole = whole || (iv.start <= iv.end ? iv.start <= gap && iv.end >= Scalar(1) - gap : iv.start - iv.end <= gap);
+        if (!whole) return false;
+    }
+    return true;
+}
+
+// The foot lock's stance test of foot `foot` (0 left, 1 right) at phase phi: over the blend's stepping samples (not
+// steady_sample), sum_i w_i [phi in stance_i] >= threshold sum_i w_i; true when those weights sum to less than
+// detail::gait_weight_min (the blend stands). A standing sample blended in thus scales the steps without hiding their
+// swings: its contacts (stance all through) would otherwise outweigh a step's swing.
+template <class Scalar>
+bool gait_stance(const motion_library<Scalar>& lib, const blend_weights<Scalar>& b, int foot, Scalar phi,
+                 Scalar threshold) noexcept {
+    Scalar s = 0, w = 0;
+    const std::size_t f = foot == 0 ? 0 : 1;
+    for (int i = 0; i < b.count && i < 4; ++i) {
+        const auto k = static_cast<std::size_t>(i);
+        const int sample = b.samples[k];
+        if (sample < 0 || static_cast<std::size_t>(sample) >= lib.sample_count()) continue;
+        const sample_info<Scalar>& m = lib.sample(static_cast<std::size_t>(sample));
+        if (steady_sample(m)) continue;
+        w += b.weights[k];
+        for (const auto& iv : m.contacts[f])
+            if (iv.contains(phi)) {
+                s += b.weights[k];
+                break;
+            }
+    }
+    return !(w >= detail::gait_weight_min<Scalar>) || s >= threshold * w;
 }
 
 // Heel point of a foot in the ankle joint's frame (metres, file axes): the point straight below the ankle (world
@@ -238,6 +287,16 @@ enum class foot_lock_path : std::uint8_t {
                       // solving leg meets a degenerate case of the IK)
 };
 struct foot_lock_access;
+// The progress lift (foot_lock::swing_lift): the registered phase (cycles) over which it rises after a stance and
+// falls before the next, and the stepping weight (foot_lock::stepping_weight) from which it has its full height.
+template <class Scalar>
+constexpr Scalar swing_ramp = Scalar(0.1);
+template <class Scalar>
+constexpr Scalar swing_full_weight = Scalar(0.3);
+// m/s, the fastest the settle (the lock's pull-down of a stance foot that the animation lifts) may grow: a foot that
+// the animation lifts faster (a lift-off the blended contacts call late) rises, slowed by as much.
+template <class Scalar>
+constexpr Scalar settle_speed = Scalar(0.2);
 }  // namespace detail
 
 template <class Scalar>
@@ -357,7 +416,9 @@ public:
         }
 
 #if defined(LOCO_LANE_VECTORS)
-        fl.m_fast.build(fl.m_legs, lib, options.contact_threshold);
+        std::vector<char> steady(lib.sample_count());
+        for (std::size_t i = 0; i < lib.sample_count(); ++i) steady[i] = steady_sample(lib.sample(i)) ? 1 : 0;
+        fl.m_fast.build(fl.m_legs, lib, options.contact_threshold, steady);
 #endif
         return fl;
     }
@@ -418,15 +479,7 @@ private:
     friend struct detail::foot_lock_access;
     using path_t = detail::foot_lock_path;
 
-    struct chain_joint {
-        vec3 offset = vec3::Zero();
-        int position_dof[3] = {-1, -1, -1};
-        int rotations = 0;
-        int axis[3] = {0, 0, 0};
-        int dof[3] = {-1, -1, -1};
-        bool has_position = false;  // some position channel replaces a component of the offset
-        int order_code = -1;        // 9 axis[0] + 3 axis[1] + axis[2] for three rotations, else -1
-    };
+    using chain_joint = detail::foot_chain_joint<Scalar>;
     struct leg {
         std::array<chain_joint, max_chain> joints{};
         int count = 0;
@@ -522,7 +575,7 @@ private:
 #if defined(LOCO_LANE_VECTORS)
         m_fast.stance_both(b, phi, stance);
 #else
-        for (int si = 0; si < 2; ++si) stance[si] = blended_stance(*m_lib, b, si, phi) >= m_options.contact_threshold;
+        for (int si = 0; si < 2; ++si) stance[si] = gait_stance(*m_lib, b, si, phi, m_options.contact_threshold);
 #endif
     }
 
@@ -535,7 +588,7 @@ private:
         int active[2] = {0, 0};  // the legs locked or fading at the start of the frame, or about to lock
         bool stance_now[2];
         if constexpr (Path == path_t::reference) {
-            for (int si = 0; si < 2; ++si) stance_now[si] = blended_stance(*m_lib, b, si, phase) >= m_options.contact_threshold;
+            for (int si = 0; si < 2; ++si) stance_now[si] = gait_stance(*m_lib, b, si, phase, m_options.contact_threshold);
         } else {
             stance_both(b, phase, stance_now);
         }
@@ -556,6 +609,17 @@ private:
             active[si] = 1;
         }
         if (!active[0] && !active[1]) return;
+        // The progress lift's envelope b in [0, 1] of the active swinging feet (swing_lift), else 0: a bump over the
+        // swing, scaled down where the blend's stepping samples weigh little (their steps are small).
+        Scalar swing[2] = {Scalar(0), Scalar(0)};
+        for (std::size_t si = 0; si < 2; ++si) {
+            Scalar done = 0, left = 0;
+            if (active[si] && !stance_now[si] && lift_on() && st.feet[si].floor_valid &&
+                swing_progress(b, static_cast<int>(si), phase, done, left))
+                swing[si] = detail::smoothstep01(done / detail::swing_ramp<Scalar>) *
+                            detail::smoothstep01(left / detail::swing_ramp<Scalar>) *
+                            detail::smoothstep01(stepping_weight(b) / detail::swing_full_weight<Scalar>);
+        }
         Scalar reach[2] = {0, 0}, d[2][3] = {{0, 0, 0}, {0, 0, 0}};
         int solve[2] = {0, 0};  // the legs that end the frame locked, fading or lifted
 #if defined(LOCO_LANE_VECTORS)
@@ -570,7 +634,7 @@ private:
                 thigh = len[si].l1;
                 shin = len[si].l2;
             };
-            if (!lock_legs(st, lf[0].p, lf[1].p, active, dt, rep, reach, d, solve, lengths)) return;
+            if (!lock_legs(st, lf[0].p, lf[1].p, active, dt, swing, rep, reach, d, solve, lengths)) return;
             rep.paired = m_fast.template solve<Path == path_t::paired_fallback>(lf, bt, pf, paired, solve, d, reach, len, ch);
             return;
         }
@@ -582,7 +646,7 @@ private:
             thigh = L.fixed_lengths ? L.thigh : std::sqrt((p.knee - p.hip).squaredNorm());
             shin = L.fixed_lengths ? L.shin : std::sqrt((p.ankle - p.knee).squaredNorm());
         };
-        if (!lock_legs(st, fr.p[0], fr.p[1], active, dt, rep, reach, d, solve, lengths)) return;
+        if (!lock_legs(st, fr.p[0], fr.p[1], active, dt, swing, rep, reach, d, solve, lengths)) return;
         reference_solve(fr, solve, d, reach, ch);
     }
 
@@ -591,7 +655,8 @@ private:
     // lengths(si, points, thigh, shin)); solve: the legs that end the frame locked or fading. Returns whether any does.
     template <class Lengths>
     EIGEN_ALWAYS_INLINE bool lock_legs(foot_lock_state<Scalar>& st, const leg_points& p0, const leg_points& p1,
-                                       const int (&active)[2], Scalar dt, foot_lock_report<Scalar>& rep,
+                                       const int (&active)[2], Scalar dt, const Scalar (&swing)[2],
+                                       foot_lock_report<Scalar>& rep,
                                        Scalar (&reach)[2], Scalar (&d)[2][3], int (&solve)[2],
                                        const Lengths& lengths) const noexcept {
         bool any_solve = false;
@@ -601,7 +666,7 @@ private:
             Scalar thigh = 0, shin = 0;
             lengths(si, p, thigh, shin);
             reach[si] = m_options.max_reach * (thigh + shin);
-            if (!update_state(st.feet[si], p, reach[si], dt, rep, si, d[si])) continue;
+            if (!update_state(st.feet[si], p, reach[si], dt, swing[si], rep, si, d[si])) continue;
             solve[si] = 1;
             any_solve = true;
         }
@@ -668,7 +733,8 @@ private:
     // The lock state machine of one active foot (header comment: lock, release), from the animated leg's points.
     // Writes the horizontal correction to apply into d; returns false when the foot ends the frame free.
     EIGEN_ALWAYS_INLINE bool update_state(foot_lock_foot<Scalar>& f, const leg_points& p, Scalar reach, Scalar dt,
-                      foot_lock_report<Scalar>& rep, std::size_t si, Scalar* d) const noexcept {
+                                          Scalar swing, foot_lock_report<Scalar>& rep, std::size_t si,
+                                          Scalar* d) const noexcept {
         const bool stance = rep.stance[si];
         const Scalar sole = m_options.sole_depth;
         if (f.mode == foot_lock_mode::releasing && f.raised && !stance) end_raised(f);
@@ -687,13 +753,17 @@ private:
             // Lock: the anchor is where the support point is now, with what is applied now (continuity).
             f.toe_support = p.toe.z() - sole < p.heel.z();
             const vec3& s = f.toe_support ? p.toe : p.heel;
-            const Scalar cur[2] = {f.mode == foot_lock_mode::releasing ? f.offset[0] * f.fade : Scalar(0),
-                                   f.mode == foot_lock_mode::releasing ? f.offset[1] * f.fade : Scalar(0)};
+            const Scalar cur[3] = {f.mode == foot_lock_mode::releasing ? f.offset[0] * f.fade : Scalar(0),
+                                   f.mode == foot_lock_mode::releasing ? f.offset[1] * f.fade : Scalar(0),
+                                   f.mode == foot_lock_mode::releasing && !f.raised ? f.offset[2] * f.fade : Scalar(0)};
             f.anchor[0] = s.x() + cur[0];
             f.anchor[1] = s.y() + cur[1];
-            f.anchor[2] = s.z();
+            // A settle still fading goes on from where it is (a raise fading does not: the foot lands).
+            f.settle = cur[2] < Scalar(0) ? cur[2] : Scalar(0);
+            f.anchor[2] = s.z() + f.settle;
             f.mode = foot_lock_mode::locked;
             f.fade = Scalar(1);
+            f.settle_elapsed = Scalar(0);
             f.last_release = foot_lock_release::none;
         }
         d[0] = d[1] = d[2] = Scalar(0);
@@ -707,17 +777,32 @@ private:
             const bool to_heel = f.toe_support && p.heel.z() < p.toe.z() - sole - h;
             if (to_toe || to_heel) {
                 const vec3& old_s = f.toe_support ? p.toe : p.heel;
-                const Scalar ox = f.anchor[0] - old_s.x(), oy = f.anchor[1] - old_s.y();
+                const Scalar ox = f.anchor[0] - old_s.x(), oy = f.anchor[1] - old_s.y(), oz = f.anchor[2] - old_s.z();
                 f.toe_support = to_toe;
                 const vec3& ns = f.toe_support ? p.toe : p.heel;
                 f.anchor[0] = ns.x() + ox;
                 f.anchor[1] = ns.y() + oy;
-                f.anchor[2] = ns.z();
+                f.anchor[2] = ns.z() + oz;
             }
             const vec3& s = f.toe_support ? p.toe : p.heel;
             d[0] = f.anchor[0] - s.x();
             d[1] = f.anchor[1] - s.y();
-            const vec3 target(p.ankle.x() + d[0], p.ankle.y() + d[1], p.ankle.z());
+            // Settle: while the stance lasts the support point is not let rise above the lowest it has been in this
+            // lock (a blend of samples at different moments of their stances lifts a stance foot in mid-stance), the
+            // pull-down growing at most at detail::settle_speed; once the stance has ended (the toe hold) it fades
+            // out over release_time.
+            if (stance && !(f.settle_elapsed > Scalar(0))) {
+                if (s.z() < f.anchor[2]) f.anchor[2] = s.z();
+                const Scalar target = f.anchor[2] - s.z(), slowest = f.settle - detail::settle_speed<Scalar> * dt;
+                f.settle = target > slowest ? target : slowest;
+                d[2] = f.settle;
+            } else {
+                d[2] = m_options.release_time > Scalar(0)
+                           ? f.settle * (Scalar(1) - detail::smoothstep01(f.settle_elapsed / m_options.release_time))
+                           : Scalar(0);
+                f.settle_elapsed += dt;
+            }
+            const vec3 target(p.ankle.x() + d[0], p.ankle.y() + d[1], p.ankle.z() + d[2]);
             const bool too_far = d[0] * d[0] + d[1] * d[1] > m_options.max_correction * m_options.max_correction;
             bool out_of_reach = (target - p.hip).squaredNorm() > reach * reach;
             if (out_of_reach && !too_far) {
@@ -729,7 +814,7 @@ private:
                 const Scalar hr = m_options.raise_reach * reach / m_options.max_reach;  // x (thigh + shin)
                 if (r2 > Scalar(0) && h2 <= hr * hr) {
                     const Scalar dz = (p.hip.z() - std::sqrt(r2)) - p.ankle.z();
-                    if (dz > Scalar(0) && dz <= m_options.max_raise) {
+                    if (dz > d[2] && dz <= m_options.max_raise) {
                         d[2] = dz;
                         out_of_reach = false;
                     }
@@ -745,10 +830,7 @@ private:
         f.applied[0] = d[0];
         f.applied[1] = d[1];
         f.applied[2] = d[2];
-        if (!stance && lift_on() && f.floor_valid) {
-            const Scalar lift = swing_lift(f, p, d, dt);
-            if (lift > d[2]) d[2] = lift;
-        }
+        if (!stance && lift_on() && f.floor_valid) d[2] += swing_lift(f, p, d, dt, swing);
         f.toe[0] = p.toe.x() + d[0];
         f.toe[1] = p.toe.y() + d[1];
         f.toe_valid = true;
@@ -760,18 +842,85 @@ private:
     }
 
     bool lift_on() const noexcept { return m_options.swing_clearance > Scalar(0); }
-    // The swing clearance lift of a swinging foot (foot_lock_options::swing_clearance), m: w (c - h) for h < c, with h
-    // the animated toe joint's height above the stance level, w the smoothstep of its horizontal speed as shown (the
-    // animated toe moved by this frame's horizontal correction d, against the previous frame's) from swing_speed to
-    // 2 swing_speed; at most c. 0 without a previous frame.
-    Scalar swing_lift(const foot_lock_foot<Scalar>& f, const leg_points& p, const Scalar* d, Scalar dt) const noexcept {
+
+    // Where in its swing foot `foot` is at registered phase u: done = the phase since its last stance ended, left = the
+    // phase until the next starts (both in cycles); false when the blend has no stance for it. The blended stance
+    // indicator is a step function of u whose steps are the contact boundaries of the blend's samples (at most
+    // swing_points of them are used); the swing is the run of steps below the threshold that holds u, by the same
+    // test as stance_now (blended_stance).
+    static constexpr int swing_points = 16;
+    // The sum of the blend's weights on stepping samples (not steady_sample).
+    Scalar stepping_weight(const blend_weights<Scalar>& b) const noexcept {
+        Scalar w = 0;
+        for (int i = 0; i < b.count && i < 4; ++i) {
+            const auto k = static_cast<std::size_t>(i);
+            const int sample = b.samples[k];
+            if (sample >= 0 && static_cast<std::size_t>(sample) < m_lib->sample_count() &&
+                !steady_sample(m_lib->sample(static_cast<std::size_t>(sample))))
+                w += b.weights[k];
+        }
+        return w;
+    }
+    bool swing_progress(const blend_weights<Scalar>& b, int foot, Scalar u, Scalar& done, Scalar& left) const noexcept {
+        Scalar pt[swing_points];
+        int n = 0;
+        const std::size_t fi = foot == 0 ? 0 : 1;
+        for (int i = 0; i < b.count && i < 4; ++i) {
+            const auto k = static_cast<std::size_t>(i);
+            const int sample = b.samples[k];
+            if (!(b.weights[k] > Scalar(0)) || sample < 0 || static_cast<std::size_t>(sample) >= m_lib->sample_count()) continue;
+            for (const auto& iv : m_lib->sample(static_cast<std::size_t>(sample)).contacts[fi])
+                for (const Scalar x : {iv.start, iv.end}) {
+                    // Sorted insertion without duplicates.
+                    int j = 0;
+                    while (j < n && pt[j] < x) ++j;
+                    if (n == swing_points || (j < n && pt[j] == x)) continue;
+                    for (int q = n; q > j; --q) pt[q] = pt[q - 1];
+                    pt[j] = x;
+                    ++n;
+                }
+        }
+        if (n == 0) return false;
+        const auto on = [&](int k) {
+            return gait_stance(*m_lib, b, foot, pt[(k % n + n) % n], m_options.contact_threshold);
+        };
+        int j = n - 1;  // the step that holds u: [pt[j], pt[j + 1]), circularly
+        for (int k = 0; k < n; ++k)
+            if (pt[k] <= u) j = k;
+        int end = -1, start = -1;
+        for (int k = 1; k <= n && end < 0; ++k)
+            if (on(j + k)) end = (j + k) % n;
+        for (int k = 0; k < n && start < 0; ++k)
+            if (on(j - k - 1)) start = ((j - k) % n + n) % n;
+        if (end < 0 || start < 0) return false;
+        const auto wrap = [](Scalar x) { return x < Scalar(0) ? x + Scalar(1) : x; };
+        done = wrap(u - pt[start]);
+        left = wrap(pt[end] - u);
+        return true;
+    }
+    // The swing clearance lift of a swinging foot (foot_lock_options::swing_clearance), m, the larger of two, with h the
+    // animated toe joint's height above the stance level and c = swing_clearance:
+    //  - by the swing's progress: c b - h, b = smoothstep(done / r) smoothstep(left / r) (swing_progress; r =
+    //    detail::swing_ramp cycles): the toe is kept at least c b high, which rises once after the stance and
+    //    falls once before the next, so a blend whose toe dips in mid-swing still lands once per cycle (and a
+    //    swing of a few frames, where the blend's contact phases disagree, is hardly lifted);
+    //  - by the toe's speed: w (c - h), w the smoothstep of its horizontal speed as shown (the animated toe moved by
+    //    this frame's horizontal correction d, against the previous frame's) from swing_speed to 2 swing_speed (0
+    //    without a previous frame): a fast toe near either end of the swing is kept off the floor.
+    // 0 when h >= c; at most c.
+    Scalar swing_lift(const foot_lock_foot<Scalar>& f, const leg_points& p, const Scalar* d, Scalar dt,
+                      Scalar bump) const noexcept {
         const Scalar c = m_options.swing_clearance;
-        const Scalar h = p.toe.z() - f.floor;
-        if (!f.toe_valid || !(h < c) || !(dt > Scalar(0))) return Scalar(0);
-        const Scalar vx = (p.toe.x() + d[0]) - f.toe[0], vy = (p.toe.y() + d[1]) - f.toe[1];
-        const Scalar v = std::sqrt(vx * vx + vy * vy) / dt;
-        const Scalar w = detail::smoothstep01((v - m_options.swing_speed) / m_options.swing_speed);
-        const Scalar lift = w * (c - h);
+        const Scalar h = p.toe.z() + d[2] - f.floor;
+        if (!(h < c)) return Scalar(0);
+        Scalar lift = 0;
+        if (f.toe_valid && dt > Scalar(0)) {
+            const Scalar vx = (p.toe.x() + d[0]) - f.toe[0], vy = (p.toe.y() + d[1]) - f.toe[1];
+            const Scalar v = std::sqrt(vx * vx + vy * vy) / dt;
+            lift = detail::smoothstep01((v - m_options.swing_speed) / m_options.swing_speed) * (c - h);
+        }
+        const Scalar by_progress = c * bump - h;
+        if (by_progress > lift) lift = by_progress;
         return lift < c ? lift : c;
     }
 
