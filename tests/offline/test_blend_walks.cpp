@@ -173,11 +173,9 @@ std::vector<std::string> bw_files(const std::string& dir, const char* exclude = 
 // (offline::has_standing_sample) must stand instead.
 void bw_check_library(const std::string& label, const loco::motion_library<double>& lib, const bw_off::raw_baseline& base,
                       const std::vector<std::string>& expect_fail) {
-    loco::control_space_options<double> so;
-    bool backward = false;
-    for (std::size_t i = 0; i < lib.sample_count(); ++i) backward = backward || lib.sample(i).backward;
+    const loco::control_space_options<double> so = loco::control_space_options_for(lib);
+    const bool backward = so.parametrization == loco::control_parametrization::signed_forward;
     const bool stands = bw_off::has_standing_sample(lib.data());
-    if (backward) so.parametrization = loco::control_parametrization::signed_forward;
     auto space = loco::control_space<double>::build(lib, so);
     REQUIRE_MESSAGE(space.ok(), space.err().to_string());
     loco::controller_options<double> co;
