@@ -277,9 +277,9 @@ TEST_CASE("a joint written on its other Euler solution is put back on the librar
 }
 
 TEST_CASE("Bandai: every sample's spine on one Euler solution, and the diagonal steps track their command") {
-    // Bandai's Spine is written near its middle angle's 90 degrees (ZXY, X about 85); the mirror writes the mirrored
-    // walk-right cycles at X about 95 (the other solution). Blended with the walk-left cycles, that twisted the
-    // shoulders off the walking direction: v_lateral 0.235 measured for a diagonal command of 0.3.
+    // Bandai's Spine is written near its middle angle's 90 degrees (ZXY, X about 85), and the mirrored walk-right
+    // cycles come out at X about 95 (the other solution). The builder must put every sample on one solution, so that
+    // blending them does not twist the shoulders off the walking direction and a diagonal command is tracked.
     const std::string dir = loco_test::mocap_dir();
     const auto files = loco_test::bvh_files(dir + "/bandai");
     if (files.empty()) {

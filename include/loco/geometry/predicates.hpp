@@ -70,8 +70,9 @@ namespace loco::geometry {
 
 namespace detail {
 
-// max / min of two doubles by value (same results as std::max / std::min, NaN aside): g++ -O2 turns these into
-// maxsd / minsd, but std::max's reference result into compares and branches, which mispredict on data like these.
+// max / min of two doubles by value, with the comparisons of std::max / std::min (a < b ? b : a, b < a ? b : a; so a
+// NaN second argument is dropped): g++ -O2 turns these into maxsd / minsd, but std::max's reference result into
+// compares and branches, which mispredict on data like these.
 inline double max_of(double a, double b) noexcept { return a < b ? b : a; }
 inline double min_of(double a, double b) noexcept { return b < a ? b : a; }
 inline double max_abs4(double a, double b, double c, double d) noexcept {

@@ -93,7 +93,9 @@ public:
         int max_walk_steps = 0;                     // locate's step cap before the brute-force fallback; 0 = auto
         bool spatial_sort = true;                   // BRIO + Hilbert insertion order (false: input order)
         bool cell_frames = true;  // 3D, at most 2^17 cells: per-cell barycentric frames (88 bytes each) that answer
-                                  // a hinted query inside its hint cell without the walk (same answer)
+                                  // a hinted query inside its hint cell without the walk (same status, cell,
+                                  // vertices, steps and point; weights within 1e-13 of the exact ones, the walk's
+                                  // within 1.25e-13)
     };
 
     triangulation() = default;

@@ -20,7 +20,7 @@
 //      so that the encoded cycle is exactly periodic and stays centred on the data. Of d, the whole turns 2 pi k
 //      (rotation channels only: a drifting channel, e.g. an Euler channel that turns through +-180 degrees) are
 //      stored as the channel's trend per cycle; the remainder (the clip's own non-periodicity) is not stored;
-//   5. branches: a joint with three rotation channels about three axes, R_i(a) R_j(b) R_k(c), is written on one of
+//   5. branches: a joint with three rotation channels about three different axes, R_i(a) R_j(b) R_k(c), is written on one of
 //      its two Euler solutions, (a, b, c) or (a + pi, pi - b, c + pi) at every sample of the cycle (the same
 //      rotations): the one whose cycle means, halfway blended with the first sample's (each channel modulo 2 pi),
 //      give the rotation nearer the geodesic halfway rotation between the two. Near the middle angle's +-90 degrees
@@ -673,7 +673,8 @@ private:
 
         // Euler solution of each joint with three rotation channels (header comment, step 5): the cycle as
         // recorded, or rewritten on the joint's other solution, whichever blends better with the first sample
-        // (judged on the cycle means). x' = sign x + offset per column.
+        // (judged on the cycle means). The first sample is the reference for every joint and is kept as recorded.
+        // x' = sign x + offset per column.
         const bool first_sample = m_data.samples.empty();
         std::vector<double> sign(C, 1.0), offset(C, 0.0);
         if (!first_sample) {

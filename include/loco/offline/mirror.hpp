@@ -516,9 +516,9 @@ inline result<mirror_reflections> find_mirror_reflections(const motion_clip& cli
             if (across.empty() && on_plane.empty() && up >= 0 && partner(up) == up && done[static_cast<std::size_t>(up)] &&
                 qlocal[static_cast<std::size_t>(j)].norm() > 0) {
                 // Nothing of j's own fixes the plane (a head whose end site is at its origin): its parent's plane,
-                // seen through j's mean rotation on the parent. (The body's heading frame would add the twist of
-                // every joint from the chest up: a head turned with the neck by more than 45 degrees towards a
-                // diagonal step snapped to the wrong axis, the mirrored head then turned 180 degrees on its neck.)
+                // seen through j's mean rotation on the parent. The plane so depends only on the parent's plane and
+                // j's own mean rotation, not on the twist of the joints from the chest up (which the body's heading
+                // frame would include), however far the head is turned on its neck.
                 const Eigen::Matrix3d np = Eigen::Matrix3d::Identity() - out.local[static_cast<std::size_t>(up)];  // 2 n n^T
                 Eigen::Index col = 0;
                 np.colwise().norm().maxCoeff(&col);

@@ -13,7 +13,11 @@
 // every error below tau = 4.25 (g + u) + 16.5 u r delta. So all four computed weights > tau (computed with rounding,
 // covered by the margins above) means all exact weights > 0: q is strictly inside, where the walk stops at once
 // with this cell. Cells whose tau could exceed k_frame_accuracy for a point inside them (slivers: large r times the
-// cell's extent, or a large residual) get no frame (tau = +inf) and are always walked.
+// cell's extent, or a large residual) get no frame (tau = +inf) and are always walked; so do cells whose g or r is not
+// finite (products that overflow: a NaN must not be dropped by max_of).
+// FMA contraction (-march=native, -ffp-contract=fast) keeps the bound: contracting a*b+c only removes roundings from
+// the error terms above, and each weight is computed once and used both for the test and as the answer. Underflow and
+// flush-to-zero add absolute errors of about 1e-308 per operation, far below the tau term 4.25 u that absorbs them.
 #ifndef LOCO_GEOMETRY_DETAIL_CELL_FRAME_HPP
 #define LOCO_GEOMETRY_DETAIL_CELL_FRAME_HPP
 
@@ -106,8 +110,8 @@ inline std::vector<cell_frame> make_frames(const cell_complex& cx) {
 }
 
 // Locates q (3D) in finite cell c by its frame alone: true and loc set (status inside, steps 0) when q is certainly
-// strictly inside c; false (loc untouched) when the walk has to decide. Out of line: inlined into locate_walk, g++
-// -O3 compiles the walk's loop worse (15 % slower walks that take steps).
+// strictly inside c; false (loc untouched) when the walk has to decide. Out of line so that it does not change the
+// code layout and register allocation of the walk's loop in locate_walk.
 template <class Scalar>
 [[gnu::noinline]] inline bool locate_in_frame(const cell_complex& cx, const cell_frame& f, int c, const double* q,
                             location<Scalar>& loc) noexcept {

@@ -173,7 +173,8 @@ template <class Scalar>
 // or -1: the jump grid's cell), with the face order drawn from SplitMix64 streams seeded by `seed` and at most
 // max_steps steps before a brute-force scan of every cell; on_subspace false: the query was projected onto the
 // affine hull (status clamped even inside). D = 3: a hint cell with a frame (cell_frame.hpp; `frames` empty: none)
-// first tries that, which answers as the walk would when it answers at all.
+// first tries that; when it answers, the status, cell, vertices, steps and point are the walk's, and the weights are
+// within k_frame_accuracy = 1e-13 of the exact ones (the walk's within 1.25e-13), not bit-identical to the walk's.
 template <int D, class Scalar>
 inline location<Scalar> locate_walk(const cell_complex& cx, const jump_grid& grid,
                                     const std::vector<cell_frame>& frames, std::uint64_t seed, int max_steps,
