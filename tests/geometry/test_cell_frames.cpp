@@ -14,6 +14,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 namespace {
@@ -144,6 +145,53 @@ TEST_CASE("cell frames: accepted queries are strictly inside, weights within the
         check_frame(needle, rng);  // may keep a frame: whatever it accepts is checked exactly
         auto flat = frame_tetra({{0, 0, 0}}, {{1, 0, 0}}, {{0, 1, 0}}, {{1, 1, 0}});
         CHECK(std::isinf(gd::make_frame(flat, flat.cells[0]).tau0));
+    }
+    SUBCASE("overflowing products (coordinates 1e-250 .. 1e200): no frame, nothing accepted") {
+        // det = 1e150 is finite, but rows of M overflow to inf and their residuals to NaN
+        const auto wide = frame_tetra({{0, 0, 0}}, {{1e200, 0, 0}}, {{0, 1e-250, 0}}, {{0, 0, 1e200}});
+        const gd::cell_frame f = gd::make_frame(wide, wide.cells[0]);
+        CHECK(std::isinf(f.tau0));
+        // every coordinate near 1e154 .. 1e200: the edge products and det overflow
+        const auto huge = frame_tetra({{1e200, 1e154, 3e154}}, {{-1e200, 2e154, 1e160}}, {{1e154, 1e200, -1e170}},
+                                      {{5e154, -3e180, 1e200}});
+        const gd::cell_frame fh = gd::make_frame(huge, huge.cells[0]);
+        CHECK(std::isinf(fh.tau0));
+        for (const auto* cx : {&wide, &huge}) {
+            const gd::cell_frame fc = gd::make_frame(*cx, cx->cells[0]);
+            for (double a : {0.1, 0.25, 0.4}) {
+                P3 q{{0, 0, 0}};
+                for (std::size_t k = 0; k < 3; ++k)
+                    for (std::size_t i = 0; i < 4; ++i) q[k] += (i == 0 ? 1 - 3 * a : a) * cx->pts[i][k];
+                loco::geometry::location<double> loc;
+                CHECK_FALSE(gd::locate_in_frame(*cx, fc, 0, q.data(), loc));
+                CHECK(loc.cell == -1);  // untouched
+            }
+        }
+        // the triangulation of the wide tetrahedron answers by the walk: inside, the one cell, weights as the point's
+        const std::vector<P3> wpts = {{{0, 0, 0}}, {{1e200, 0, 0}}, {{0, 1e-250, 0}}, {{0, 0, 1e200}}};
+        const auto wt = triangulation<double>::build(loco::span<const P3>(wpts.data(), wpts.size()));
+        REQUIRE(wt.ok());
+        REQUIRE(wt->cell_count() == 1);
+        const P3 wq{{0.25e200, 0.25e-250, 0.25e200}};
+        const auto wl = wt->locate(wq, 0);
+        CHECK(wl.status == loco::geometry::locate_status::inside);
+        CHECK(wl.cell == 0);
+        for (std::size_t i = 0; i < 4; ++i) CHECK(wl.weights[i] == doctest::Approx(0.25).epsilon(1e-12));
+        // a frame with a NaN in M or tau rejects, whichever weight carries it
+        const auto unit = frame_tetra({{0, 0, 0}}, {{1, 0, 0}}, {{0, 1, 0}}, {{0, 0, 1}});
+        for (std::size_t row = 0; row < 3; ++row) {
+            gd::cell_frame g = gd::make_frame(unit, unit.cells[0]);
+            g.m[row][row] = std::numeric_limits<double>::quiet_NaN();
+            const P3 q{{0.2, 0.2, 0.2}};
+            loco::geometry::location<double> loc;
+            CHECK_FALSE(gd::locate_in_frame(unit, g, 0, q.data(), loc));
+        }
+        gd::cell_frame t = gd::make_frame(unit, unit.cells[0]);
+        const P3 q{{0.2, 0.2, 0.2}};
+        loco::geometry::location<double> loc;
+        REQUIRE(gd::locate_in_frame(unit, t, 0, q.data(), loc));
+        t.tau0 = std::numeric_limits<double>::quiet_NaN();
+        CHECK_FALSE(gd::locate_in_frame(unit, t, 0, q.data(), loc));
     }
 }
 

@@ -90,6 +90,7 @@ inline cell_frame make_frame(const cell_complex& cx, const cell& C) noexcept {
                          frame_residual(m1, cx_, cy, cz, 0)));
     g = max_of(g, max_of(max_of(frame_residual(m2, ax, ay, az, 0), frame_residual(m2, bx, by, bz, 0)),
                          frame_residual(m2, cx_, cy, cz, 1)));
+    if (!std::isfinite(g) || !std::isfinite(r)) return f;  // max_of would drop a NaN: overflowed products, no frame
     g *= 1 + 1e-6;
     const double tau0 = 4.25 * (g + u), tau1 = 16.5 * u * r * (1 + 1e-6);
     // inside the cell delta <= the largest edge coordinate (up to rounding): the largest tau an accepted query has
@@ -123,7 +124,7 @@ template <class Scalar>
     const double l3 = f.m[2][0] * d0 + f.m[2][1] * d1 + f.m[2][2] * d2;
     const double l0 = 1.0 - ((l1 + l2) + l3);
     const double tau = f.tau0 + f.tau1 * max_of(max_of(std::fabs(d0), std::fabs(d1)), std::fabs(d2));
-    if (!(min_of(min_of(l0, l1), min_of(l2, l3)) > tau)) return false;
+    if (!(l0 > tau && l1 > tau && l2 > tau && l3 > tau)) return false;  // a NaN anywhere rejects
     loc.cell = c;
     for (std::size_t i = 0; i < 4; ++i) loc.vertices[i] = cx.input_of_vertex[idx(C.v[i])];
     loc.weights[0] = static_cast<Scalar>(l0);
