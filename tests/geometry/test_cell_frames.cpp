@@ -205,9 +205,16 @@ std::vector<P3> frames_cube(std::size_t n, std::uint64_t seed) {
 }
 
 // Every query answered identically (status, cell, vertices, steps, point; weights within the two bounds) by `a`
-// (frames) and `b` (walk only), each hinted by b's previous cell, or by a random cell every 7th query.
-void same_answers(const triangulation<double>& a, const triangulation<double>& b, const std::vector<P3>& qs,
-                  loco::splitmix64& rng) {
+// (frames) and `b` (walk only), each hinted by b's previous cell, or by a random cell every 7th query. A query
+// strictly inside its hint cell is also checked against that cell's frame rebuilt independently from the input
+// points (frame_tetra + make_frame + locate_in_frame): when that frame accepts, a's weights must be its weights bit
+// for bit. Returns how many of the queries that frame answered, and how many of a's weights differ from b's bits.
+struct frame_use {
+    int framed = 0, differs = 0;
+};
+frame_use same_answers(const triangulation<double>& a, const triangulation<double>& b, const std::vector<P3>& pts,
+                       const std::vector<P3>& qs, loco::splitmix64& rng) {
+    frame_use use;
     int hint = -1;
     for (std::size_t t = 0; t < qs.size(); ++t) {
         if (t % 7 == 3) hint = static_cast<int>(rng.below(a.cell_count()));
@@ -219,8 +226,24 @@ void same_answers(const triangulation<double>& a, const triangulation<double>& b
         CHECK(la.point == lb.point);
         // frame weights within 1e-13 of the exact ones, the walk's within 1.25e-13 (cell_frame.hpp)
         for (std::size_t i = 0; i < 4; ++i) CHECK(std::fabs(la.weights[i] - lb.weights[i]) <= 2.5e-13);
+        use.differs += la.weights != lb.weights ? 1 : 0;
+        if (hint >= 0) {
+            const auto v = a.cell_vertices(static_cast<std::size_t>(hint));
+            const auto& P = [&](std::size_t i) -> const P3& { return pts[static_cast<std::size_t>(v[i])]; };
+            const auto cx = frame_tetra(P(0), P(1), P(2), P(3));
+            REQUIRE(cx.pts[0] == P(0));  // positively oriented already: p0 is the cell's first vertex
+            const exact_answer ex = exact_weights(cx, qs[t].data());
+            loco::geometry::location<double> lf;
+            if (ex.strictly_inside && gd::locate_in_frame(cx, gd::make_frame(cx, cx.cells[0]), 0, qs[t].data(), lf)) {
+                ++use.framed;
+                REQUIRE(la.cell == hint);
+                CHECK(la.steps == 0);
+                for (std::size_t i = 0; i < 4; ++i) CHECK(la.weights[i] == lf.weights[i]);  // bit for bit
+            }
+        }
         hint = lb.cell;
     }
+    return use;
 }
 
 }  // namespace
@@ -267,6 +290,55 @@ TEST_CASE("cell frames: a triangulation with frames answers as the walk alone, o
             qs.push_back(q);
             qs.push_back(pts[rng.below(pts.size())]);
         }
-        same_answers(*a, *b, qs, rng);
+        const frame_use use = same_answers(*a, *b, pts, qs, rng);
+        INFO(pts.size() << " points: " << use.framed << " of " << qs.size() << " queries by the frame, "
+                        << use.differs << " with weights other than the walk's");
+        // the drift (6000 of the 10000 queries) mostly stays in its hint cell: more than half of it is framed
+        CHECK(use.framed >= 3500);
+        CHECK(use.differs > 0);  // the frames are used: bits differ from the walk's somewhere
     }
+}
+
+TEST_CASE("cell frames: built for at most k_frame_max_cells cells, and not at all with cell_frames = false") {
+    gd::cell_complex cx = frame_tetra({{0, 0, 0}}, {{1, 0, 0}}, {{0, 1, 0}}, {{0, 0, 1}});
+    cx.cells.assign(gd::k_frame_max_cells, cx.cells[0]);  // every cell the same tetrahedron
+    cx.finite = gd::k_frame_max_cells;
+    const auto at_cut = gd::make_frames(cx);
+    REQUIRE(at_cut.size() == gd::k_frame_max_cells);
+    CHECK(std::isfinite(at_cut.back().tau0));
+    cx.cells.push_back(cx.cells[0]);
+    cx.finite = gd::k_frame_max_cells + 1;
+    CHECK(gd::make_frames(cx).empty());
+    CHECK(gd::k_frame_max_cells == std::size_t{1} << 17);
+
+    // cell_frames = false: a query strictly inside its hint cell gets the walk's weights (the frame's differ in the
+    // last bits for some of these), so no frame answered
+    const std::vector<P3> pts = frames_cube(400, 8);
+    const loco::span<const P3> in(pts.data(), pts.size());
+    triangulation<double>::options walk_only;
+    walk_only.cell_frames = false;
+    const auto b = triangulation<double>::build(in, walk_only);
+    REQUIRE(b.ok());
+    loco::splitmix64 rng(12);
+    int framed = 0, framed_bits_differ = 0;
+    for (int t = 0; t < 4000; ++t) {
+        const int hint = static_cast<int>(rng.below(b->cell_count()));
+        const auto v = b->cell_vertices(static_cast<std::size_t>(hint));
+        const auto cx1 = frame_tetra(pts[static_cast<std::size_t>(v[0])], pts[static_cast<std::size_t>(v[1])],
+                                     pts[static_cast<std::size_t>(v[2])], pts[static_cast<std::size_t>(v[3])]);
+        double w[4], s = 0;
+        for (double& x : w) s += (x = 0.05 + rng.uniform01());
+        P3 q{{0, 0, 0}};
+        for (std::size_t k = 0; k < 3; ++k)
+            for (std::size_t i = 0; i < 4; ++i) q[k] += w[i] / s * cx1.pts[i][k];
+        loco::geometry::location<double> lf;
+        if (!gd::locate_in_frame(cx1, gd::make_frame(cx1, cx1.cells[0]), 0, q.data(), lf)) continue;
+        ++framed;
+        const auto lb = b->locate(q, hint);
+        REQUIRE(lb.cell == hint);
+        framed_bits_differ += lb.weights != lf.weights ? 1 : 0;
+        for (std::size_t i = 0; i < 4; ++i) CHECK(std::fabs(lb.weights[i] - lf.weights[i]) <= 2.5e-13);
+    }
+    CHECK(framed >= 3500);  // of the 4000 interior queries (weights >= 0.05 / 4.05)
+    CHECK(framed_bits_differ > 0);
 }
