@@ -673,8 +673,8 @@ private:
 
         // Euler solution of each joint with three rotation channels (header comment, step 5): the cycle as
         // recorded, or rewritten on the joint's other solution, whichever blends better with the first sample
-        // (judged on the cycle means). The first sample is the reference for every joint and is kept as recorded.
-        // x' = sign x + offset per column.
+        // (judged on the cycle means, taken as m_ref_mean is: after the closure ramp is removed). The first sample
+        // is the reference for every joint and is kept as recorded. x' = sign x + offset per column.
         const bool first_sample = m_data.samples.empty();
         std::vector<double> sign(C, 1.0), offset(C, 0.0);
         if (!first_sample) {
@@ -684,8 +684,11 @@ private:
                 std::array<double, 3> ref{}, same{}, other{};
                 for (std::size_t q = 0; q < 3; ++q) {
                     const std::size_t c = ej.columns[q];
+                    const double d = col_end[c] - col[c][0];  // the closure ramp (below), removed from the mean
                     double mean = 0;
-                    for (double v : col[c]) mean += v / static_cast<double>(Nu);
+                    for (std::size_t n = 0; n < Nu; ++n)
+                        mean += (col[c][n] - d * (static_cast<double>(n) / static_cast<double>(N) - 0.5)) /
+                                static_cast<double>(Nu);
                     ref[q] = m_ref_mean[c];
                     same[q] = align_branch(mean, ref[q]);
                     other[q] = align_branch(q == 1 ? pi - mean : mean + pi, ref[q]);
