@@ -20,9 +20,9 @@
 //      so that the encoded cycle is exactly periodic and stays centred on the data. Of d, the whole turns 2 pi k
 //      (rotation channels only: a drifting channel, e.g. an Euler channel that turns through +-180 degrees) are
 //      stored as the channel's trend per cycle; the remainder (the clip's own non-periodicity) is not stored;
-//   5. branches: a joint with three rotation channels about three different axes, R_i(a) R_j(b) R_k(c), is written on one of
-//      its two Euler solutions, (a, b, c) or (a + pi, pi - b, c + pi) at every sample of the cycle (the same
-//      rotations): the one whose cycle means, halfway blended with the first sample's (each channel modulo 2 pi),
+//   5. branches: a joint with three rotation channels about three different axes, R_i(a) R_j(b) R_k(c), is written
+//      on one of its two Euler solutions, (a, b, c) or (a + pi, pi - b, c + pi) at every sample of the cycle (the
+//      same rotations): the one whose cycle means, halfway blended with the first sample's (each channel mod 2 pi),
 //      give the rotation nearer the geodesic halfway rotation between the two. Near the middle angle's +-90 degrees
 //      the two writings of nearby rotations sit on either side (a mirrored or re-exported spine at b = 95 degrees
 //      where the others have 85, its a and c 180 degrees away), and their linear blend twists the body by degrees
