@@ -20,9 +20,9 @@
 //      so that the encoded cycle is exactly periodic and stays centred on the data. Of d, the whole turns 2 pi k
 //      (rotation channels only: a drifting channel, e.g. an Euler channel that turns through +-180 degrees) are
 //      stored as the channel's trend per cycle; the remainder (the clip's own non-periodicity) is not stored;
-//   5. branches: a joint with three rotation channels about three axes, R_i(a) R_j(b) R_k(c), is written on one of
-//      its two Euler solutions, (a, b, c) or (a + pi, pi - b, c + pi) at every sample of the cycle (the same
-//      rotations): the one whose cycle means, halfway blended with the first sample's (each channel modulo 2 pi),
+//   5. branches: a joint with three rotation channels about three different axes, R_i(a) R_j(b) R_k(c), is written
+//      on one of its two Euler solutions, (a, b, c) or (a + pi, pi - b, c + pi) at every sample of the cycle (the
+//      same rotations): the one whose cycle means, halfway blended with the first sample's (each channel mod 2 pi),
 //      give the rotation nearer the geodesic halfway rotation between the two. Near the middle angle's +-90 degrees
 //      the two writings of nearby rotations sit on either side (a mirrored or re-exported spine at b = 95 degrees
 //      where the others have 85, its a and c 180 degrees away), and their linear blend twists the body by degrees
@@ -673,7 +673,8 @@ private:
 
         // Euler solution of each joint with three rotation channels (header comment, step 5): the cycle as
         // recorded, or rewritten on the joint's other solution, whichever blends better with the first sample
-        // (judged on the cycle means). x' = sign x + offset per column.
+        // (judged on the cycle means, taken as m_ref_mean is: after the closure ramp is removed). The first sample
+        // is the reference for every joint and is kept as recorded. x' = sign x + offset per column.
         const bool first_sample = m_data.samples.empty();
         std::vector<double> sign(C, 1.0), offset(C, 0.0);
         if (!first_sample) {
@@ -683,8 +684,11 @@ private:
                 std::array<double, 3> ref{}, same{}, other{};
                 for (std::size_t q = 0; q < 3; ++q) {
                     const std::size_t c = ej.columns[q];
+                    const double d = col_end[c] - col[c][0];  // the closure ramp (below), removed from the mean
                     double mean = 0;
-                    for (double v : col[c]) mean += v / static_cast<double>(Nu);
+                    for (std::size_t n = 0; n < Nu; ++n)
+                        mean += (col[c][n] - d * (static_cast<double>(n) / static_cast<double>(N) - 0.5)) /
+                                static_cast<double>(Nu);
                     ref[q] = m_ref_mean[c];
                     same[q] = align_branch(mean, ref[q]);
                     other[q] = align_branch(q == 1 ? pi - mean : mean + pi, ref[q]);
