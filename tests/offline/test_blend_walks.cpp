@@ -6,21 +6,19 @@
 // of the same library (offline/quality.hpp, grade_motion). On the synthetic library, and on each real library built
 // as `loco build` builds it (every cycle, each clip's mirror) when the shared mocap folder is there. Each case states
 // whether it walks; the cases that do not are the findings of docs/quality.md ("Blends that do not walk").
-#include <loco/io/bvh.hpp>
 #include <loco/offline/library_builder.hpp>
-#include <loco/offline/mirror.hpp>
 #include <loco/offline/quality.hpp>
 #include <loco/offline/standing.hpp>
 #include <loco/offline/synthetic_library.hpp>
 #include <loco/offline/synthetic_walker.hpp>
 
+#include "support/clip_library.hpp"
 #include "support/test_support.hpp"
 
 #include <doctest/doctest.h>
 
 #include <algorithm>
 #include <cstdio>
-#include <dirent.h>
 #include <memory>
 #include <sstream>
 #include <string>
@@ -107,67 +105,6 @@ bw_outcome bw_run(const loco::motion_library<double>& lib, const loco::control_s
     return out;
 }
 
-// A library as `loco build` makes it from BVH files: every cycle, each clip followed by its mirror; clips without a
-// complete cycle are skipped.
-struct bw_library {
-    loco::motion_library<double> lib;
-    std::vector<loco::motion_clip> clips;  // the raw clips (baseline)
-    std::vector<std::string> names;
-};
-
-std::unique_ptr<bw_library> bw_build(const std::vector<std::string>& files) {
-    auto out = std::make_unique<bw_library>();
-    bw_off::builder_options bo;
-    bo.all_cycles = true;
-    bw_off::library_builder<double> b(bo);
-    for (const auto& f : files) {
-        loco::bvh_read_options ro;
-        ro.leading_tpose = loco::bvh_tpose::detect;
-        loco::bvh_read_report rep;
-        auto clip = loco::read_bvh_file(f, ro, &rep);
-        REQUIRE_MESSAGE(clip.ok(), clip.err().to_string());
-        out->clips.push_back(*clip);
-        out->names.push_back(f);
-        bw_off::builder_clip in;
-        in.name = f.substr(f.rfind('/') + 1);
-        in.clip = &*clip;
-        in.first_time = rep.tpose_dropped ? clip->frame_time : 0.0;
-        auto r = b.add(in);
-        if (!r) {
-            MESSAGE("skipped " << in.name << ": " << r.err().message);
-            continue;
-        }
-        auto map = bw_off::make_mirror_map(clip->skeleton);
-        REQUIRE_MESSAGE(map.ok(), map.err().to_string());
-        auto mirrored = bw_off::mirror_clip(*clip, *map, in.name);
-        REQUIRE_MESSAGE(mirrored.ok(), mirrored.err().to_string());
-        bw_off::builder_clip mi = in;
-        mi.name = in.name + " (mirror)";
-        mi.clip = &*mirrored;
-        auto rm = b.add(mi);
-        REQUIRE_MESSAGE(rm.ok(), rm.err().to_string());
-    }
-    auto lib = b.finish();
-    REQUIRE_MESSAGE(lib.ok(), lib.err().to_string());
-    out->lib = std::move(*lib);
-    return out;
-}
-
-std::vector<std::string> bw_files(const std::string& dir, const char* exclude = nullptr) {
-    std::vector<std::string> out;
-    if (DIR* d = opendir(dir.c_str())) {
-        while (const dirent* e = readdir(d)) {
-            const std::string n = e->d_name;
-            if (n.size() < 5 || n.substr(n.size() - 4) != ".bvh") continue;
-            if (exclude && n.find(exclude) != std::string::npos) continue;
-            out.push_back(dir + "/" + n);
-        }
-        closedir(d);
-    }
-    std::sort(out.begin(), out.end());
-    return out;
-}
-
 // Runs every case on a library; `expect_fail` names the cases known not to walk there (docs/quality.md). Each case
 // must walk, or fail exactly when it is listed; the command 0 on a library with a standing sample
 // (offline::has_standing_sample) must stand instead.
@@ -235,23 +172,23 @@ TEST_CASE("blends stay walks: the real libraries") {
         std::vector<std::string> expect_fail;
     };
     std::vector<std::string> diagonals;
-    for (const auto& f : bw_files(dir + "/bandai"))
+    for (const auto& f : loco_test::bvh_files(dir + "/bandai"))
         if (f.find("walk-left") != std::string::npos || f.find("walk-right") != std::string::npos) diagonals.push_back(f);
     // The listed cases (docs/quality.md, "Blends that do not walk"): on Bandai normal the turns on the spot lie far
     // outside the hull and project next to the standing vertex (93-98 % standing).
     const std::vector<real_set> sets = {
-        {"Bandai (10 clips)", bw_files(dir + "/bandai"), {}},
-        {"Bandai without walk-back (9 clips)", bw_files(dir + "/bandai", "walk-back"), {}},
+        {"Bandai (10 clips)", loco_test::bvh_files(dir + "/bandai"), {}},
+        {"Bandai without walk-back (9 clips)", loco_test::bvh_files(dir + "/bandai", "walk-back"), {}},
         {"Bandai diagonal steps only (4 clips)", diagonals, {}},
-        {"Bandai normal (42 clips)", bw_files(dir + "/bandai_normal"),
+        {"Bandai normal (42 clips)", loco_test::bvh_files(dir + "/bandai_normal"),
          {"turn on the spot left 0.5", "turn on the spot right 0.5", "turns on the spot left/right: 0.25 left"}},
-        {"CMU 16", bw_files(dir + "/cmu16_retarget30"), {}},
-        {"CMU 07", bw_files(dir + "/cmu_cgspeed", "16_"), {}},
+        {"CMU 16", loco_test::bvh_files(dir + "/cmu16_retarget30"), {}},
+        {"CMU 07", loco_test::bvh_files(dir + "/cmu_cgspeed", "16_"), {}},
     };
     for (const auto& s : sets) {
         REQUIRE(!s.files.empty());
-        const auto b = bw_build(s.files);
-        MESSAGE(std::string(s.label) << ": " << b->lib.sample_count() << " samples");
-        bw_check_library(s.label, b->lib, bw_baseline(b->clips), s.expect_fail);
+        const auto b = loco_test::build_as_tool(s.files);
+        MESSAGE(std::string(s.label) << ": " << b.lib.sample_count() << " samples");
+        bw_check_library(s.label, b.lib, bw_baseline(b.clips), s.expect_fail);
     }
 }

@@ -286,57 +286,25 @@ TEST_CASE("Bandai: every sample's spine on one Euler solution, and the diagonal 
         MESSAGE("SKIPPED: mocap folder not found (set LOCO_MOCAP_DIR); Bandai's Euler solutions not checked");
         return;
     }
-    off::builder_options bo;
-    bo.all_cycles = true;
-    off::library_builder<double> builder(bo);
-    std::vector<loco::motion_clip> raw;
-    raw.reserve(2 * files.size());
-    for (const auto& f : files) {
-        loco::bvh_read_options ro;
-        ro.leading_tpose = loco::bvh_tpose::detect;
-        loco::bvh_read_report rep;
-        auto clip = loco::read_bvh_file(f, ro, &rep);
-        REQUIRE_MESSAGE(clip.ok(), clip.err().to_string());
-        raw.push_back(std::move(*clip));
-        const loco::motion_clip& c = raw.back();
-        off::builder_clip in;
-        in.name = f.substr(f.rfind('/') + 1);
-        in.clip = &c;
-        in.first_time = rep.tpose_dropped ? c.frame_time : 0.0;
-        REQUIRE(builder.add(in).ok());
-        auto map = off::make_mirror_map(c.skeleton);
-        REQUIRE_MESSAGE(map.ok(), map.err().to_string());
-        auto mirrored = off::mirror_clip(c, *map, in.name);
-        REQUIRE_MESSAGE(mirrored.ok(), mirrored.err().to_string());
-        raw.push_back(std::move(*mirrored));
-        off::builder_clip mi = in;
-        mi.name = in.name + " (mirror)";
-        mi.clip = &raw.back();
-        REQUIRE(builder.add(mi).ok());
-    }
-    auto lib = builder.finish();
-    REQUIRE_MESSAGE(lib.ok(), lib.err().to_string());
+    const auto built = loco_test::build_as_tool(files);
+    const loco::motion_library<double>& lib = built.lib;
     // The Spine's middle angle (X) of every sample on the first sample's side of 90 degrees.
     std::size_t spine_x = 0;
-    for (std::size_t c = 0; c < lib->channel_count(); ++c)
-        if (lib->data().channels[c].name == "Spine.Xrotation") spine_x = c;
+    for (std::size_t c = 0; c < lib.channel_count(); ++c)
+        if (lib.data().channels[c].name == "Spine.Xrotation") spine_x = c;
     REQUIRE(spine_x >= 6);
-    const double first = lib->coefficients(0)[spine_x];
-    for (std::size_t i = 0; i < lib->sample_count(); ++i) {
-        const double x = lib->coefficients(i)[spine_x];
-        if (lib->sample(i).name == "standing (derived)") continue;
-        CHECK_MESSAGE((x - M_PI / 2) * (first - M_PI / 2) > 0, lib->sample(i).name << ": Spine X mean " << x * 180 / M_PI << " deg");
+    const double first = lib.coefficients(0)[spine_x];
+    for (std::size_t i = 0; i < lib.sample_count(); ++i) {
+        const double x = lib.coefficients(i)[spine_x];
+        if (lib.sample(i).name == "standing (derived)") continue;
+        CHECK_MESSAGE((x - M_PI / 2) * (first - M_PI / 2) > 0, lib.sample(i).name << ": Spine X mean " << x * 180 / M_PI << " deg");
     }
     // The diagonal steps, as `loco quality` runs them: every whole cycle within 5 % or 0.05 of the command.
-    auto space = loco::control_space<double>::build(*lib, [] {
-        loco::control_space_options<double> o;
-        o.parametrization = loco::control_parametrization::signed_forward;  // the library has backward cycles
-        return o;
-    }());
+    auto space = loco::control_space<double>::build(lib, loco::control_space_options_for(lib));
     REQUIRE_MESSAGE(space.ok(), space.err().to_string());
     loco::controller_options<double> co;
     co.foot_lock.enabled = true;
-    auto ctrl = loco::controller<double>::create(*lib, *space, co);
+    auto ctrl = loco::controller<double>::create(lib, *space, co);
     REQUIRE_MESSAGE(ctrl.ok(), ctrl.err().to_string());
     const auto scripts = off::standard_scripts();
     for (const char* name : {"diagonal_left_0.9", "diagonal_right_0.9"}) {
@@ -345,7 +313,7 @@ TEST_CASE("Bandai: every sample's spine on one Euler solution, and the diagonal 
         auto recs = off::run_script(*ctrl, *sc, 60);
         REQUIRE_MESSAGE(recs.ok(), recs.err().to_string());
         const auto& rec = recs->front();
-        auto m = off::measure_motion(off::quality_motion(rec, lib->skeleton().hierarchy), name, &sc->commands, rec.frame_time);
+        auto m = off::measure_motion(off::quality_motion(rec, lib.skeleton().hierarchy), name, &sc->commands, rec.frame_time);
         REQUIRE_MESSAGE(m.ok(), m.err().to_string());
         off::mark_hull(*m, *space);
         const off::tracking_tally t = off::tally_tracking(*m);

@@ -1,9 +1,7 @@
 // The corridor (paper Fig. 12) on every library that turns: both walkers' ground points stay 0.15 m inside the walls
 // and 0.5 m apart. The synthetic library and a turning library without lateral samples always; the shared real
 // libraries (built as `loco build` builds them by default) when the clips are present.
-#include <loco/io/bvh.hpp>
 #include <loco/offline/library_builder.hpp>
-#include <loco/offline/mirror.hpp>
 #include <loco/offline/synthetic_library.hpp>
 #include <loco/io/motion_output.hpp>
 #include <loco/offline/quality_measures.hpp>
@@ -65,39 +63,6 @@ void check_corridor(const loco::motion_library<double>& lib, const std::string& 
     CHECK(f.closest >= 0.5);
 }
 
-// As `loco build FILES` with the defaults: every cycle, each clip's left/right mirror, T-pose detection, clips that
-// cannot be used skipped (with mirror = false: as `--mirror off`).
-loco::motion_library<double> tool_library(const std::vector<std::string>& files, bool mirror = true) {
-    const auto [clips, first] = loco_test::read_as_tool(files);
-    loco::offline::builder_options bo;
-    bo.all_cycles = true;
-    loco::offline::library_builder<double> b(bo);
-    for (std::size_t i = 0; i < clips.size(); ++i) {
-        loco::offline::builder_clip in;
-        in.name = files[i];
-        in.clip = &clips[i];
-        in.first_time = first[i];
-        auto r = b.add(in);
-        if (!r) {
-            MESSAGE("skipped " << files[i] << ": " << r.err().message);
-            continue;
-        }
-        if (!mirror) continue;
-        auto map = loco::offline::make_mirror_map(clips[i].skeleton, {}, files[i]);
-        REQUIRE_MESSAGE(map.ok(), map.err().to_string());
-        auto m = loco::offline::mirror_clip(clips[i], map.value(), files[i]);
-        REQUIRE_MESSAGE(m.ok(), m.err().to_string());
-        loco::offline::builder_clip mi = in;
-        mi.name = files[i] + " (mirror)";
-        mi.clip = &m.value();
-        auto rm = b.add(mi);
-        if (!rm) MESSAGE("skipped the mirror of " << files[i] << ": " << rm.err().message);
-    }
-    auto lib = b.finish();
-    REQUIRE_MESSAGE(lib.ok(), lib.err().to_string());
-    return std::move(lib).value();
-}
-
 }  // namespace
 
 TEST_CASE("corridor: the synthetic library keeps both walkers inside the walls and apart") {
@@ -155,7 +120,7 @@ TEST_CASE("corridor: the real libraries keep both walkers inside the walls and a
             continue;
         }
         for (bool mirror : {true, false}) {
-            const auto lib = tool_library(files, mirror);
+            const auto lib = loco_test::build_as_tool(files, mirror).lib;
             check_corridor(lib, std::string(s.name) + (mirror ? ", mirrored" : ", --mirror off") + " (" +
                                     std::to_string(lib.sample_count()) + " samples)");
         }
@@ -230,7 +195,7 @@ TEST_CASE("corridor: on the real libraries B stops on the derived standing sampl
             MESSAGE("SKIPPED: no clips in " << s.second);
             continue;
         }
-        const auto lib = tool_library(files, true);
+        const auto lib = loco_test::build_as_tool(files, true).lib;
         bool derived = false;
         for (std::size_t i = 0; i < lib.sample_count(); ++i) derived = derived || lib.sample(i).name == "standing (derived)";
         CHECK(derived);
