@@ -7,6 +7,8 @@
 #include <loco/geometry/predicates.hpp>
 #include <loco/geometry/triangulation.hpp>
 
+#include "geometry/cell_frame_fixture.hpp"
+
 #include <doctest/doctest.h>
 
 #include <algorithm>
@@ -22,18 +24,6 @@ namespace {
 using loco::geometry::triangulation;
 namespace gd = loco::geometry::detail;
 using P3 = std::array<double, 3>;
-
-// A complex holding the one tetrahedron (a, b, c, d), positively oriented (swapping a and b if needed).
-gd::cell_complex frame_tetra(P3 a, P3 b, const P3& c, const P3& d) {
-    if (loco::geometry::orient3d(a, b, c, d) < 0) std::swap(a, b);
-    gd::cell_complex cx;
-    cx.pts = {a, b, c, d};
-    cx.pts3 = cx.pts;
-    cx.input_of_vertex = {0, 1, 2, 3};
-    cx.cells.push_back(gd::cell{{0, 1, 2, 3}, {-1, -1, -1, -1}});
-    cx.finite = 1;
-    return cx;
-}
 
 // Exact inside test and weights from exact orientations rounded once (independent of the frame's arithmetic).
 struct exact_answer {
@@ -119,7 +109,7 @@ TEST_CASE("cell frames: accepted queries are strictly inside, weights within the
     SUBCASE("well-shaped tetrahedra at several scales and offsets: interior points are accepted") {
         for (double scale : {1.0, 1e-6, 1e6})
             for (double offset : {0.0, 1.0, 1e6}) {
-                const auto cx = frame_tetra({{offset, offset, offset}}, {{offset + scale, offset, offset}},
+                const auto cx = loco_test::frame_tetra({{offset, offset, offset}}, {{offset + scale, offset, offset}},
                                             {{offset, offset + scale, offset}}, {{offset, offset, offset + scale}});
                 const frame_counts n = check_frame(cx, rng);
                 INFO("scale " << scale << " offset " << offset);
@@ -134,25 +124,25 @@ TEST_CASE("cell frames: accepted queries are strictly inside, weights within the
             for (auto& v : p)
                 for (double& c : v) c = rng.uniform01();
             if (loco::geometry::orient3d(p[0], p[1], p[2], p[3]) == 0) continue;
-            check_frame(frame_tetra(p[0], p[1], p[2], p[3]), rng);
+            check_frame(loco_test::frame_tetra(p[0], p[1], p[2], p[3]), rng);
         }
     }
     SUBCASE("slivers and flat cells have no frame (every query left to the walk)") {
-        const auto sliver = frame_tetra({{0, 0, 0}}, {{1, 0, 0}}, {{0, 1, 0}}, {{0.5, 0.5, 1e-9}});
+        const auto sliver = loco_test::frame_tetra({{0, 0, 0}}, {{1, 0, 0}}, {{0, 1, 0}}, {{0.5, 0.5, 1e-9}});
         CHECK(std::isinf(gd::make_frame(sliver, sliver.cells[0]).tau0));
         CHECK(check_frame(sliver, rng).accepted == 0);
-        const auto needle = frame_tetra({{0, 0, 0}}, {{1, 0, 0}}, {{0, 1e-8, 0}}, {{0, 0, 1e-8}});
+        const auto needle = loco_test::frame_tetra({{0, 0, 0}}, {{1, 0, 0}}, {{0, 1e-8, 0}}, {{0, 0, 1e-8}});
         check_frame(needle, rng);  // may keep a frame: whatever it accepts is checked exactly
-        auto flat = frame_tetra({{0, 0, 0}}, {{1, 0, 0}}, {{0, 1, 0}}, {{1, 1, 0}});
+        auto flat = loco_test::frame_tetra({{0, 0, 0}}, {{1, 0, 0}}, {{0, 1, 0}}, {{1, 1, 0}});
         CHECK(std::isinf(gd::make_frame(flat, flat.cells[0]).tau0));
     }
     SUBCASE("overflowing products (coordinates 1e-250 .. 1e200): no frame, nothing accepted") {
         // det = 1e150 is finite, but rows of M overflow to inf and their residuals to NaN
-        const auto wide = frame_tetra({{0, 0, 0}}, {{1e200, 0, 0}}, {{0, 1e-250, 0}}, {{0, 0, 1e200}});
+        const auto wide = loco_test::frame_tetra({{0, 0, 0}}, {{1e200, 0, 0}}, {{0, 1e-250, 0}}, {{0, 0, 1e200}});
         const gd::cell_frame f = gd::make_frame(wide, wide.cells[0]);
         CHECK(std::isinf(f.tau0));
         // every coordinate near 1e154 .. 1e200: the edge products and det overflow
-        const auto huge = frame_tetra({{1e200, 1e154, 3e154}}, {{-1e200, 2e154, 1e160}}, {{1e154, 1e200, -1e170}},
+        const auto huge = loco_test::frame_tetra({{1e200, 1e154, 3e154}}, {{-1e200, 2e154, 1e160}}, {{1e154, 1e200, -1e170}},
                                       {{5e154, -3e180, 1e200}});
         const gd::cell_frame fh = gd::make_frame(huge, huge.cells[0]);
         CHECK(std::isinf(fh.tau0));
@@ -178,7 +168,7 @@ TEST_CASE("cell frames: accepted queries are strictly inside, weights within the
         CHECK(wl.cell == 0);
         for (std::size_t i = 0; i < 4; ++i) CHECK(wl.weights[i] == doctest::Approx(0.25).epsilon(1e-12));
         // a frame with a NaN in M or tau rejects, whichever weight carries it
-        const auto unit = frame_tetra({{0, 0, 0}}, {{1, 0, 0}}, {{0, 1, 0}}, {{0, 0, 1}});
+        const auto unit = loco_test::frame_tetra({{0, 0, 0}}, {{1, 0, 0}}, {{0, 1, 0}}, {{0, 0, 1}});
         for (std::size_t row = 0; row < 3; ++row) {
             gd::cell_frame g = gd::make_frame(unit, unit.cells[0]);
             g.m[row][row] = std::numeric_limits<double>::quiet_NaN();
@@ -230,7 +220,7 @@ frame_use same_answers(const triangulation<double>& a, const triangulation<doubl
         if (hint >= 0) {
             const auto v = a.cell_vertices(static_cast<std::size_t>(hint));
             const auto& P = [&](std::size_t i) -> const P3& { return pts[static_cast<std::size_t>(v[i])]; };
-            const auto cx = frame_tetra(P(0), P(1), P(2), P(3));
+            const auto cx = loco_test::frame_tetra(P(0), P(1), P(2), P(3));
             REQUIRE(cx.pts[0] == P(0));  // positively oriented already: p0 is the cell's first vertex
             const exact_answer ex = exact_weights(cx, qs[t].data());
             loco::geometry::location<double> lf;
@@ -300,7 +290,7 @@ TEST_CASE("cell frames: a triangulation with frames answers as the walk alone, o
 }
 
 TEST_CASE("cell frames: built for at most k_frame_max_cells cells, and not at all with cell_frames = false") {
-    gd::cell_complex cx = frame_tetra({{0, 0, 0}}, {{1, 0, 0}}, {{0, 1, 0}}, {{0, 0, 1}});
+    gd::cell_complex cx = loco_test::frame_tetra({{0, 0, 0}}, {{1, 0, 0}}, {{0, 1, 0}}, {{0, 0, 1}});
     cx.cells.assign(gd::k_frame_max_cells, cx.cells[0]);  // every cell the same tetrahedron
     cx.finite = gd::k_frame_max_cells;
     const auto at_cut = gd::make_frames(cx);
@@ -324,7 +314,7 @@ TEST_CASE("cell frames: built for at most k_frame_max_cells cells, and not at al
     for (int t = 0; t < 4000; ++t) {
         const int hint = static_cast<int>(rng.below(b->cell_count()));
         const auto v = b->cell_vertices(static_cast<std::size_t>(hint));
-        const auto cx1 = frame_tetra(pts[static_cast<std::size_t>(v[0])], pts[static_cast<std::size_t>(v[1])],
+        const auto cx1 = loco_test::frame_tetra(pts[static_cast<std::size_t>(v[0])], pts[static_cast<std::size_t>(v[1])],
                                      pts[static_cast<std::size_t>(v[2])], pts[static_cast<std::size_t>(v[3])]);
         double w[4], s = 0;
         for (double& x : w) s += (x = 0.05 + rng.uniform01());

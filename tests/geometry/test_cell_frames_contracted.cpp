@@ -9,6 +9,8 @@
 #include <loco/geometry/predicates.hpp>
 #include <support/test_support.hpp>
 
+#include "geometry/cell_frame_fixture.hpp"
+
 #include <array>
 #include <cmath>
 #include <cstddef>
@@ -19,17 +21,6 @@ namespace {
 
 namespace gdc = loco::geometry::detail;
 using P3c = std::array<double, 3>;
-
-gdc::cell_complex contracted_tetra(P3c a, P3c b, const P3c& c, const P3c& d) {
-    if (loco::geometry::orient3d(a, b, c, d) < 0) std::swap(a, b);
-    gdc::cell_complex cx;
-    cx.pts = {a, b, c, d};
-    cx.pts3 = cx.pts;
-    cx.input_of_vertex = {0, 1, 2, 3};
-    cx.cells.push_back(gdc::cell{{0, 1, 2, 3}, {-1, -1, -1, -1}});
-    cx.finite = 1;
-    return cx;
-}
 
 // l1 of the frame with every product rounded separately (volatile: the compiler cannot fuse them).
 double separate_l1(const gdc::cell_complex& cx, const gdc::cell_frame& f, const double* q) {
@@ -88,7 +79,7 @@ TEST_CASE("cell frames (contracted): ulp sweeps across facets, accepted only str
         const double offset = tetras % 2 == 0 ? 0.0 : 10.0;
         for (auto& v : p)
             for (double& c : v) c = offset + scale * rng.uniform01();
-        const auto cx = contracted_tetra(p[0], p[1], p[2], p[3]);
+        const auto cx = loco_test::frame_tetra(p[0], p[1], p[2], p[3]);
         if (!std::isfinite(gdc::make_frame(cx, cx.cells[0]).tau0)) continue;  // slivers have no frame
         ++tetras;
         for (int i = 0; i < 4; ++i) {
