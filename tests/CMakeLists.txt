@@ -102,6 +102,17 @@ foreach(_src IN LISTS _loco_test_sources)
   endif()
   set_tests_properties("${_part}.${_name}" PROPERTIES LABELS "${_part}" TIMEOUT 600)
 endforeach()
+# ctest -j starts tests in decreasing COST, else in the order above, where the longest test (tool.quality) comes last
+# and would run alone at the end: the longest tests, with their seconds in the sanitizer build, start first.
+foreach(_slow IN ITEMS tool.quality=41 offline.blend_walks=16 planning.corridor_libraries=15 tool.runtime=12
+                       runtime.foot_lock=12 tool.gltf=10 offline.quality=9 io.gltf=8 tool.offline=7)
+  string(REPLACE "=" ";" _slow "${_slow}")
+  list(GET _slow 0 _slow_name)
+  list(GET _slow 1 _slow_cost)
+  if(TEST "${_slow_name}")
+    set_tests_properties("${_slow_name}" PROPERTIES COST ${_slow_cost})
+  endif()
+endforeach()
 list(REMOVE_DUPLICATES _loco_test_parts)
 foreach(_part IN LISTS _loco_test_parts)
   loco_add_test_executable(loco_test_${_part} ${_loco_part_sources_${_part}})
