@@ -1,6 +1,9 @@
 #include <loco/runtime/controller.hpp>
 
+#include <loco/offline/quality.hpp>
+
 #include "runtime/controller_fixture.hpp"
+#include "support/clip_library.hpp"
 #include "support/test_support.hpp"
 
 #include <algorithm>
@@ -268,5 +271,137 @@ TEST_CASE("controller: the joint channels land on joint_dof_map's DOFs, for a ma
         for (std::size_t j = 0; j < map.size(); ++j)
             REQUIRE(channels[static_cast<std::size_t>(map[j])] == ctx.blended()[loco::root_residual_channels + j]);
         for (std::size_t d = 0; d < 6; ++d) CHECK(channels[d] == -1.0);  // root DOFs untouched without fill_root_channels
+    }
+}
+
+namespace {
+// A nearly one-dimensional library like CMU cgspeed subject 07's (four straight walks and their mirrors): speeds
+// 0.9-1.6 m/s, omega and v_lateral within +-0.05, and a standing sample at the origin. The control space's automatic
+// scale stretches omega and v_lateral about 18 times as much as v.
+loco_test::analytic_options thin_hull_options() {
+    loco_test::analytic_options o = opts(71);
+    o.points = {{0, 0, 0},           {0.91, -0.013, -0.011}, {0.94, 0.007, 0.049},   {0.97, 0.038, -0.032},
+                {1.0, -0.021, 0.008}, {1.02, -0.0375, 0.025}, {1.0, -0.004, -0.014}, {1.05, 0.007, -0.022},
+                {1.37, 0.028, -0.029}, {1.38, 0.011, -0.005}, {1.35, 0.050, 0.055},  {1.59, 0.026, -0.005},
+                {1.58, -0.032, 0.009}, {1.62, -0.027, 0.033}};
+    return o;
+}
+
+double thin_space_scale_v() {
+    loco_test::walker_fixture<double> w(thin_hull_options());
+    return w.space->scale()[0];
+}
+
+struct sweep_result {
+    double max_scaled_move = 0;   // largest per-step move of the applied point on one axis, in sample ranges
+    double max_speed_change = 0;  // largest per-step change of the applied v, m/s
+    double max_weight_change = 0;  // largest per-step change of the blend (half the L1 distance of the weights)
+    int clamped = 0;
+};
+
+// Half the L1 distance between two blends (the weight that moved from some samples to others).
+double weight_change(const loco::blend_weights<double>& a, const loco::blend_weights<double>& b) {
+    double d = 0;
+    for (int i = 0; i < a.count; ++i) {
+        double w = a.weights[static_cast<std::size_t>(i)];
+        for (int j = 0; j < b.count; ++j)
+            if (b.samples[static_cast<std::size_t>(j)] == a.samples[static_cast<std::size_t>(i)]) w -= b.weights[static_cast<std::size_t>(j)];
+        d += std::abs(w);
+    }
+    for (int j = 0; j < b.count; ++j) {
+        bool found = false;
+        for (int i = 0; i < a.count; ++i) found = found || a.samples[static_cast<std::size_t>(i)] == b.samples[static_cast<std::size_t>(j)];
+        if (!found) d += b.weights[static_cast<std::size_t>(j)];
+    }
+    return d / 2;
+}
+
+// The corridor's turn on that library: the follower's command swings omega and v_lateral far outside the hull while
+// slowing down; the input filter brings it in at its rate limits.
+sweep_result sweep_thin_hull(double applied_rate) {
+    loco::controller_options<double> co;
+    co.applied_rate = applied_rate;
+    loco_test::walker_fixture<double> w(thin_hull_options(), co);
+    const double dt = 1.0 / 60;
+    sweep_result r;
+    loco::step_report<double> last;
+    for (int f = 0; f < 240; ++f) {
+        const std::array<double, 3> in = f < 60 ? std::array<double, 3>{{1.0, 0, 0}}
+                                       : f < 120 ? std::array<double, 3>{{0.8, -0.56, -0.015}}
+                                                 : std::array<double, 3>{{0.45, -0.07, -0.35}};
+        const auto rep = w.step(dt, in);
+        r.clamped += rep.status == loco::locate_status::clamped;
+        if (f > 0) {
+            for (std::size_t a = 0; a < 3; ++a)
+                r.max_scaled_move = std::max(r.max_scaled_move, std::abs(rep.applied[a] - last.applied[a]) * w.space->scale()[a]);
+            r.max_speed_change = std::max(r.max_speed_change, std::abs(rep.applied[0] - last.applied[0]));
+            r.max_weight_change = std::max(r.max_weight_change, weight_change(rep.blend, last.blend));
+        }
+        last = rep;
+    }
+    return r;
+}
+}  // namespace
+
+TEST_CASE("controller: outside a thin hull the applied point moves at most applied_rate sample ranges per second") {
+    const double dt = 1.0 / 60;
+    const sweep_result unlimited = sweep_thin_hull(0), limited = sweep_thin_hull(4);
+    MESSAGE("per step: applied point " << unlimited.max_scaled_move << " / " << limited.max_scaled_move
+            << " sample ranges, v " << unlimited.max_speed_change << " / " << limited.max_speed_change << " m/s, blend "
+            << unlimited.max_weight_change << " / " << limited.max_weight_change << " (unlimited / limited)");
+    CHECK(limited.clamped > 60);
+    // The hull point of the turning input runs along the library's speed range faster than the filter lets v change
+    // (1.5 m/s^2), and the blend swaps samples within a frame or two ...
+    CHECK(unlimited.max_speed_change > 4 * 1.5 * dt);
+    // ... held to 4 ranges per second, the blend changes by a fraction of that.
+    CHECK(limited.max_scaled_move <= 4 * dt * (1 + 1e-9));
+    CHECK(limited.max_speed_change <= 4 * dt / thin_space_scale_v() * (1 + 1e-9));
+    CHECK(limited.max_weight_change < 0.5 * unlimited.max_weight_change);
+}
+
+TEST_CASE("controller: applied_rate leaves inputs that move within the filter's limits on a wide hull alone") {
+    // The default library's axes spread 1.2 m/s, 1.6 rad/s, 0.6 m/s: the filter's rate limits are 1.25, 1.9 and 2.5
+    // ranges per second, under the bound of 4.
+    const double dt = 1.0 / 60;
+    loco::controller_options<double> off;
+    off.applied_rate = 0;
+    loco_test::walker_fixture<double> a(opts(72)), b(opts(72), off);
+    for (int f = 0; f < 400; ++f) {
+        const std::array<double, 3> in = f < 100 ? std::array<double, 3>{{0.6, -0.5, 0.2}}
+                                       : f < 200 ? std::array<double, 3>{{1.3, 0.5, -0.15}}
+                                       : f < 300 ? std::array<double, 3>{{3.0, 2.0, 1.0}}  // far outside
+                                                 : std::array<double, 3>{{1.0, 0.0, 0.0}};
+        const auto ra = a.step(dt, in), rb = b.step(dt, in);
+        if (f < 200) {
+            REQUIRE(ra.status == loco::locate_status::inside);
+            CHECK(ra.applied == rb.applied);
+            CHECK(a.channels == b.channels);
+        }
+    }
+}
+
+TEST_CASE("controller: the corridor on the CMU cgspeed 07 library (a nearly one-dimensional hull) does not pop") {
+    LOCO_REQUIRE_MOCAP(dir);
+    const auto files = loco_test::bvh_files(dir + "/cmu_cgspeed", "16_");
+    REQUIRE(files.size() == 4);
+    const auto b = loco_test::build_as_tool(files);
+    auto space = loco::control_space<double>::build(b.lib, loco::control_space_options_for(b.lib));
+    REQUIRE_MESSAGE(space.ok(), space.err().to_string());
+    loco::controller_options<double> co;
+    co.foot_lock.enabled = true;
+    auto ctrl = loco::controller<double>::create(b.lib, *space, co);
+    REQUIRE_MESSAGE(ctrl.ok(), ctrl.err().to_string());
+    namespace off = loco::offline;
+    const auto scripts = off::standard_scripts();
+    const auto* sc = off::find_script(scripts, "corridor");
+    REQUIRE(sc != nullptr);
+    auto recs = off::run_script(*ctrl, *sc, 60);
+    REQUIRE_MESSAGE(recs.ok(), recs.err().to_string());
+    for (const auto& rec : *recs) {
+        auto m = off::measure_motion(off::quality_motion(rec, b.lib.skeleton().hierarchy), "corridor " + rec.name, nullptr, rec.frame_time);
+        REQUIRE_MESSAGE(m.ok(), m.err().to_string());
+        MESSAGE("corridor " << rec.name << ": " << m->pops.frames << " pop frames, largest turn " << m->pops.max_turn_deg
+                            << " deg (" << m->pops.worst_joint << ", frame " << m->pops.worst_frame << ")");
+        CHECK(m->pops.frames == 0);
     }
 }

@@ -37,6 +37,20 @@
 // finishes its step before it stops or starts (up to about a cycle later than the input says). Once held back, the
 // blended point catches up with the filtered input at most twice the filter's rate limits per axis, never in a jump.
 // Away from the standing samples' cells w_s is 0 on both sides and nothing changes.
+// Applied rate: outside the hull the applied point (the velocities blended and integrated) is the nearest hull point
+// of the filtered input in the control space's scaled coordinates (each axis divided by its sample range). That is
+// continuous in the input, but the scale can make it fast: on a library whose omega and v_lateral spread little (a
+// few straight walks and their mirrors: ranges of 0.09 rad/s and 0.09 m/s against 1.6 m/s in v) those axes are
+// stretched 18 times as much as v, so an input that turns at the filter's rate limit, far outside the thin hull, moves
+// 0.3-0.6 sample ranges per frame, and its hull point, decided by the direction of the offset, swings between extreme
+// samples of unrelated speed (v 1.02 -> 1.48 -> 0.91 m/s in 5 frames): the blend swaps samples, distal joints pop
+// and the root's speed jumps; inside such a hull the filtered input crosses the omega range in two frames too. With the
+// filter on, the applied point therefore moves by at most options.applied_rate (4) sample ranges per second on each
+// axis (|dp_a| <= applied_rate * dt / scale_a), along the segment from the last applied point towards this step's
+// point (one more point location when that binds; the segment lies in the hull, which is convex), so the blend
+// weights, linear in the scaled point within a cell, change at a bounded rate whatever the command does. On libraries
+// whose axes have the spreads of real walking (CMU 16, Bandai, the synthetic walker: the filter's rate limits are at
+// most 2.2 ranges per second there) it does not bind and nothing changes. step_report::status stays the input's (clamped when it was outside the hull).
 // Foot lock (options.foot_lock, off by default): after the pose is written, the stance feet are held where they
 // landed with two-bone IK (runtime/foot_lock.hpp); the legs' hip, knee and ankle channels are rewritten in the same
 // buffer and step_report::foot_lock says what was done. The lock state lives in the context (fixed size, no heap);
@@ -82,6 +96,9 @@ struct controller_options {
     // A change of the standing weight starts only once the filtered input's own standing weight is within this of
     // 1 (stopping) or 0 (starting), or has stopped changing (a slow walk held): the change then fits in one window.
     Scalar standing_commit = Scalar(0.3);
+    // The applied point moves by at most applied_rate sample ranges per second on each axis of the control space
+    // (header comment "Applied rate"): an axis's whole range in 1 / applied_rate s. Only with the filter on; 0: off.
+    Scalar applied_rate = Scalar(4);
 };
 
 // What one step did.
@@ -92,7 +109,8 @@ struct step_report {
     int cell = -1;                                 // control-space cell used
     blend_weights<Scalar> blend;                   // samples and weights used
     std::array<Scalar, 3> filtered{{0, 0, 0}};     // the input after the filter (what was located)
-    std::array<Scalar, 3> applied{{0, 0, 0}};      // the point blended (= filtered when inside; hull point if clamped)
+    std::array<Scalar, 3> applied{{0, 0, 0}};      // the point blended (= filtered when inside; hull point if clamped;
+                                                   // nearer the last one when options.applied_rate binds)
     Scalar v_forward = 0;                          // forward speed integrated by eq. (2), m/s
     Scalar period = 0;                             // T_d, s
     Scalar phase = 0;                              // phi after the step, [0, 1) (time phase)
@@ -229,6 +247,11 @@ public:
             else
                 m_runs.push_back({j, static_cast<std::size_t>(map[j]), 1});
         }
+        for (std::size_t a = 0; a < 3; ++a) {
+            const Scalar lim = opt.filter.enabled && opt.applied_rate > Scalar(0) ? opt.applied_rate / space.scale()[a] : Scalar(0);
+            m_applied_rate[a] = lim;
+            m_rate_limited = m_rate_limited || lim > Scalar(0);
+        }
         m_is_standing.assign(lib.sample_count(), 0);
         for (std::size_t i = 0; i < lib.sample_count(); ++i) {
             const auto& si = lib.sample(i);
@@ -337,6 +360,7 @@ private:
         control_query<Scalar> q = m_space->query(filtered, ctx.m_cell);
         if (q.status != locate_status::rejected) {
             if (m_has_standing && ctx.m_has_blend && m_options.standing_rate > Scalar(0)) gate_standing(ctx, dt, filtered, q);
+            if (ctx.m_has_blend && m_rate_limited) limit_applied_rate(ctx, dt, q);
             ctx.m_blend = q.blend;
             ctx.m_applied = q.point;
             ctx.m_cell = q.cell;
@@ -411,6 +435,26 @@ private:
             m_foot_lock.skip(ctx.m_foot_lock, b, u, dt);
         }
         return rep;
+    }
+
+    // Applied rate (header comment): moves q's point no further from the last applied point than the allowance per
+    // axis (m_applied_rate = applied_rate / scale, per second), keeping the direction of the move, and re-locates it.
+    // q.status stays the input's.
+    void limit_applied_rate(const context& ctx, Scalar dt, control_query<Scalar>& q) const noexcept {
+        const std::array<Scalar, 3>& p0 = ctx.m_applied;
+        Scalar scale = 1;
+        for (std::size_t a = 0; a < 3; ++a) {
+            const Scalar allowed = m_applied_rate[a] * dt, d = std::abs(q.point[a] - p0[a]);
+            if (m_applied_rate[a] > Scalar(0) && d > allowed) scale = std::min(scale, allowed / d);
+        }
+        if (!(scale < Scalar(1))) return;
+        const std::array<Scalar, 3> p{{p0[0] + scale * (q.point[0] - p0[0]), p0[1] + scale * (q.point[1] - p0[1]),
+                                       p0[2] + scale * (q.point[2] - p0[2])}};
+        const control_query<Scalar> g = m_space->query(p, ctx.m_cell);
+        if (g.status == locate_status::rejected) return;
+        const locate_status input_status = q.status;
+        q = g;
+        q.status = input_status;
     }
 
     // Sum of the weights of the library's standing samples in `b`.
@@ -521,6 +565,8 @@ private:
         std::size_t from, to, count;
     };
     std::vector<channel_run> m_runs;
+    std::array<Scalar, 3> m_applied_rate{{0, 0, 0}};  // per axis, unscaled units per second: applied_rate / scale; 0 = free
+    bool m_rate_limited = false;
     std::vector<char> m_is_standing;  // per sample: a standing sample (velocities (0, 0, 0))
     bool m_has_standing = false;
     loco::foot_lock<Scalar> m_foot_lock;  // immutable once built; refers to *m_lib
