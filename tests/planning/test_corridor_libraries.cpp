@@ -4,6 +4,7 @@
 #include <loco/offline/library_builder.hpp>
 #include <loco/offline/synthetic_library.hpp>
 #include <loco/io/motion_output.hpp>
+#include <loco/offline/quality.hpp>
 #include <loco/offline/quality_measures.hpp>
 #include <loco/planning/scenarios.hpp>
 
@@ -200,5 +201,31 @@ TEST_CASE("corridor: on the real libraries B stops on the derived standing sampl
         for (std::size_t i = 0; i < lib.sample_count(); ++i) derived = derived || lib.sample(i).name == "standing (derived)";
         CHECK(derived);
         check_b_stops(lib, s.first);
+    }
+}
+
+TEST_CASE("corridor: on the CMU cgspeed 07 library (a nearly one-dimensional hull) does not pop") {
+    LOCO_REQUIRE_MOCAP(dir);
+    const auto files = loco_test::bvh_files(dir + "/cmu_cgspeed", "16_");
+    REQUIRE(files.size() == 4);
+    const auto b = loco_test::build_as_tool(files);
+    auto space = loco::control_space<double>::build(b.lib, loco::control_space_options_for(b.lib));
+    REQUIRE_MESSAGE(space.ok(), space.err().to_string());
+    loco::controller_options<double> co;
+    co.foot_lock.enabled = true;
+    auto ctrl = loco::controller<double>::create(b.lib, *space, co);
+    REQUIRE_MESSAGE(ctrl.ok(), ctrl.err().to_string());
+    namespace off = loco::offline;
+    const auto scripts = off::standard_scripts();
+    const auto* sc = off::find_script(scripts, "corridor");
+    REQUIRE(sc != nullptr);
+    auto recs = off::run_script(*ctrl, *sc, 60);
+    REQUIRE_MESSAGE(recs.ok(), recs.err().to_string());
+    for (const auto& rec : *recs) {
+        auto m = off::measure_motion(off::quality_motion(rec, b.lib.skeleton().hierarchy), "corridor " + rec.name, nullptr, rec.frame_time);
+        REQUIRE_MESSAGE(m.ok(), m.err().to_string());
+        MESSAGE("corridor " << rec.name << ": " << m->pops.frames << " pop frames, largest turn " << m->pops.max_turn_deg
+                            << " deg (" << m->pops.worst_joint << ", frame " << m->pops.worst_frame << ")");
+        CHECK(m->pops.frames == 0);
     }
 }

@@ -1,9 +1,7 @@
 #include <loco/runtime/controller.hpp>
 
-#include <loco/offline/quality.hpp>
 
 #include "runtime/controller_fixture.hpp"
-#include "support/clip_library.hpp"
 #include "support/test_support.hpp"
 
 #include <algorithm>
@@ -377,31 +375,5 @@ TEST_CASE("controller: applied_rate leaves inputs that move within the filter's 
             CHECK(ra.applied == rb.applied);
             CHECK(a.channels == b.channels);
         }
-    }
-}
-
-TEST_CASE("controller: the corridor on the CMU cgspeed 07 library (a nearly one-dimensional hull) does not pop") {
-    LOCO_REQUIRE_MOCAP(dir);
-    const auto files = loco_test::bvh_files(dir + "/cmu_cgspeed", "16_");
-    REQUIRE(files.size() == 4);
-    const auto b = loco_test::build_as_tool(files);
-    auto space = loco::control_space<double>::build(b.lib, loco::control_space_options_for(b.lib));
-    REQUIRE_MESSAGE(space.ok(), space.err().to_string());
-    loco::controller_options<double> co;
-    co.foot_lock.enabled = true;
-    auto ctrl = loco::controller<double>::create(b.lib, *space, co);
-    REQUIRE_MESSAGE(ctrl.ok(), ctrl.err().to_string());
-    namespace off = loco::offline;
-    const auto scripts = off::standard_scripts();
-    const auto* sc = off::find_script(scripts, "corridor");
-    REQUIRE(sc != nullptr);
-    auto recs = off::run_script(*ctrl, *sc, 60);
-    REQUIRE_MESSAGE(recs.ok(), recs.err().to_string());
-    for (const auto& rec : *recs) {
-        auto m = off::measure_motion(off::quality_motion(rec, b.lib.skeleton().hierarchy), "corridor " + rec.name, nullptr, rec.frame_time);
-        REQUIRE_MESSAGE(m.ok(), m.err().to_string());
-        MESSAGE("corridor " << rec.name << ": " << m->pops.frames << " pop frames, largest turn " << m->pops.max_turn_deg
-                            << " deg (" << m->pops.worst_joint << ", frame " << m->pops.worst_frame << ")");
-        CHECK(m->pops.frames == 0);
     }
 }
