@@ -7,6 +7,11 @@
 // run step(range, ...) for every part on the caller's workers, and wait for all of them before the next frame. Each
 // agent's result depends only on its own state and input, so poses and roots are bit for bit the same whatever the
 // number of parts or the order in which they run (examples/crowd/ has a small std::thread pool doing this).
+// Layout: the crowd object itself (its vectors' pointers, read for every agent by every part) is aligned to and
+// fills whole cache lines. A crowd declared on the stack of a thread that also steps a part would otherwise share a
+// line with that thread's locals of the inlined step, written for every agent: the other threads' reads of the
+// line then bounce it between the cores (measured: 2 threads at -O3 -march=native on 10 000 agents, CPU time per
+// agent-step 320 -> 470 ns, wall x1.2 instead of x1.95).
 // Options: pose_interval > 1 evaluates the joint channels of an agent only every pose_interval-th step (staggered
 // by agent index; the root, phase and blend are advanced every step) — a level-of-detail knob for far agents.
 #ifndef LOCO_RUNTIME_CROWD_HPP
@@ -45,7 +50,7 @@ inline agent_range partition(std::size_t n, std::size_t part, std::size_t parts,
 }
 
 template <class Scalar, class Skeleton = dynamic_skeleton>
-class crowd {
+class alignas(64) crowd {
 public:
     using controller_type = controller<Scalar, Skeleton>;
     using context_type = controller_context<Scalar, Skeleton>;
