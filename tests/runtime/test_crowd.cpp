@@ -9,6 +9,11 @@
 #include <thread>
 #include <vector>
 
+// The crowd object is read for every agent by every part: it fills whole cache lines of its own, so that a crowd on
+// the stack of a thread that steps a part shares no line with that thread's locals (crowd.hpp "Layout").
+static_assert(alignof(loco::crowd<float>) >= 64 && sizeof(loco::crowd<float>) % 64 == 0, "crowd: whole cache lines");
+static_assert(alignof(loco::crowd<double>) >= 64 && sizeof(loco::crowd<double>) % 64 == 0, "crowd: whole cache lines");
+
 TEST_CASE("crowd: agents equal individual controllers; split ranges on two threads give the same bits") {
     loco_test::analytic_options o;
     o.joint_channels = 20;
