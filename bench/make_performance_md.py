@@ -14,12 +14,14 @@ Jobs (only those whose programs exist are run):
   step     `loco bench-step LIB --threads T` of every build for each --library LIB and each thread count
   offline  `loco build --synthetic` of every build (wall and CPU seconds of the whole command)
 
-Example (the bench preset plus an -O2 build of the tool and benchmarks):
+Example (the bench preset, an -O2 build for generic x86-64 and an -O2 build with the bench preset's -march):
   cmake --workflow --preset bench
   cmake -S . -B build/bench-o2 -DCMAKE_BUILD_TYPE=Release "-DCMAKE_CXX_FLAGS_RELEASE=-O2 -DNDEBUG" \\
         -DLOCO_BUILD_TESTS=OFF -DLOCO_BUILD_EXAMPLES=OFF && cmake --build build/bench-o2 -j1
-  bench/make_performance_md.py collect --build build/bench --build build/bench-o2 --rounds 5 \\
-        --library cmu16.loco --results build/perf-results
+  cmake -S . -B build/bench-o2n -DCMAKE_BUILD_TYPE=Release "-DCMAKE_CXX_FLAGS_RELEASE=-O2 -DNDEBUG -march=native" \\
+        -DLOCO_BUILD_TESTS=OFF -DLOCO_BUILD_EXAMPLES=OFF && cmake --build build/bench-o2n -j1 --target loco_tool
+  bench/make_performance_md.py collect --build build/bench --build build/bench-o2 --build build/bench-o2n \\
+        --rounds 5 --library cmu16.loco --results build/perf-results
   bench/make_performance_md.py render --results build/perf-results -o docs/performance.md
 """
 
@@ -460,6 +462,7 @@ def render(args):
         w("| library | build | flags | DOFs | K | agents | threads | agent-steps/s (wall) | speed-up (wall) | CPU per agent-step | per core |")
         w("|---|---|---|---|---|---|---|---|---|---|---|")
         single = {}
+        per_core = {}
         for j in steps:
             runs = load_rounds(args.results, j["name"])
             if not runs:
@@ -476,6 +479,28 @@ def render(args):
                 os.path.basename(r0["library"]), j["build"], info["builds"].get(j["build"], {}).get("flags", ""), r0["dofs"],
                 r0["harmonics"], r0["agents"], r0["threads"], fmt_rate(rate), sp, fmt_ns(cpu_ns) if cpu_ns else "—",
                 fmt_rate(1e9 / cpu_ns) if cpu_ns else "—"))
+            if r0["threads"] == 1 and cpu_ns:
+                flags = info["builds"].get(j["build"], {}).get("flags", "")
+                per_core[(os.path.basename(r0["library"]), j["build"])] = (cpu_ns, flags)
+        w("")
+        # The step targets, one thread: >= 3 M agent-steps/s per core in the -O2 builds, and an -O2 build within
+        # 10 % of the -O3 build of the same instruction set (-march).
+        def level(flags):
+            m = re.search(r"-O(\d)", flags)
+            return m.group(1) if m else ""
+
+        def isa(flags):
+            return " ".join(x for x in flags.split() if x.startswith("-m"))
+
+        for (lib, build), (ns, flags) in sorted(per_core.items()):
+            if level(flags) != "2":
+                continue
+            w("- `%s`, build `%s` (`%s`): %s agent-steps per core (target ≥ 3 M/s: %s)." % (
+                lib, build, flags, fmt_rate(1e9 / ns), "met" if 1e9 / ns >= 3e6 else "**missed**"))
+            for (lib3, build3), (ns3, flags3) in sorted(per_core.items()):
+                if lib3 == lib and level(flags3) == "3" and isa(flags3) == isa(flags):
+                    w("  Against build `%s` (`%s`): %s against %s per agent-step, -O2 / -O3 = %.2f (target ≤ 1.10: %s)." % (
+                        build3, flags3, fmt_ns(ns), fmt_ns(ns3), ns / ns3, "met" if ns / ns3 <= 1.10 else "**missed**"))
         w("")
 
     offline = [j for j in jobs if j["kind"] == "offline"]
