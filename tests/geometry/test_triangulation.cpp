@@ -287,6 +287,49 @@ TEST_CASE_TEMPLATE("triangulation: random points in a cube", Scalar, float, doub
     }
 }
 
+// The 3D walk stops at a cell through a one-branch test when all four orientations there are certainly positive
+// (walk.hpp), before the per-facet sorting. Checked against exact arithmetic: the cell contains the query (exact
+// orientations), the weights are within the walk's 1.25e-13 of the exact ones; and since a cell's orientations depend
+// only on the cell and the query, locating again from the answer cell (frames off, so that the walk answers) gives
+// the same cell and bit-identical weights, in 0 steps, whatever path the first walk took.
+TEST_CASE("triangulation: the walk's one-branch stop answers as the per-facet sorting") {
+    const auto seed = loco_test::logged_seed(17, "early stop");
+    const auto pts = random_cube(2000, seed);
+    triangulation<double>::options opt;
+    opt.cell_frames = false;
+    auto r = triangulation<double>::build(loco::span<const V3>(pts.data(), pts.size()), opt);
+    REQUIRE(r.ok());
+    const auto& tri = *r;
+    loco::splitmix64 rng(seed);
+    int early = 0;
+    for (int t = 0; t < 3000; ++t) {
+        const V3 q{{0.05 + 0.9 * rng.uniform01(), 0.05 + 0.9 * rng.uniform01(), 0.05 + 0.9 * rng.uniform01()}};
+        const auto walked = tri.locate(q, -1);
+        REQUIRE(walked.status == locate_status::inside);
+        const auto again = tri.locate(q, walked.cell);
+        CAPTURE(t);
+        CHECK(again.status == walked.status);
+        CHECK(again.cell == walked.cell);
+        CHECK(again.vertices == walked.vertices);
+        CHECK(again.weights == walked.weights);
+        CHECK(again.point == walked.point);
+        CHECK(again.steps == 0);
+        early += walked.steps > 0;
+        // exact orientations of the cell with vertex i replaced by q (orient_accurate's argument order)
+        double o[4], sum = 0;
+        for (int i = 0; i < 4; ++i) {
+            const double* p[4];
+            for (int k = 0; k < 4; ++k)
+                p[k] = k == i ? q.data() : pts[static_cast<std::size_t>(walked.vertices[static_cast<std::size_t>(k)])].data();
+            o[i] = loco::geometry::detail::orient3d_exact_value_shewchuk(p[1], p[0], p[2], p[3]);
+            CHECK(loco::geometry::detail::orient3d_exact_shewchuk(p[1], p[0], p[2], p[3]) >= 0);
+            sum += o[i];
+        }
+        for (std::size_t i = 0; i < 4; ++i) CHECK(std::fabs(walked.weights[i] - o[i] / sum) <= 1.25e-13);
+    }
+    CHECK(early > 1000);  // most cold walks took steps: the second location really is a different path
+}
+
 TEST_CASE("triangulation: large random sets build fast and verify") {
 #if defined(LOCO_TEST_ASAN)
     const std::size_t n = 10000;
@@ -782,25 +825,25 @@ TEST_CASE("triangulation: pinned cells and locations for fixed seeded inputs") {
     all.push_back({"cube 100", pinned_hash<double>(random_cube(100, 7), opts{}, 1),
                    {0x64e89f5f1ff0e9b4ull, 0x9df7767f91d0fe16ull}, false});
     all.push_back({"cube 1000", pinned_hash<double>(random_cube(1000, 8), opts{}, 2),
-                   {0xdfcf5ab6eced7444ull, 0x2b19947a44859985ull}, false});
+                   {0xdfcf5ab6eced7444ull, 0x81b0af0a45988180ull}, false});
     all.push_back({"cube 5000", pinned_hash<double>(random_cube(5000, 9), opts{}, 3),
-                   {0xcc3e63bc869ce909ull, 0x87b956655c52b9feull}, false});
+                   {0xcc3e63bc869ce909ull, 0x4817a02806ce19d6ull}, false});
     all.push_back({"cube 5000 seed", pinned_hash<double>(random_cube(5000, 9), seeded, 3),
-                   {0xe58ded7202d30f4dull, 0xaeaba3f81f6a6f18ull}, false});
+                   {0xe58ded7202d30f4dull, 0xa0096a45b077d906ull}, false});
     all.push_back({"cube 3000 float", pinned_hash<float>(random_cube(3000, 10), float_opts, 4),
-                   {0x0d3c4a2172318a6bull, 0x535821e552700e01ull}, false});
+                   {0x0d3c4a2172318a6bull, 0xabbe0339c8678ffdull}, false});
     all.push_back({"cube 600 input order", pinned_hash<double>(random_cube(600, 11), input_order, 5),
-                   {0x86a224a3e235f2cfull, 0x8f5e6a8c1a50f5cbull}, false});
+                   {0x86a224a3e235f2cfull, 0xf599e0bc883d2eb0ull}, false});
     all.push_back({"grid 5", pinned_hash<double>(grid(5), opts{}, 6),
                    {0x22292dfd1c0fc108ull, 0xdc39009b29c67c2dull}, false});
     all.push_back({"grid 12", pinned_hash<double>(grid(12), opts{}, 7),
-                   {0x0f3a35559dac3064ull, 0x79f02b83444246e5ull}, false});
+                   {0x0f3a35559dac3064ull, 0xf9e7268f0a42725eull}, false});
     all.push_back({"library", pinned_hash<double>(library_shaped(0.0, 5), opts{}, 8),
                    {0x35ace72d21cb8aa4ull, 0x4357582bf9cfad3eull}, false});
     all.push_back({"library noisy", pinned_hash<double>(noisy(library_shaped(0.0, 5), 0.01, 5), opts{}, 9),
                    {0x7f2ff22f9ad541d3ull, 0xcfe479cc08b1389eull}, false});
     all.push_back({"cube 2000 duplicates", pinned_hash<double>(with_duplicates(random_cube(2000, 12), 13), opts{}, 10),
-                   {0x6c72359497f101a2ull, 0x6a24f123ca8db077ull}, false});
+                   {0x6c72359497f101a2ull, 0xf6780949ea9fb641ull}, false});
     all.push_back({"plane 500", pinned_hash<double>(plane(500, false, 14), opts{}, 11),
                    {0x5dac414dc2f13d0bull, 0xfb615eae7a6a0241ull}, false});
     all.push_back({"tilted plane 3000", pinned_hash<double>(plane(3000, true, 15), opts{}, 12),

@@ -116,7 +116,7 @@ struct cell_complex {
     // The same four orientations with one semi-static error bound for all of them (returned): every permanent of
     // orient_all3 is at most 6 MX MY MZ (MX = max |X_i| etc.; rounding is monotone), so bound = K fl(MX MY MZ) with
     // K = 6 A (1 + 1e-9) is at least each of Shewchuk's bounds A * permanent. Cheaper; looser.
-    double orient_all3_semi(const cell& c, const double* q, double* o) const noexcept {
+    [[gnu::always_inline]] double orient_all3_semi(const cell& c, const double* q, double* o) const noexcept {
         double X[4], Y[4], Z[4];
         relative_to(c, q, X, Y, Z);
         const double mab = X[0] * Y[1] - X[1] * Y[0], mac = X[0] * Y[2] - X[2] * Y[0];

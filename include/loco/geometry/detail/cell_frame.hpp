@@ -105,8 +105,8 @@ inline cell_frame make_frame(const cell_complex& cx, const cell& C) noexcept {
 inline std::vector<cell_frame> make_frames(const cell_complex& cx) {
     std::vector<cell_frame> frames;
     if (cx.finite > k_frame_max_cells) return frames;
-    frames.resize(cx.finite);
-    for (std::size_t c = 0; c < cx.finite; ++c) frames[c] = make_frame(cx, cx.cells[c]);
+    frames.reserve(cx.finite);  // not resize: no zeroing of what is written next
+    for (std::size_t c = 0; c < cx.finite; ++c) frames.push_back(make_frame(cx, cx.cells[c]));
     return frames;
 }
 
