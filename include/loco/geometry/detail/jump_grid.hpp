@@ -42,9 +42,9 @@ struct jump_grid {
         far_n = g;
         for (int k = 0; k < D; ++k) far_inv[k] = hi[k] > lo[k] ? g / (hi[k] - lo[k]) : 0.0;
         // Buckets: about one per vertex in 1D and 2D, one per 4 vertices in 3D (filling a bucket is a walk of a few
-        // cells, a tenth of a 3D build's time at one per vertex; a cold walk from a bucket's cell then takes about
-        // one step more), at least 6 per axis in 3D, 8 in 2D (small sets: a cold query then starts within about a
-        // bucket of its cell; 6^3 rather than 8^3 buckets keeps small builds cheap).
+        // cells: at one per vertex, 4 % of a 3D build of 1e3 points; a cold walk from a bucket cell 1.6 times as far
+        // away then costs about 1.4 times as much), at least 6 per axis in 3D, 8 in 2D (small sets: a cold query then
+        // starts within about a bucket of its cell; 6^3 rather than 8^3 buckets keeps small builds cheap).
         if (D == 3) g = std::max(1, std::min(64, static_cast<int>(std::floor(std::cbrt(per_vertex / 4)))));
         g = std::max(D == 1 ? 1 : D == 3 ? 6 : 8, g);
         n = g;

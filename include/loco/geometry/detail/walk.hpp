@@ -5,7 +5,8 @@
 // locate's walk: from the hint cell (or the jump grid's cell; a hint cell that the query is outside of and more
 // than about one cell away from is replaced by the grid's cell too). In 3D the four orientations of a cell are
 // evaluated at once (shared 2x2 minors, a semi-static filter, then Shewchuk's per-orientation bounds when needed)
-// and reused as the barycentric weights; the facet the walk came through is not tested again, and among the facets
+// and reused as the barycentric weights (a cell where all four are certainly positive ends the walk after one
+// branch); the facet the walk came through is not tested again, and among the facets
 // the query certainly lies beyond one is chosen by a SplitMix64 stream (lower dimensions: faces tried from a
 // SplitMix64-chosen start). Undecided signs are settled exactly. Leaving through a hull facet hands over to the
 // nearest-hull-point search (hull_projection.hpp); the step cap falls back to a brute-force scan of all cells.
@@ -237,7 +238,7 @@ inline location<Scalar> locate_walk(const cell_complex& cx, const jump_grid& gri
         while (steps <= max_steps) {
             const cell& C = cx.cells[idx(c)];
             // the neighbours' records load while this cell's orientations are computed (large triangulations:
-            // the next step's cell is then in cache; cold walks of 1e5 points are about a quarter faster)
+            // the next step's cell is then usually in cache)
             __builtin_prefetch(&cx.cells[idx(C.n[0])]);
             __builtin_prefetch(&cx.cells[idx(C.n[1])]);
             __builtin_prefetch(&cx.cells[idx(C.n[2])]);
