@@ -1,10 +1,13 @@
 // controller_options::foot_lock: the controller applies the foot lock inside step(). Checked against the job of
 // runtime/foot_lock.hpp run by hand after a lock-off step (the same bits, the same report), the lock state kept in
 // and reset with the context, advance() between steps (level of detail) keeping feet locked and releases going, and
-// create() / the constructor on a library the lock cannot work with.
+// create() / the constructor on a library the lock cannot work with; on the CMU 16 clips (when the mocap folder is
+// present), the mixed script's turn on the spot walks (docs/quality.md's stances rule).
+#include <loco/offline/quality.hpp>
 #include <loco/runtime/controller.hpp>
 #include <loco/runtime/foot_lock.hpp>
 
+#include "support/clip_library.hpp"
 #include "support/quality_fixture.hpp"
 #include "support/test_support.hpp"
 
@@ -228,4 +231,46 @@ TEST_CASE_TEMPLATE("controller foot lock: a library without a skeleton hierarchy
         CHECK_FALSE(r.foot_lock.applied);
     }
     CHECK(cx == cy);
+}
+
+TEST_CASE("controller foot lock: on CMU 16 the mixed script's turn on the spot still steps (the stances rule)") {
+    // The turn on the spot lies outside the hull and projects onto about 76 % standing with one turn cycle: its small
+    // steps rise as the clips' steps do (foot_lock::swing_height), so the output pose shows one stance per foot and
+    // cycle, not one long contact. The library as make_quality_md.py builds it (loco build defaults, 16_33 left out).
+    const std::string dir = loco_test::mocap_dir();
+    if (dir.empty()) {
+        MESSAGE("SKIPPED: mocap folder not found (set LOCO_MOCAP_DIR); the CMU 16 mixed script not run");
+        return;
+    }
+    namespace off = loco::offline;
+    const auto files = loco_test::bvh_files(dir + "/cmu16_retarget30", "16_33");
+    REQUIRE(!files.empty());
+    const auto b = loco_test::build_as_tool(files);
+    std::vector<off::motion_measures> raw;
+    for (const auto& c : b.clips) {
+        auto m = off::measure_motion(c, "raw");
+        REQUIRE_MESSAGE(m.ok(), m.err().to_string());
+        raw.push_back(std::move(*m));
+    }
+    const off::raw_baseline base = off::baseline_of(raw);
+    auto space = loco::control_space<double>::build(b.lib, loco::control_space_options_for(b.lib));
+    REQUIRE_MESSAGE(space.ok(), space.err().to_string());
+    loco::controller_options<double> co;
+    co.foot_lock.enabled = true;
+    auto ctrl = loco::controller<double>::create(b.lib, *space, co);
+    REQUIRE_MESSAGE(ctrl.ok(), ctrl.err().to_string());
+    const auto scripts = off::standard_scripts();
+    const off::command_script* s = off::find_script(scripts, "mixed");
+    REQUIRE(s != nullptr);
+    auto recs = off::run_script(*ctrl, *s);
+    REQUIRE_MESSAGE(recs.ok(), recs.err().to_string());
+    const auto& rec = recs->front();
+    auto q = off::measure_motion(off::quality_motion(rec, b.lib.skeleton().hierarchy), "mixed", &s->commands, rec.frame_time);
+    REQUIRE_MESSAGE(q.ok(), q.err().to_string());
+    const auto rules = off::grade_motion(*q, base);
+    const auto& st = rules[static_cast<std::size_t>(off::quality_rule::stances)];
+    MESSAGE("CMU 16 mixed: " << q->gait.cycles << " cycles, stances " << q->gait.foot[0].stances << " / " << q->gait.foot[1].stances
+                             << ", skating " << q->skating.overall << " cm/s; " << st.detail);
+    CHECK_MESSAGE(st.pass, st.detail);
+    CHECK(rules[static_cast<std::size_t>(off::quality_rule::pops)].pass);
 }

@@ -31,6 +31,7 @@ struct locked_run {
     std::vector<loco::foot_lock_state<Scalar>> state;  // after the frame
     std::vector<std::array<bool, 2>> stance_ref;       // gait_stance() (the reference stance test)
     std::vector<double> phase;                         // the phase given to apply()
+    std::vector<double> steady_weight;                 // the weight of the blend's steady samples (steady_sample)
 };
 
 struct segment {
@@ -82,6 +83,11 @@ locked_run<Scalar> run_locked(const quality_fixture<Scalar>& fx, const std::vect
         r.stance_ref.push_back({{loco::gait_stance(fx.lib, rep.blend, 0, rep.phase, thr),
                                  loco::gait_stance(fx.lib, rep.blend, 1, rep.phase, thr)}});
         r.phase.push_back(static_cast<double>(rep.phase));
+        double steady = 0;
+        for (int i = 0; i < rep.blend.count; ++i)
+            if (loco::steady_sample(fx.lib.sample(static_cast<std::size_t>(rep.blend.samples[static_cast<std::size_t>(i)]))))
+                steady += static_cast<double>(rep.blend.weights[static_cast<std::size_t>(i)]);
+        r.steady_weight.push_back(steady);
         r.report.push_back(fx.lock->apply(fls, rep.blend, rep.phase, dt, root, loco::span<Scalar>(ch)));
         r.on.push_back(ch);
         r.root.push_back(root);
@@ -222,6 +228,99 @@ TEST_CASE_TEMPLATE("foot lock: a standing sample blended in does not hide a step
         }
     }
     CHECK(swing > 40);
+}
+
+// The pose of blend `b` at registered phase u, the walker standing on the origin (ground pose 0): the frame row (joint
+// channels; the root's are not written) and the pelvis transform, as controller::step composes them.
+template <class Scalar>
+void blend_pose(const loco::motion_library<Scalar>& lib, const loco::blend_weights<Scalar>& b, Scalar u, std::vector<Scalar>& row,
+                loco::root_transform<Scalar>& root) {
+    std::vector<Scalar> val(lib.stride(), Scalar(0)), trend(lib.stride(), Scalar(0));
+    loco::evaluate_blend(lib, b, u, val.data());
+    loco::accumulate_trend(lib, b, Scalar(1), trend.data());
+    for (std::size_t c = 0; c < lib.channel_count(); ++c) val[c] += trend[c] * u;
+    row.assign(lib.dof_count(), Scalar(0));
+    const auto map = lib.joint_dof_map();
+    for (std::size_t j = 0; j < map.size(); ++j) row[static_cast<std::size_t>(map[j])] = val[loco::root_residual_channels + j];
+    const auto& q = lib.data().base_rotation;
+    root = loco::compose_root(loco::ground_pose<Scalar>{}, val.data(), typename loco::scalar_traits<Scalar>::quat(q[0], q[1], q[2], q[3]));
+}
+
+TEST_CASE_TEMPLATE("foot lock: a step shrunk by a standing sample is lifted to its own sample's toe clearance", Scalar, float,
+                   double) {
+    // 75 % standing with 25 % of a step: the blend's toe rises a quarter of the step's; the lift keeps it at the
+    // step's own toe clearance (times the bump), well above swing_clearance (the lift of a blend of steps alone).
+    quality_fixture<Scalar> fx;
+    int standing = -1, step = -1;
+    for (std::size_t i = 0; i < fx.lib.sample_count(); ++i) {
+        if (loco::steady_sample(fx.lib.sample(i))) standing = static_cast<int>(i);
+        else if (step < 0 && fx.lib.sample(i).v > Scalar(0.9)) step = static_cast<int>(i);
+    }
+    REQUIRE(standing >= 0);
+    REQUIRE(step >= 0);
+    const auto in_stance = [&](int f, double u) {
+        for (const auto& iv : fx.lib.sample(static_cast<std::size_t>(step)).contacts[static_cast<std::size_t>(f)])
+            if (iv.contains(static_cast<Scalar>(u))) return true;
+        return false;
+    };
+    // The step's own toe clearance: its toe joint above its lowest in the step's stance, highest over its swing.
+    std::vector<Scalar> row;
+    loco::root_transform<Scalar> root;
+    loco::blend_weights<Scalar> one;
+    one.count = 1;
+    one.samples = {{step, 0, 0, 0}};
+    one.weights = {{Scalar(1), 0, 0, 0}};
+    double peak[2] = {0, 0};
+    for (int f = 0; f < 2; ++f) {
+        std::vector<double> z(200);
+        double level = 1e9;
+        for (int k = 0; k < 200; ++k) {
+            blend_pose(fx.lib, one, Scalar(k) / Scalar(200), row, root);
+            z[static_cast<std::size_t>(k)] = static_cast<double>(fx.lock->foot_points(f, root, loco::span<const Scalar>(row)).toe.z());
+            if (in_stance(f, k / 200.0)) level = std::min(level, z[static_cast<std::size_t>(k)]);
+        }
+        for (int k = 0; k < 200; ++k)
+            if (!in_stance(f, k / 200.0)) peak[f] = std::max(peak[f], z[static_cast<std::size_t>(k)] - level);
+    }
+    const double c = static_cast<double>(fx.lock->options().swing_clearance);
+    const double w = 0.25, x = w / loco::detail::swing_full_weight<double>, bump_top = x * x * (3 - 2 * x);
+    MESSAGE("the step's toe clearance " << peak[0] * 100 << " / " << peak[1] * 100 << " cm; swing_clearance " << c * 100 << " cm");
+    REQUIRE(std::min(peak[0], peak[1]) * bump_top > c + 0.01);
+
+    loco::blend_weights<Scalar> b;
+    b.count = 2;
+    b.samples = {{standing, step, 0, 0}};
+    b.weights = {{Scalar(1 - w), Scalar(w), 0, 0}};
+    const Scalar T = loco::blended_period(fx.lib, b), dt = Scalar(1) / Scalar(60);
+    loco::foot_lock_state<Scalar> st;
+    double lifted[2] = {0, 0}, animated[2] = {0, 0};
+    int swings[2] = {0, 0};
+    const int frames = static_cast<int>(4 * T / dt);
+    for (int k = 0; k < frames; ++k) {
+        const Scalar phi = static_cast<Scalar>(std::fmod(static_cast<double>(k) * static_cast<double>(dt / T), 1.0));
+        const Scalar u = loco::blended_registered_phase(fx.lib, b, phi);
+        blend_pose(fx.lib, b, u, row, root);
+        const auto off = row;
+        const auto rep = fx.lock->apply(st, b, u, dt, root, loco::span<Scalar>(row));
+        REQUIRE(rep.applied);
+        if (static_cast<Scalar>(k) * dt < T) continue;  // the first cycle sets the stance levels
+        for (int f = 0; f < 2; ++f) {
+            const auto s = static_cast<std::size_t>(f);
+            if (rep.stance[s] || !st.feet[s].floor_valid) continue;
+            ++swings[f];
+            const double floor = static_cast<double>(st.feet[s].floor);
+            lifted[f] = std::max(lifted[f], static_cast<double>(fx.lock->foot_points(f, root, loco::span<const Scalar>(row)).toe.z()) - floor);
+            animated[f] = std::max(animated[f], static_cast<double>(fx.lock->foot_points(f, root, loco::span<const Scalar>(off)).toe.z()) - floor);
+        }
+    }
+    for (int f = 0; f < 2; ++f) {
+        MESSAGE("foot " << f << ": " << swings[f] << " swing frames, toe animated up to " << animated[f] * 100 << " cm, lifted to "
+                        << lifted[f] * 100 << " cm (the step's clearance x the bump's top: " << peak[f] * bump_top * 100 << " cm)");
+        CHECK(swings[f] > 20);
+        CHECK(animated[f] < c + 0.005);
+        CHECK(lifted[f] > 0.85 * peak[f] * bump_top);
+        CHECK(lifted[f] < peak[f] + 0.005);
+    }
 }
 
 TEST_CASE_TEMPLATE("foot lock: no joint angle jumps at lock or release", Scalar, float, double) {
@@ -393,7 +492,7 @@ TEST_CASE_TEMPLATE("foot lock: the swing lift holds a low toe by its speed and b
     quality_fixture<Scalar> fx({}, fo);
     const auto r = run_locked(fx, k_mixed, 11.0);
     const double c = static_cast<double>(fo.swing_clearance), v0 = static_cast<double>(fo.swing_speed), dt = 1.0 / 60;
-    std::size_t fast_low = 0, slow_free = 0, partial = 0, bumped = 0;
+    std::size_t fast_low = 0, slow_free = 0, partial = 0, bumped = 0, with_standing = 0;
     double worst_fast = 0, worst_slow = 0, worst_partial = 0, worst_floor = 0, worst_plan = 0, highest = 0;
     const double ramp = loco::detail::swing_ramp<double>;
     const auto ss = [](double x) { x = std::min(1.0, std::max(0.0, x)); return x * x * (3 - 2 * x); };
@@ -421,6 +520,12 @@ TEST_CASE_TEMPLATE("foot lock: the swing lift holds a low toe by its speed and b
             if (!have_floor || f == 0 || r.report[f].stance[s] || r.report[f].mode[s] != loco::foot_lock_mode::free ||
                 r.report[f - 1].stance[s] || r.report[f - 1].mode[s] != loco::foot_lock_mode::free)
                 continue;
+            // A blend of steps alone: the progress part's height is swing_clearance (with a standing sample in the
+            // blend it is the steps' own clearance: "a step shrunk by a standing sample ...").
+            if (r.steady_weight[f] > 0) {
+                ++with_standing;
+                continue;
+            }
             const auto p = points(fx, r, f, side, true), p0 = points(fx, r, f - 1, side, true);
             // A free swinging foot: the lift is vertical only, and follows the shown toe's speed.
             worst_plan = std::max(worst_plan, hdist(p.toe, a.toe));
@@ -453,7 +558,7 @@ TEST_CASE_TEMPLATE("foot lock: the swing lift holds a low toe by its speed and b
                      << " mm), " << bumped << " by the progress part (outside its bracket by " << worst_fast * 1000 << " mm), "
                      << slow_free << " frames above the clearance (moved up " << worst_slow * 1000 << " mm); stance level off by "
                      << worst_floor * 1000 << " mm; horizontal toe change " << worst_plan * 1000 << " mm; largest lift "
-                     << highest * 100 << " cm");
+                     << highest * 100 << " cm; " << with_standing << " frames of blends with a standing sample not checked");
     CHECK(fast_low + partial > 20);
     CHECK(bumped > 10);
     CHECK(slow_free > 10);

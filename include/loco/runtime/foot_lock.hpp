@@ -55,12 +55,15 @@
 //              fades out with a smoothstep over options.release_time seconds. A new lock taken while fading starts
 //              from the current (corrected) foot position, so the correction eases in from what is applied: no pop at
 //              lock or release. A target out of reach while fading is pulled back inside max_reach.
-//   lift     = a swinging foot (no stance) whose toe joint is h < c = options.swing_clearance above its last stance
-//              level (the lowest toe joint height of its last lock) is raised by the larger of c b - h, b a bump over
-//              the swing's progress from the blend's contact phases (swing_lift), and w (c - h), w the smoothstep of
+//   lift     = a swinging foot (no stance) whose toe joint is h above its last stance level (the lowest toe joint
+//              height of its last lock) is raised by the larger of H b - h, b a bump over the swing's progress from
+//              the blend's contact phases (swing_lift) and H its height (swing_height: c = options.swing_clearance
+//              for a blend of steps alone; towards the stepping samples' own toe clearance, computed at create(),
+//              where standing samples in the blend shrink the steps), and, while h < c, w (c - h), w the smoothstep of
 //              the toe's horizontal speed as shown from options.swing_speed to twice that: blends of clips lower the
-//              swing's toe clearance (a toe dipping in mid-swing lands twice), and a toe that passes fast just above
-//              the floor reads as a skating foot. Both are 0 where a lock starts or ends.
+//              swing's toe clearance (a toe dipping in mid-swing lands twice; a small step of a blend that mostly
+//              stands hardly leaves the ground), and a toe that passes fast just above the floor reads as a skating
+//              foot. Both are 0 where a lock starts or ends.
 //   channels = hip: R_parent^T R_thigh'; knee: R_thigh'^T R_shin'; ankle: R_shin'^T R_foot (animated world foot);
 //              each decomposed in the joint's own channel order, on the Euler solution and 2 pi branch closest to
 //              the animated values, so channel values never jump.
@@ -101,6 +104,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -293,6 +297,10 @@ template <class Scalar>
 constexpr Scalar swing_ramp = Scalar(0.1);
 template <class Scalar>
 constexpr Scalar swing_full_weight = Scalar(0.3);
+// The weight of a blend's steady (standing) samples from which the progress lift has the full height of the stepping
+// samples' own toe clearance (foot_lock::swing_height).
+template <class Scalar>
+constexpr Scalar swing_shrunk_weight = Scalar(0.5);
 // m/s, the fastest the settle (the lock's pull-down of a stance foot that the animation lifts) may grow: a foot that
 // the animation lifts faster (a lift-off the blended contacts call late) rises, slowed by as much.
 template <class Scalar>
@@ -415,6 +423,7 @@ public:
             L.heel_offset = heel_proxy_offset(s, j4[3], static_cast<double>(options.sole_depth)).template cast<Scalar>();
         }
 
+        fl.build_clearance();
 #if defined(LOCO_LANE_VECTORS)
         std::vector<char> steady(lib.sample_count());
         for (std::size_t i = 0; i < lib.sample_count(); ++i) steady[i] = steady_sample(lib.sample(i)) ? 1 : 0;
@@ -609,16 +618,20 @@ private:
             active[si] = 1;
         }
         if (!active[0] && !active[1]) return;
-        // The progress lift's envelope b in [0, 1] of the active swinging feet (swing_lift), else 0: a bump over the
-        // swing, scaled down where the blend's stepping samples weigh little (their steps are small).
+        // The progress lift's height (m) of the active swinging feet (swing_lift), else 0: a bump b in [0, 1] over the
+        // swing, scaled down where the blend's stepping samples weigh little (their steps are small), times the
+        // swing's height (swing_height: swing_clearance, or more where steady samples shrink the steps).
         Scalar swing[2] = {Scalar(0), Scalar(0)};
         for (std::size_t si = 0; si < 2; ++si) {
             Scalar done = 0, left = 0;
             if (active[si] && !stance_now[si] && lift_on() && st.feet[si].floor_valid &&
                 swing_progress(b, static_cast<int>(si), phase, done, left))
+            {
+                const Scalar w = stepping_weight(b);
                 swing[si] = detail::smoothstep01(done / detail::swing_ramp<Scalar>) *
                             detail::smoothstep01(left / detail::swing_ramp<Scalar>) *
-                            detail::smoothstep01(stepping_weight(b) / detail::swing_full_weight<Scalar>);
+                            detail::smoothstep01(w / detail::swing_full_weight<Scalar>) * swing_height(b, w, static_cast<int>(si), phase);
+            }
         }
         Scalar reach[2] = {0, 0}, d[2][3] = {{0, 0, 0}, {0, 0, 0}};
         int solve[2] = {0, 0};  // the legs that end the frame locked, fading or lifted
@@ -900,28 +913,115 @@ private:
     }
     // The swing clearance lift of a swinging foot (foot_lock_options::swing_clearance), m, the larger of two, with h the
     // animated toe joint's height above the stance level and c = swing_clearance:
-    //  - by the swing's progress: c b - h, b = smoothstep(done / r) smoothstep(left / r) (swing_progress; r =
-    //    detail::swing_ramp cycles): the toe is kept at least c b high, which rises once after the stance and
+    //  - by the swing's progress: `bump` - h, bump = H b, b = smoothstep(done / r) smoothstep(left / r) times the
+    //    stepping weight's smoothstep (swing_progress; r = detail::swing_ramp cycles), H = swing_height (c for a
+    //    blend of steps alone): the toe is kept at least H b high, which rises once after the stance and
     //    falls once before the next, so a blend whose toe dips in mid-swing still lands once per cycle (and a
     //    swing of a few frames, where the blend's contact phases disagree, is hardly lifted);
-    //  - by the toe's speed: w (c - h), w the smoothstep of its horizontal speed as shown (the animated toe moved by
-    //    this frame's horizontal correction d, against the previous frame's) from swing_speed to 2 swing_speed (0
-    //    without a previous frame): a fast toe near either end of the swing is kept off the floor.
-    // 0 when h >= c; at most c.
+    //  - by the toe's speed, while h < c: w (c - h), w the smoothstep of its horizontal speed as shown (the animated
+    //    toe moved by this frame's horizontal correction d, against the previous frame's) from swing_speed to 2
+    //    swing_speed (0 without a previous frame): a fast toe near either end of the swing is kept off the floor.
+    // 0 when h >= max(c, bump); at most max(c, bump).
     Scalar swing_lift(const foot_lock_foot<Scalar>& f, const leg_points& p, const Scalar* d, Scalar dt,
                       Scalar bump) const noexcept {
         const Scalar c = m_options.swing_clearance;
         const Scalar h = p.toe.z() + d[2] - f.floor;
-        if (!(h < c)) return Scalar(0);
+        const Scalar most = bump > c ? bump : c;
+        if (!(h < most)) return Scalar(0);
         Scalar lift = 0;
-        if (f.toe_valid && dt > Scalar(0)) {
+        if (h < c && f.toe_valid && dt > Scalar(0)) {
             const Scalar vx = (p.toe.x() + d[0]) - f.toe[0], vy = (p.toe.y() + d[1]) - f.toe[1];
             const Scalar v = std::sqrt(vx * vx + vy * vy) / dt;
             lift = detail::smoothstep01((v - m_options.swing_speed) / m_options.swing_speed) * (c - h);
         }
-        const Scalar by_progress = c * bump - h;
+        const Scalar by_progress = bump - h;
         if (by_progress > lift) lift = by_progress;
-        return lift < c ? lift : c;
+        return lift < most ? lift : most;
+    }
+
+    // The height the progress lift keeps a swinging toe at (times its bump), m: c + a (max(c, H) - c), c =
+    // swing_clearance, H the stepping samples' own toe clearance at phase u (library_clearance), a = min(1, s /
+    // detail::swing_shrunk_weight), s = 1 - w the weight of the blend's steady samples (w: stepping_weight). A blend
+    // of steps alone (s = 0) is kept at c: its toe already swings as the clips' do, only a blend's dip is filled. A
+    // step shrunk by a standing sample (s > 0) is lifted towards the clearance of the steps it comes from, all of it
+    // from s = swing_shrunk_weight on, so that it still leaves the ground as they do.
+    Scalar swing_height(const blend_weights<Scalar>& b, Scalar w, int foot, Scalar u) const noexcept {
+        const Scalar c = m_options.swing_clearance;
+        const Scalar s = w < Scalar(1) ? Scalar(1) - w : Scalar(0);
+        if (!(s > Scalar(0))) return c;
+        const Scalar h = library_clearance(b, foot, u);
+        const Scalar a = s < detail::swing_shrunk_weight<Scalar> ? s / detail::swing_shrunk_weight<Scalar> : Scalar(1);
+        return h > c ? c + a * (h - c) : c;
+    }
+    // The toe joint's clearance of the blend's stepping samples at registered phase u, m: sum_i w_i clearance_i(u) /
+    // sum_i w_i over the stepping samples (not steady_sample), clearance_i the height of sample i's toe joint above
+    // its stance level (build_clearance), linear between its clearance_bins; 0 without stepping samples.
+    Scalar library_clearance(const blend_weights<Scalar>& b, int foot, Scalar u) const noexcept {
+        Scalar s = 0, w = 0;
+        const std::size_t fi = foot == 0 ? 0 : 1;
+        Scalar x = u * Scalar(clearance_bins);
+        x = x < Scalar(0) ? Scalar(0) : x;
+        std::size_t k0 = static_cast<std::size_t>(x);
+        const Scalar t = x - static_cast<Scalar>(k0);
+        k0 %= static_cast<std::size_t>(clearance_bins);
+        const std::size_t k1 = (k0 + 1) % static_cast<std::size_t>(clearance_bins);
+        for (int i = 0; i < b.count && i < 4; ++i) {
+            const auto k = static_cast<std::size_t>(i);
+            const int sample = b.samples[k];
+            if (sample < 0 || static_cast<std::size_t>(sample) >= m_lib->sample_count() || !(b.weights[k] > Scalar(0))) continue;
+            const Scalar* c = m_clearance.data() + (static_cast<std::size_t>(sample) * 2 + fi) * (static_cast<std::size_t>(clearance_bins) + 1);
+            if (c[clearance_bins] < Scalar(0)) continue;  // steady sample
+            w += b.weights[k];
+            s += b.weights[k] * (c[k0] + t * (c[k1] - c[k0]));
+        }
+        return w > Scalar(0) ? s / w : Scalar(0);
+    }
+    // Offline (create): per sample and foot, clearance_bins heights of the toe joint above its stance level (the
+    // lowest it is inside the sample's stance phases), at registered phases k / clearance_bins, from the sample's own
+    // pose (its Fourier series, trend and root residual, forward kinematics as foot_points); then one flag, -1 for a
+    // steady sample (not stepping), else 0.
+    void build_clearance() {
+        using T = scalar_traits<Scalar>;
+        const motion_library<Scalar>& lib = *m_lib;
+        const std::size_t row = static_cast<std::size_t>(clearance_bins) + 1;
+        m_clearance.assign(lib.sample_count() * 2 * row, Scalar(0));
+        std::vector<Scalar> val(lib.stride(), Scalar(0)), trend(lib.stride(), Scalar(0)), dofs(lib.dof_count(), Scalar(0));
+        const auto map = lib.joint_dof_map();
+        const auto& bq = lib.data().base_rotation;
+        const typename T::quat base(bq[0], bq[1], bq[2], bq[3]);
+        Scalar z[2][clearance_bins];
+        for (std::size_t i = 0; i < lib.sample_count(); ++i) {
+            blend_weights<Scalar> b;
+            b.count = 1;
+            b.samples[0] = static_cast<int>(i);
+            b.weights[0] = Scalar(1);
+            std::fill(trend.begin(), trend.end(), Scalar(0));
+            accumulate_trend(lib, b, Scalar(1), trend.data());
+            for (int k = 0; k < clearance_bins; ++k) {
+                const Scalar u = Scalar(k) / Scalar(clearance_bins);
+                evaluate_blend(lib, b, u, val.data());
+                for (std::size_t c = 0; c < lib.channel_count(); ++c) val[c] += trend[c] * u;
+                for (std::size_t j = 0; j < map.size(); ++j) dofs[static_cast<std::size_t>(map[j])] = val[root_residual_channels + j];
+                const root_transform<Scalar> root = compose_root(ground_pose<Scalar>{}, val.data(), base);
+                for (int side = 0; side < 2; ++side)
+                    z[side][k] = foot_points(side, root, span<const Scalar>(dofs.data(), dofs.size())).toe.z();
+            }
+            const bool steady = steady_sample(lib.sample(i));
+            for (std::size_t f = 0; f < 2; ++f) {
+                Scalar level = std::numeric_limits<Scalar>::infinity(), lowest = level;
+                for (int k = 0; k < clearance_bins; ++k) {
+                    const Scalar u = Scalar(k) / Scalar(clearance_bins);
+                    bool in = false;
+                    for (const auto& iv : lib.sample(i).contacts[f]) in = in || iv.contains(u);
+                    if (in && z[f][k] < level) level = z[f][k];
+                    if (z[f][k] < lowest) lowest = z[f][k];
+                }
+                if (!std::isfinite(level)) level = lowest;
+                Scalar* c = m_clearance.data() + (i * 2 + f) * row;
+                for (int k = 0; k < clearance_bins; ++k) c[k] = z[f][k] > level ? z[f][k] - level : Scalar(0);
+                c[clearance_bins] = steady ? Scalar(-1) : Scalar(0);
+            }
+        }
     }
 
     // A release fades on by dt (smoothstep over options.release_time); d = the correction still applied. The foot
@@ -971,6 +1071,9 @@ private:
     foot_lock_options<Scalar> m_options;
     std::size_t m_dofs = 0;
     std::array<leg, 2> m_legs{};
+    // Per sample and foot, clearance_bins + 1 scalars (build_clearance): the toe joint's clearance, then the flag.
+    static constexpr int clearance_bins = 32;
+    std::vector<Scalar> m_clearance;
 #if defined(LOCO_LANE_VECTORS)
     using fast = detail::foot_lock_fast<Scalar, leg_points, max_chain>;
     fast m_fast;
