@@ -292,7 +292,7 @@ enum class foot_lock_path : std::uint8_t {
 };
 struct foot_lock_access;
 // The progress lift (foot_lock::swing_lift): the registered phase (cycles) over which it rises after a stance and
-// falls before the next, and the stepping weight (foot_lock::stepping_weight) from which it has its full height.
+// falls before the next, and the stepping weight (foot_lock::stepping) from which it has its full height.
 template <class Scalar>
 constexpr Scalar swing_ramp = Scalar(0.1);
 template <class Scalar>
@@ -423,11 +423,11 @@ public:
             L.heel_offset = heel_proxy_offset(s, j4[3], static_cast<double>(options.sole_depth)).template cast<Scalar>();
         }
 
+        fl.m_steady.resize(lib.sample_count());
+        for (std::size_t i = 0; i < lib.sample_count(); ++i) fl.m_steady[i] = steady_sample(lib.sample(i)) ? 1 : 0;
         fl.build_clearance();
 #if defined(LOCO_LANE_VECTORS)
-        std::vector<char> steady(lib.sample_count());
-        for (std::size_t i = 0; i < lib.sample_count(); ++i) steady[i] = steady_sample(lib.sample(i)) ? 1 : 0;
-        fl.m_fast.build(fl.m_legs, lib, options.contact_threshold, steady);
+        fl.m_fast.build(fl.m_legs, lib, options.contact_threshold, fl.m_steady);
 #endif
         return fl;
     }
@@ -622,12 +622,13 @@ private:
         // swing, scaled down where the blend's stepping samples weigh little (their steps are small), times the
         // swing's height (swing_height: swing_clearance, or more where steady samples shrink the steps).
         Scalar swing[2] = {Scalar(0), Scalar(0)};
+        stepping_set sp;
         for (std::size_t si = 0; si < 2; ++si) {
             Scalar done = 0, left = 0;
-            if (active[si] && !stance_now[si] && lift_on() && st.feet[si].floor_valid &&
-                swing_progress(b, static_cast<int>(si), phase, done, left))
-            {
-                const Scalar w = stepping_weight(b);
+            if (!(active[si] && !stance_now[si] && lift_on() && st.feet[si].floor_valid)) continue;
+            if (sp.count < 0) sp = stepping(b);
+            if (swing_progress(b, sp, static_cast<int>(si), phase, done, left)) {
+                const Scalar w = sp.weight;
                 swing[si] = detail::smoothstep01(done / detail::swing_ramp<Scalar>) *
                             detail::smoothstep01(left / detail::swing_ramp<Scalar>) *
                             detail::smoothstep01(w / detail::swing_full_weight<Scalar>) * swing_height(b, w, static_cast<int>(si), phase);
@@ -862,19 +863,46 @@ private:
     // swing_points of them are used); the swing is the run of steps below the threshold that holds u, by the same
     // test as stance_now (blended_stance).
     static constexpr int swing_points = 16;
-    // The sum of the blend's weights on stepping samples (not steady_sample).
-    Scalar stepping_weight(const blend_weights<Scalar>& b) const noexcept {
-        Scalar w = 0;
+    // The blend's stepping samples (not steady_sample), in blend order: their contacts and weights, and the sum of
+    // those weights (the stepping weight), added in the order gait_stance adds them. count < 0: not yet taken.
+    struct stepping_set {
+        int count = -1;
+        const std::vector<phase_interval<Scalar>>* contacts[4][2] = {};
+        Scalar w[4] = {0, 0, 0, 0};
+        Scalar weight = 0;
+    };
+    stepping_set stepping(const blend_weights<Scalar>& b) const noexcept {
+        stepping_set sp;
+        sp.count = 0;
         for (int i = 0; i < b.count && i < 4; ++i) {
             const auto k = static_cast<std::size_t>(i);
             const int sample = b.samples[k];
-            if (sample >= 0 && static_cast<std::size_t>(sample) < m_lib->sample_count() &&
-                !steady_sample(m_lib->sample(static_cast<std::size_t>(sample))))
-                w += b.weights[k];
+            if (sample < 0 || static_cast<std::size_t>(sample) >= m_lib->sample_count() || m_steady[static_cast<std::size_t>(sample)])
+                continue;
+            const sample_info<Scalar>& m = m_lib->sample(static_cast<std::size_t>(sample));
+            const auto n = static_cast<std::size_t>(sp.count++);
+            sp.contacts[n][0] = &m.contacts[0];
+            sp.contacts[n][1] = &m.contacts[1];
+            sp.w[n] = b.weights[k];
+            sp.weight += b.weights[k];
         }
-        return w;
+        return sp;
     }
-    bool swing_progress(const blend_weights<Scalar>& b, int foot, Scalar u, Scalar& done, Scalar& left) const noexcept {
+    // gait_stance() of foot `fi` at phase phi over the stepping samples `sp` (the same sums in the same order).
+    bool stepping_stance(const stepping_set& sp, std::size_t fi, Scalar phi) const noexcept {
+        Scalar s = 0;
+        for (int j = 0; j < sp.count; ++j) {
+            const auto k = static_cast<std::size_t>(j);
+            for (const auto& iv : *sp.contacts[k][fi])
+                if (iv.contains(phi)) {
+                    s += sp.w[k];
+                    break;
+                }
+        }
+        return !(sp.weight >= detail::gait_weight_min<Scalar>) || s >= m_options.contact_threshold * sp.weight;
+    }
+    bool swing_progress(const blend_weights<Scalar>& b, const stepping_set& sp, int foot, Scalar u, Scalar& done,
+                        Scalar& left) const noexcept {
         Scalar pt[swing_points];
         int n = 0;
         const std::size_t fi = foot == 0 ? 0 : 1;
@@ -894,9 +922,7 @@ private:
                 }
         }
         if (n == 0) return false;
-        const auto on = [&](int k) {
-            return gait_stance(*m_lib, b, foot, pt[(k % n + n) % n], m_options.contact_threshold);
-        };
+        const auto on = [&](int k) { return stepping_stance(sp, fi, pt[(k % n + n) % n]); };
         int j = n - 1;  // the step that holds u: [pt[j], pt[j + 1]), circularly
         for (int k = 0; k < n; ++k)
             if (pt[k] <= u) j = k;
@@ -941,7 +967,7 @@ private:
 
     // The height the progress lift keeps a swinging toe at (times its bump), m: c + a (max(c, H) - c), c =
     // swing_clearance, H the stepping samples' own toe clearance at phase u (library_clearance), a = min(1, s /
-    // detail::swing_shrunk_weight), s = 1 - w the weight of the blend's steady samples (w: stepping_weight). A blend
+    // detail::swing_shrunk_weight), s = 1 - w the weight of the blend's steady samples (w: the stepping weight, foot_lock::stepping). A blend
     // of steps alone (s = 0) is kept at c: its toe already swings as the clips' do, only a blend's dip is filled. A
     // step shrunk by a standing sample (s > 0) is lifted towards the clearance of the steps it comes from, all of it
     // from s = swing_shrunk_weight on, so that it still leaves the ground as they do.
@@ -969,8 +995,8 @@ private:
             const auto k = static_cast<std::size_t>(i);
             const int sample = b.samples[k];
             if (sample < 0 || static_cast<std::size_t>(sample) >= m_lib->sample_count() || !(b.weights[k] > Scalar(0))) continue;
-            const Scalar* c = m_clearance.data() + (static_cast<std::size_t>(sample) * 2 + fi) * (static_cast<std::size_t>(clearance_bins) + 1);
-            if (c[clearance_bins] < Scalar(0)) continue;  // steady sample
+            if (m_steady[static_cast<std::size_t>(sample)]) continue;
+            const Scalar* c = m_clearance.data() + (static_cast<std::size_t>(sample) * 2 + fi) * static_cast<std::size_t>(clearance_bins);
             w += b.weights[k];
             s += b.weights[k] * (c[k0] + t * (c[k1] - c[k0]));
         }
@@ -978,12 +1004,11 @@ private:
     }
     // Offline (create): per sample and foot, clearance_bins heights of the toe joint above its stance level (the
     // lowest it is inside the sample's stance phases), at registered phases k / clearance_bins, from the sample's own
-    // pose (its Fourier series, trend and root residual, forward kinematics as foot_points); then one flag, -1 for a
-    // steady sample (not stepping), else 0.
+    // pose (its Fourier series, trend and root residual, forward kinematics as foot_points).
     void build_clearance() {
         using T = scalar_traits<Scalar>;
         const motion_library<Scalar>& lib = *m_lib;
-        const std::size_t row = static_cast<std::size_t>(clearance_bins) + 1;
+        const std::size_t row = static_cast<std::size_t>(clearance_bins);
         m_clearance.assign(lib.sample_count() * 2 * row, Scalar(0));
         std::vector<Scalar> val(lib.stride(), Scalar(0)), trend(lib.stride(), Scalar(0)), dofs(lib.dof_count(), Scalar(0));
         const auto map = lib.joint_dof_map();
@@ -1006,7 +1031,6 @@ private:
                 for (int side = 0; side < 2; ++side)
                     z[side][k] = foot_points(side, root, span<const Scalar>(dofs.data(), dofs.size())).toe.z();
             }
-            const bool steady = steady_sample(lib.sample(i));
             for (std::size_t f = 0; f < 2; ++f) {
                 Scalar level = std::numeric_limits<Scalar>::infinity(), lowest = level;
                 for (int k = 0; k < clearance_bins; ++k) {
@@ -1019,7 +1043,6 @@ private:
                 if (!std::isfinite(level)) level = lowest;
                 Scalar* c = m_clearance.data() + (i * 2 + f) * row;
                 for (int k = 0; k < clearance_bins; ++k) c[k] = z[f][k] > level ? z[f][k] - level : Scalar(0);
-                c[clearance_bins] = steady ? Scalar(-1) : Scalar(0);
             }
         }
     }
@@ -1071,7 +1094,8 @@ private:
     foot_lock_options<Scalar> m_options;
     std::size_t m_dofs = 0;
     std::array<leg, 2> m_legs{};
-    // Per sample and foot, clearance_bins + 1 scalars (build_clearance): the toe joint's clearance, then the flag.
+    std::vector<char> m_steady;  // per sample: steady_sample()
+    // Per sample and foot, clearance_bins scalars (build_clearance): the toe joint's clearance.
     static constexpr int clearance_bins = 32;
     std::vector<Scalar> m_clearance;
 #if defined(LOCO_LANE_VECTORS)
