@@ -10,8 +10,7 @@
 // Layout: the crowd object itself (its vectors' pointers, read for every agent by every part) is aligned to and
 // fills whole cache lines. A crowd declared on the stack of a thread that also steps a part would otherwise share a
 // line with that thread's locals of the inlined step, written for every agent: the other threads' reads of the
-// line then bounce it between the cores (measured: 2 threads at -O3 -march=native on 10 000 agents, CPU time per
-// agent-step 317 -> 468 ns, wall x1.27 instead of x1.87).
+// line then bounce it between the cores, and each part's step costs about half as much again.
 // Options: pose_interval > 1 evaluates the joint channels of an agent only every pose_interval-th step (staggered
 // by agent index; the root, phase and blend are advanced every step) — a level-of-detail knob for far agents.
 #ifndef LOCO_RUNTIME_CROWD_HPP
