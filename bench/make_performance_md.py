@@ -495,7 +495,7 @@ def render(args):
         for (lib, build), (ns, flags) in sorted(per_core.items()):
             if level(flags) != "2":
                 continue
-            w("- `%s`, build `%s` (`%s`): %s agent-steps per core (target ≥ 3 M/s: %s)." % (
+            w("- `%s`, build `%s` (`%s`), one thread: %s per core (target ≥ 3 M agent-steps/s: %s)." % (
                 lib, build, flags, fmt_rate(1e9 / ns), "met" if 1e9 / ns >= 3e6 else "**missed**"))
             for (lib3, build3), (ns3, flags3) in sorted(per_core.items()):
                 if lib3 == lib and level(flags3) == "3" and isa(flags3) == isa(flags):
