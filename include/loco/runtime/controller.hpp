@@ -40,17 +40,16 @@
 // Applied rate: outside the hull the applied point (the velocities blended and integrated) is the nearest hull point
 // of the filtered input in the control space's scaled coordinates (each axis divided by its sample range). That is
 // continuous in the input, but the scale can make it fast: on a library whose omega and v_lateral spread little (a
-// few straight walks and their mirrors: ranges of 0.09 rad/s and 0.09 m/s against 1.6 m/s in v) those axes are
-// stretched 18 times as much as v, so an input that turns at the filter's rate limit, far outside the thin hull, moves
-// 0.3-0.6 sample ranges per frame, and its hull point, decided by the direction of the offset, swings between extreme
-// samples of unrelated speed (v 1.02 -> 1.48 -> 0.91 m/s in 5 frames): the blend swaps samples, distal joints pop
-// and the root's speed jumps; inside such a hull the filtered input crosses the omega range in two frames too. With the
-// filter on, the applied point therefore moves by at most options.applied_rate (4) sample ranges per second on each
-// axis (|dp_a| <= applied_rate * dt / scale_a), along the segment from the last applied point towards this step's
-// point (one more point location when that binds; the segment lies in the hull, which is convex), so the blend
-// weights, linear in the scaled point within a cell, change at a bounded rate whatever the command does. On libraries
-// whose axes have the spreads of real walking (CMU 16, Bandai, the synthetic walker: the filter's rate limits are at
-// most 2.2 ranges per second there) it does not bind and nothing changes. step_report::status stays the input's (clamped when it was outside the hull).
+// few straight walks and their mirrors) those axes are stretched many times as much as v, so an input that turns at
+// the filter's rate limit, far outside the thin hull, moves by a good part of a sample range per frame, and its hull
+// point, decided by the direction of the offset, swings between extreme samples of unrelated speed: the blend swaps
+// samples, distal joints pop and the root's speed jumps. With the filter on, the applied point therefore moves by at
+// most options.applied_rate (4) sample ranges per second on each axis (|dp_a| <= applied_rate * dt / scale_a), along
+// the segment from the last applied point towards this step's point (one more point location when that binds; the
+// segment lies in the hull, which is convex), so the blend weights, linear in the scaled point within a cell, change
+// at a bounded rate whatever the command does. It binds only where the filter's own rate limits exceed applied_rate
+// ranges per second on an axis (a library with a small sample range there). step_report::status stays the input's
+// (clamped when it was outside the hull).
 // Foot lock (options.foot_lock, off by default): after the pose is written, the stance feet are held where they
 // landed with two-bone IK (runtime/foot_lock.hpp); the legs' hip, knee and ankle channels are rewritten in the same
 // buffer and step_report::foot_lock says what was done. The lock state lives in the context (fixed size, no heap);
