@@ -528,7 +528,7 @@ private:
                 const Scalar w = sp.weight;
                 swing[si] = detail::smoothstep01(done / detail::swing_ramp<Scalar>) *
                             detail::smoothstep01(left / detail::swing_ramp<Scalar>) *
-                            detail::smoothstep01(w / detail::swing_full_weight<Scalar>) * swing_height(b, w, static_cast<int>(si), phase);
+                            detail::smoothstep01(w / detail::swing_full_weight<Scalar>) * swing_height(sp, static_cast<int>(si), phase);
             }
         }
         Scalar reach[2] = {0, 0}, d[2][3] = {{0, 0, 0}, {0, 0, 0}};
@@ -765,6 +765,7 @@ private:
     struct stepping_set {
         int count = -1;
         const std::vector<phase_interval<Scalar>>* contacts[4][2] = {};
+        int sample[4] = {-1, -1, -1, -1};
         Scalar w[4] = {0, 0, 0, 0};
         Scalar weight = 0;
     };
@@ -780,6 +781,7 @@ private:
             const auto n = static_cast<std::size_t>(sp.count++);
             sp.contacts[n][0] = &m.contacts[0];
             sp.contacts[n][1] = &m.contacts[1];
+            sp.sample[n] = sample;
             sp.w[n] = b.weights[k];
             sp.weight += b.weights[k];
         }
@@ -868,18 +870,18 @@ private:
     // of steps alone (s = 0) is kept at c: its toe already swings as the clips' do, only a blend's dip is filled. A
     // step shrunk by a standing sample (s > 0) is lifted towards the clearance of the steps it comes from, all of it
     // from s = swing_shrunk_weight on, so that it still leaves the ground as they do.
-    Scalar swing_height(const blend_weights<Scalar>& b, Scalar w, int foot, Scalar u) const noexcept {
-        const Scalar c = m_options.swing_clearance;
+    Scalar swing_height(const stepping_set& sp, int foot, Scalar u) const noexcept {
+        const Scalar c = m_options.swing_clearance, w = sp.weight;
         const Scalar s = w < Scalar(1) ? Scalar(1) - w : Scalar(0);
         if (!(s > Scalar(0))) return c;
-        const Scalar h = library_clearance(b, foot, u);
+        const Scalar h = library_clearance(sp, foot, u);
         const Scalar a = s < detail::swing_shrunk_weight<Scalar> ? s / detail::swing_shrunk_weight<Scalar> : Scalar(1);
         return h > c ? c + a * (h - c) : c;
     }
     // The toe joint's clearance of the blend's stepping samples at registered phase u, m: sum_i w_i clearance_i(u) /
     // sum_i w_i over the stepping samples (not steady_sample), clearance_i the height of sample i's toe joint above
     // its stance level (build_clearance), linear between its clearance_bins; 0 without stepping samples.
-    Scalar library_clearance(const blend_weights<Scalar>& b, int foot, Scalar u) const noexcept {
+    Scalar library_clearance(const stepping_set& sp, int foot, Scalar u) const noexcept {
         Scalar s = 0, w = 0;
         const std::size_t fi = foot == 0 ? 0 : 1;
         Scalar x = u * Scalar(clearance_bins);
@@ -888,14 +890,12 @@ private:
         const Scalar t = x - static_cast<Scalar>(k0);
         k0 %= static_cast<std::size_t>(clearance_bins);
         const std::size_t k1 = (k0 + 1) % static_cast<std::size_t>(clearance_bins);
-        for (int i = 0; i < b.count && i < 4; ++i) {
-            const auto k = static_cast<std::size_t>(i);
-            const int sample = b.samples[k];
-            if (sample < 0 || static_cast<std::size_t>(sample) >= m_lib->sample_count() || !(b.weights[k] > Scalar(0))) continue;
-            if (m_steady[static_cast<std::size_t>(sample)]) continue;
-            const Scalar* c = m_clearance.data() + (static_cast<std::size_t>(sample) * 2 + fi) * static_cast<std::size_t>(clearance_bins);
-            w += b.weights[k];
-            s += b.weights[k] * (c[k0] + t * (c[k1] - c[k0]));
+        for (int n = 0; n < sp.count; ++n) {
+            const auto k = static_cast<std::size_t>(n);
+            if (!(sp.w[k] > Scalar(0))) continue;
+            const Scalar* c = m_clearance.data() + (static_cast<std::size_t>(sp.sample[k]) * 2 + fi) * static_cast<std::size_t>(clearance_bins);
+            w += sp.w[k];
+            s += sp.w[k] * (c[k0] + t * (c[k1] - c[k0]));
         }
         return w > Scalar(0) ? s / w : Scalar(0);
     }
