@@ -22,8 +22,8 @@ template <class Scalar>
 struct setup {
     loco::motion_library<Scalar> lib;
     std::unique_ptr<loco::control_space<Scalar>> space;
-    std::unique_ptr<loco::controller<Scalar>> ctrl;         // foot lock off
-    std::unique_ptr<loco::controller<Scalar>> ctrl_locked;  // controller_options::foot_lock on
+    std::unique_ptr<loco::foot_locked_controller<Scalar>> ctrl;         // foot lock off
+    std::unique_ptr<loco::foot_locked_controller<Scalar>> ctrl_locked;  // controller_options::foot_lock on
     std::unique_ptr<loco::foot_lock<Scalar>> lock;
 
     setup() {
@@ -33,12 +33,12 @@ struct setup {
         auto s = loco::control_space<Scalar>::build(lib);
         if (!s) fail(s.err().to_string());
         space = std::make_unique<loco::control_space<Scalar>>(std::move(s).value());
-        ctrl = std::make_unique<loco::controller<Scalar>>(lib, *space);
+        ctrl = std::make_unique<loco::foot_locked_controller<Scalar>>(lib, *space);
         loco::controller_options<Scalar> co;
         co.foot_lock.enabled = true;
-        auto c = loco::controller<Scalar>::create(lib, *space, co);
+        auto c = loco::foot_locked_controller<Scalar>::create(lib, *space, co);
         if (!c) fail(c.err().to_string());
-        ctrl_locked = std::make_unique<loco::controller<Scalar>>(std::move(c).value());
+        ctrl_locked = std::make_unique<loco::foot_locked_controller<Scalar>>(std::move(c).value());
         auto f = loco::foot_lock<Scalar>::create(lib);
         if (!f) fail(f.err().to_string());
         lock = std::make_unique<loco::foot_lock<Scalar>>(std::move(f).value());
@@ -76,7 +76,7 @@ const std::vector<std::array<Scalar, 3>>& drift_table() {
 template <class Scalar, bool Lock>
 void bm_step(benchmark::State& state) {
     const auto& s = setup<Scalar>::get();
-    const loco::controller<Scalar>& ctrl = Lock ? *s.ctrl_locked : *s.ctrl;
+    const loco::foot_locked_controller<Scalar>& ctrl = Lock ? *s.ctrl_locked : *s.ctrl;
     loco::controller_context<Scalar> ctx;
     if (!ctrl.resize(ctx)) setup<Scalar>::fail("resize");
     std::vector<Scalar> ch(s.lib.dof_count(), Scalar(0));

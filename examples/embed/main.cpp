@@ -1,6 +1,7 @@
 // Load a motion library once, then drive one walker from a joystick-like input every frame, as an engine would.
 #include <loco/io/library_io.hpp>
 #include <loco/runtime/controller.hpp>
+#include <loco/runtime/foot_lock.hpp>
 
 #include <cmath>
 #include <cstdio>
@@ -16,9 +17,9 @@ int main(int argc, char** argv) {
     if (!space) return std::fprintf(stderr, "%s\n", space.err().to_string().c_str()), 1;
     loco::controller_options<double> co;
     co.foot_lock.enabled = true;                                          // hold stance feet in place (two-bone IK)
-    auto made = loco::controller<double>::create(*lib, *space, co);  // offline: fails if the legs cannot be found
+    auto made = loco::foot_locked_controller<double>::create(*lib, *space, co);  // offline: fails if the legs cannot be found
     if (!made) return std::fprintf(stderr, "%s\n", made.err().to_string().c_str()), 1;
-    const loco::controller<double>& walker = *made;               // immutable, shareable by many agents
+    const loco::foot_locked_controller<double>& walker = *made;               // immutable, shareable by many agents
     loco::controller_context<double> agent;                       // per agent: phase, root, filter, scratch
     walker.resize(agent);                                         // the only allocation
     std::vector<double> pose(lib->dof_count());                   // engine-owned pose buffer

@@ -12,6 +12,7 @@
 #include <loco/core/angle.hpp>
 #include <loco/io/library_io.hpp>
 #include <loco/runtime/controller.hpp>
+#include <loco/runtime/foot_lock.hpp>
 #include <loco/runtime/pose.hpp>
 
 #include <Eigen/Geometry>
@@ -76,9 +77,9 @@ int main(int argc, char** argv) {
     if (!space) return std::fprintf(stderr, "%s\n", space.err().to_string().c_str()), 1;
     loco::controller_options<double> co;
     co.foot_lock.enabled = true;
-    auto made = loco::controller<double>::create(*lib, *space, co);
+    auto made = loco::foot_locked_controller<double>::create(*lib, *space, co);
     if (!made) return std::fprintf(stderr, "%s\n", made.err().to_string().c_str()), 1;
-    const loco::controller<double>& walker = *made;
+    const loco::foot_locked_controller<double>& walker = *made;
     auto pose_api = loco::pose_output<double>::create(*lib);  // fails for a library without a skeleton hierarchy
     if (!pose_api) return std::fprintf(stderr, "%s\n", pose_api.err().to_string().c_str()), 1;
     const loco::pose_output<double>& pose = *pose_api;

@@ -7,6 +7,7 @@
 #include <loco/offline/synthetic_library.hpp>
 #include <loco/runtime/control_space.hpp>
 #include <loco/runtime/controller.hpp>
+#include <loco/runtime/foot_lock.hpp>
 
 #include "support/test_support.hpp"
 
@@ -70,7 +71,7 @@ loco::motion_recording<Scalar> gltf_walk(double seconds, double fps, const std::
     const auto& s = gltf_synthetic_library<Scalar>();
     loco::controller_options<Scalar> co;
     co.foot_lock.enabled = true;
-    auto c = loco::controller<Scalar>::create(s.lib, s.space, co);
+    auto c = loco::foot_locked_controller<Scalar>::create(s.lib, s.space, co);
     REQUIRE(c.ok());
     loco::controller_context<Scalar> ctx;
     c->resize(ctx);

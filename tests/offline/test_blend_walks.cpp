@@ -11,6 +11,7 @@
 #include <loco/offline/standing.hpp>
 #include <loco/offline/synthetic_library.hpp>
 #include <loco/offline/synthetic_walker.hpp>
+#include <loco/runtime/foot_lock.hpp>
 
 #include "support/clip_library.hpp"
 #include "support/test_support.hpp"
@@ -70,7 +71,7 @@ std::string bw_blend_text(const loco::motion_library<double>& lib, const loco::b
 
 // Runs one case and grades it: it walks when the stances, duty, tilt and reach rules pass and it walks for >= 1 s.
 bw_outcome bw_run(const loco::motion_library<double>& lib, const loco::control_space<double>& space,
-                  const loco::controller<double>& ctrl, const bw_off::raw_baseline& base, const bw_case& c) {
+                  const loco::foot_locked_controller<double>& ctrl, const bw_off::raw_baseline& base, const bw_case& c) {
     bw_off::command_script s;
     s.name = c.name;
     s.commands = {loco::planning::command{0, c.v, c.omega, c.v_lateral}};
@@ -117,7 +118,7 @@ void bw_check_library(const std::string& label, const loco::motion_library<doubl
     REQUIRE_MESSAGE(space.ok(), space.err().to_string());
     loco::controller_options<double> co;
     co.foot_lock.enabled = true;
-    auto ctrl = loco::controller<double>::create(lib, *space, co);
+    auto ctrl = loco::foot_locked_controller<double>::create(lib, *space, co);
     REQUIRE_MESSAGE(ctrl.ok(), ctrl.err().to_string());
     for (const bw_case& c : k_bw_cases) {
         if (c.backward_only && !backward) continue;

@@ -11,6 +11,7 @@
 #include <loco/offline/synthetic_library.hpp>
 #include <loco/runtime/root_motion.hpp>
 #include <loco/signal/dft.hpp>
+#include <loco/runtime/foot_lock.hpp>
 
 #include "support/clip_library.hpp"
 #include "support/test_support.hpp"
@@ -304,7 +305,7 @@ TEST_CASE("Bandai: every sample's spine on one Euler solution, and the diagonal 
     REQUIRE_MESSAGE(space.ok(), space.err().to_string());
     loco::controller_options<double> co;
     co.foot_lock.enabled = true;
-    auto ctrl = loco::controller<double>::create(lib, *space, co);
+    auto ctrl = loco::foot_locked_controller<double>::create(lib, *space, co);
     REQUIRE_MESSAGE(ctrl.ok(), ctrl.err().to_string());
     const auto scripts = off::standard_scripts();
     for (const char* name : {"diagonal_left_0.9", "diagonal_right_0.9"}) {

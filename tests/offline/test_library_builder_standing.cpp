@@ -9,6 +9,7 @@
 #include <loco/offline/synthetic_library.hpp>
 #include <loco/runtime/control_space.hpp>
 #include <loco/runtime/controller.hpp>
+#include <loco/runtime/foot_lock.hpp>
 #include <loco/skeleton/kinematics.hpp>
 #include <loco/skeleton/semantic.hpp>
 
@@ -101,7 +102,7 @@ void check_derived_pose(const loco::motion_library<double>& lib, const raw_figur
     loco::controller_options<double> co;
     co.filter.enabled = false;
     co.fill_root_channels = true;
-    loco::controller<double> ctrl(lib, *space, co);
+    loco::foot_locked_controller<double> ctrl(lib, *space, co);
     loco::controller_context<double> ctx;
     REQUIRE(ctrl.resize(ctx));
     std::vector<double> ch(lib.dof_count());
@@ -145,9 +146,9 @@ void check_stop_and_go(const loco::motion_library<double>& lib, double speed) {
     loco::controller_options<double> co;
     co.fill_root_channels = true;
     co.foot_lock.enabled = true;
-    auto made = loco::controller<double>::create(lib, *space, co);
+    auto made = loco::foot_locked_controller<double>::create(lib, *space, co);
     REQUIRE_MESSAGE(made.ok(), made.err().to_string());
-    const loco::controller<double>& ctrl = *made;
+    const loco::foot_locked_controller<double>& ctrl = *made;
     loco::controller_context<double> ctx;
     REQUIRE(ctrl.resize(ctx));
     const double dt = 1.0 / 60;

@@ -5,6 +5,7 @@
 // on a small synthetic library's output.
 #include <loco/io/bvh.hpp>
 #include <loco/offline/quality.hpp>
+#include <loco/runtime/foot_lock.hpp>
 
 #include "support/clip_library.hpp"
 #include "support/quality_fixture.hpp"
@@ -503,7 +504,7 @@ std::size_t loo_compare_with_controller(const loco::motion_library<double>& lib)
     loco::controller_options<double> co;
     co.fill_root_channels = true;
     co.foot_lock.enabled = false;
-    auto ctrl = loco::controller<double>::create(lib, *space, co);
+    auto ctrl = loco::foot_locked_controller<double>::create(lib, *space, co);
     REQUIRE_MESSAGE(ctrl.ok(), ctrl.err().to_string());
     const loco::skeleton& h = lib.skeleton().hierarchy;
     loco::controller_context<double> ctx;

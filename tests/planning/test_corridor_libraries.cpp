@@ -7,6 +7,7 @@
 #include <loco/offline/quality.hpp>
 #include <loco/offline/quality_measures.hpp>
 #include <loco/planning/scenarios.hpp>
+#include <loco/runtime/foot_lock.hpp>
 
 #include "runtime/controller_fixture.hpp"
 #include "support/clip_library.hpp"
@@ -32,7 +33,7 @@ corridor_figures run_corridor(const loco::motion_library<double>& lib, bool feas
     const loco::control_space<double> cs = loco_test::space_of(lib);
     loco::controller_options<double> co;
     co.foot_lock.enabled = foot_lock;
-    auto ctrl = loco::controller<double>::create(lib, cs, co);
+    auto ctrl = loco::foot_locked_controller<double>::create(lib, cs, co);
     REQUIRE_MESSAGE(ctrl.ok(), ctrl.err().to_string());
     const lpc::scenario sc = lpc::corridor_scenario();
     lpc::scenario_run_options ro;
@@ -142,7 +143,7 @@ void check_b_stops(const loco::motion_library<double>& lib, const std::string& n
     REQUIRE(cs.ok());
     loco::controller_options<double> co;
     co.foot_lock.enabled = true;
-    auto ctrl = loco::controller<double>::create(lib, cs.value(), co);
+    auto ctrl = loco::foot_locked_controller<double>::create(lib, cs.value(), co);
     REQUIRE_MESSAGE(ctrl.ok(), ctrl.err().to_string());
     auto run = lpc::run_scenario(ctrl.value(), lpc::corridor_scenario());
     REQUIRE_MESSAGE(run.ok(), run.err().to_string());
@@ -213,7 +214,7 @@ TEST_CASE("corridor: on the CMU cgspeed 07 library (a nearly one-dimensional hul
     REQUIRE_MESSAGE(space.ok(), space.err().to_string());
     loco::controller_options<double> co;
     co.foot_lock.enabled = true;
-    auto ctrl = loco::controller<double>::create(b.lib, *space, co);
+    auto ctrl = loco::foot_locked_controller<double>::create(b.lib, *space, co);
     REQUIRE_MESSAGE(ctrl.ok(), ctrl.err().to_string());
     namespace off = loco::offline;
     const auto scripts = off::standard_scripts();

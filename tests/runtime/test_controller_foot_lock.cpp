@@ -1,7 +1,8 @@
 // controller_options::foot_lock: the controller applies the foot lock inside step(). Checked against the job of
 // runtime/foot_lock.hpp run by hand after a lock-off step (the same bits, the same report), the lock state kept in
 // and reset with the context, advance() between steps (level of detail) keeping feet locked and releases going, and
-// create() / the constructor on a library the lock cannot work with; on the CMU 16 clips (when the mocap folder is
+// create() / the constructor on a library the lock cannot work with, the plain controller (no foot lock compiled in)
+// refusing the option and stepping as the foot-locked one with the lock off; on the CMU 16 clips (when the mocap folder is
 // present), the mixed script's turn on the spot walks (docs/quality.md's stances rule).
 #include <loco/offline/quality.hpp>
 #include <loco/runtime/controller.hpp>
@@ -52,7 +53,7 @@ TEST_CASE_TEMPLATE("controller foot lock: step() with the option gives the bits 
     quality_fixture<Scalar> fx;  // its controller: lock off; its foot lock: default options
     loco::controller_options<Scalar> co;
     co.foot_lock.enabled = true;
-    auto on = loco::controller<Scalar>::create(fx.lib, *fx.space, co);
+    auto on = loco::foot_locked_controller<Scalar>::create(fx.lib, *fx.space, co);
     REQUIRE_MESSAGE(on.ok(), on.err().to_string());
     CHECK(on->foot_lock_enabled());
     CHECK(on->foot_lock_error().empty());
@@ -102,7 +103,7 @@ TEST_CASE_TEMPLATE("controller foot lock: the per-frame path computes no subnorm
     quality_fixture<Scalar> fx;
     loco::controller_options<Scalar> co;
     co.foot_lock.enabled = true;
-    auto on = loco::controller<Scalar>::create(fx.lib, *fx.space, co);
+    auto on = loco::foot_locked_controller<Scalar>::create(fx.lib, *fx.space, co);
     REQUIRE_MESSAGE(on.ok(), on.err().to_string());
     loco::controller_context<Scalar> ctx;
     REQUIRE(on->resize(ctx));
@@ -130,7 +131,7 @@ TEST_CASE_TEMPLATE("controller foot lock: a copied context carries the lock; wit
     quality_fixture<Scalar> fx;
     loco::controller_options<Scalar> co;
     co.foot_lock.enabled = true;
-    const loco::controller<Scalar> on(fx.lib, *fx.space, co);
+    const loco::foot_locked_controller<Scalar> on(fx.lib, *fx.space, co);
     REQUIRE(on.foot_lock_enabled());
     loco::controller_context<Scalar> c;
     REQUIRE(on.resize(c));
@@ -205,21 +206,21 @@ TEST_CASE_TEMPLATE("controller foot lock: a library without a skeleton hierarchy
     REQUIRE(space.ok());
     loco::controller_options<Scalar> co;
     co.foot_lock.enabled = true;
-    auto c = loco::controller<Scalar>::create(*bare, *space, co);
+    auto c = loco::foot_locked_controller<Scalar>::create(*bare, *space, co);
     REQUIRE_FALSE(c.ok());
     CHECK(c.err().message.find("hierarchy") != std::string::npos);
     // Bad options are reported too.
     co.foot_lock.max_reach = Scalar(2);
-    auto c2 = loco::controller<Scalar>::create(fx.lib, *fx.space, co);
+    auto c2 = loco::foot_locked_controller<Scalar>::create(fx.lib, *fx.space, co);
     REQUIRE_FALSE(c2.ok());
     CHECK(c2.err().message.find("max_reach") != std::string::npos);
     co.foot_lock = {};
     co.foot_lock.enabled = true;
     // The constructor keeps going without the lock, says why, and steps exactly like a lock-off controller.
-    const loco::controller<Scalar> ctor(*bare, *space, co);
+    const loco::foot_locked_controller<Scalar> ctor(*bare, *space, co);
     CHECK_FALSE(ctor.foot_lock_enabled());
     CHECK(ctor.foot_lock_error().find("hierarchy") != std::string::npos);
-    const loco::controller<Scalar> off(*bare, *space);
+    const loco::foot_locked_controller<Scalar> off(*bare, *space);
     loco::controller_context<Scalar> x, y;
     REQUIRE(ctor.resize(x));
     REQUIRE(off.resize(y));
@@ -231,6 +232,43 @@ TEST_CASE_TEMPLATE("controller foot lock: a library without a skeleton hierarchy
         CHECK_FALSE(r.foot_lock.applied);
     }
     CHECK(cx == cy);
+}
+
+TEST_CASE_TEMPLATE("controller foot lock: the plain controller has none; with the lock off both types write the same bits",
+                   Scalar, float, double) {
+    quality_fixture<Scalar> fx;
+    static_assert(!loco::controller<Scalar>::has_foot_lock && loco::foot_locked_controller<Scalar>::has_foot_lock);
+    loco::controller_options<Scalar> co;
+    co.foot_lock.enabled = true;
+    auto c = loco::controller<Scalar>::create(fx.lib, *fx.space, co);
+    REQUIRE_FALSE(c.ok());
+    CHECK(c.err().code == loco::error_code::unsupported);
+    CHECK(c.err().message.find("foot_locked_controller") != std::string::npos);
+    const loco::controller<Scalar> ctor(fx.lib, *fx.space, co);
+    CHECK_FALSE(ctor.foot_lock_enabled());
+    CHECK(ctor.foot_lock_error() == c.err().message);
+    // A walk that curves, side-steps and stops, with advance() frames between steps (the level-of-detail path).
+    const loco::controller<Scalar> plain(fx.lib, *fx.space);
+    const loco::foot_locked_controller<Scalar> off(fx.lib, *fx.space);
+    loco::controller_context<Scalar> x, y;
+    REQUIRE(plain.resize(x));
+    REQUIRE(off.resize(y));
+    std::vector<Scalar> cx(fx.lib.dof_count(), Scalar(0)), cy(fx.lib.dof_count(), Scalar(0));
+    loco::root_transform<Scalar> rx, ry;
+    bool same = true;
+    for (std::size_t f = 0; f < 700; ++f) {
+        const Scalar dt = Scalar(1) / Scalar(60);
+        if (f % 7 == 3) {
+            plain.advance(x, dt, command<Scalar>(f), rx);
+            off.advance(y, dt, command<Scalar>(f), ry);
+        } else {
+            plain.step(x, dt, command<Scalar>(f), loco::span<Scalar>(cx), rx);
+            off.step(y, dt, command<Scalar>(f), loco::span<Scalar>(cy), ry);
+        }
+        same = same && cx == cy && rx.position == ry.position && rx.rotation.coeffs() == ry.rotation.coeffs() &&
+               x.phase() == y.phase();
+    }
+    CHECK(same);
 }
 
 TEST_CASE("controller foot lock: on CMU 16 the mixed script's turn on the spot still steps (the stances rule)") {
@@ -257,7 +295,7 @@ TEST_CASE("controller foot lock: on CMU 16 the mixed script's turn on the spot s
     REQUIRE_MESSAGE(space.ok(), space.err().to_string());
     loco::controller_options<double> co;
     co.foot_lock.enabled = true;
-    auto ctrl = loco::controller<double>::create(b.lib, *space, co);
+    auto ctrl = loco::foot_locked_controller<double>::create(b.lib, *space, co);
     REQUIRE_MESSAGE(ctrl.ok(), ctrl.err().to_string());
     const auto scripts = off::standard_scripts();
     const off::command_script* s = off::find_script(scripts, "mixed");

@@ -50,7 +50,7 @@ TEST_CASE("foot lock: a controller with options.foot_lock steps without allocati
     quality_fixture<float> fx;
     loco::controller_options<float> co;
     co.foot_lock.enabled = true;
-    auto on = loco::controller<float>::create(fx.lib, *fx.space, co);
+    auto on = loco::foot_locked_controller<float>::create(fx.lib, *fx.space, co);
     REQUIRE_MESSAGE(on.ok(), on.err().to_string());
     loco::controller_context<float> ctx;
     REQUIRE(on->resize(ctx));

@@ -61,7 +61,7 @@ template <class Scalar>
 struct quality_fixture {
     loco::motion_library<Scalar> lib;
     std::unique_ptr<loco::control_space<Scalar>> space;
-    std::unique_ptr<loco::controller<Scalar>> ctrl;
+    std::unique_ptr<loco::foot_locked_controller<Scalar>> ctrl;  // the lock as co says (off by default)
     std::unique_ptr<loco::foot_lock<Scalar>> lock;
 
     explicit quality_fixture(const loco::controller_options<Scalar>& co = {}, const loco::foot_lock_options<Scalar>& fo = {})
@@ -69,7 +69,7 @@ struct quality_fixture {
         auto s = loco::control_space<Scalar>::build(lib);
         REQUIRE_MESSAGE(s.ok(), s.err().to_string());
         space = std::make_unique<loco::control_space<Scalar>>(std::move(s).value());
-        ctrl = std::make_unique<loco::controller<Scalar>>(lib, *space, co);
+        ctrl = std::make_unique<loco::foot_locked_controller<Scalar>>(lib, *space, co);
         auto f = loco::foot_lock<Scalar>::create(lib, fo);
         REQUIRE_MESSAGE(f.ok(), f.err().to_string());
         lock = std::make_unique<loco::foot_lock<Scalar>>(std::move(f).value());

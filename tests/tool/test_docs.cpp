@@ -10,6 +10,7 @@
 // README example begin
 #include <loco/io/library_io.hpp>
 #include <loco/runtime/controller.hpp>
+#include <loco/runtime/foot_lock.hpp>
 
 #include <array>
 #include <vector>
@@ -22,7 +23,7 @@ int walk(const char* library_file, int frames) {
     if (!space) return 1;
     loco::controller_options<double> options;
     options.foot_lock.enabled = true;                            // hold stance feet in place (two-bone IK)
-    auto walker = loco::controller<double>::create(*lib, *space, options);  // immutable, shareable
+    auto walker = loco::foot_locked_controller<double>::create(*lib, *space, options);  // immutable, shared
     if (!walker) return 1;
     loco::controller_context<double> agent;                      // per agent: phase, ground pose, filter, lock
     if (!walker->resize(agent)) return 1;                        // the only allocation

@@ -12,6 +12,7 @@
 #include <loco/runtime/control_space.hpp>
 #include <loco/planning/scenarios.hpp>
 #include <loco/runtime/controller.hpp>
+#include <loco/runtime/foot_lock.hpp>
 
 #include <algorithm>
 #include <cctype>
@@ -272,7 +273,7 @@ int run_measures(const loco::motion_library<Scalar>* lib, const run_setup& s) {
         }
         loco::controller_options<Scalar> co;
         co.foot_lock.enabled = s.foot_lock;
-        auto ctrl = loco::controller<Scalar>::create(*lib, *space, co);
+        auto ctrl = loco::foot_locked_controller<Scalar>::create(*lib, *space, co);
         if (!ctrl) {
             std::fprintf(stderr, "loco quality: foot lock: %s (--foot-lock off runs without it)\n", ctrl.err().to_string().c_str());
             return loco_cli::exit_failure;

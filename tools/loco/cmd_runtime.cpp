@@ -9,6 +9,7 @@
 #include <loco/planning/scenarios.hpp>
 #include <loco/runtime/control_space.hpp>
 #include <loco/runtime/controller.hpp>
+#include <loco/runtime/foot_lock.hpp>
 #include <loco/runtime/crowd.hpp>
 #include <loco/io/recording.hpp>
 
@@ -249,7 +250,7 @@ template <class Scalar>
 struct walker {
     loco::motion_library<Scalar> lib;
     std::optional<loco::control_space<Scalar>> space;
-    std::optional<loco::controller<Scalar>> ctrl;
+    std::optional<loco::foot_locked_controller<Scalar>> ctrl;
 
     walker() = default;
     walker(const walker&) = delete;
@@ -266,7 +267,7 @@ struct walker {
         }
         space.emplace(std::move(s).value());
         co.foot_lock.enabled = foot_lock;
-        auto c = loco::controller<Scalar>::create(lib, *space, co);
+        auto c = loco::foot_locked_controller<Scalar>::create(lib, *space, co);
         if (!c) {
             std::fprintf(stderr, "loco %s: foot lock: %s (--foot-lock off runs without it)\n", cmd, c.err().to_string().c_str());
             return false;
@@ -325,7 +326,7 @@ int run_synth(int argc, char** argv) {
     walker<double> w;
     if (!start_walker("synth", a, foot_lock, w, status)) return status;
     const loco::motion_library<double>& lib = w.lib;
-    const loco::controller<double>& ctrl = *w.ctrl;
+    const loco::foot_locked_controller<double>& ctrl = *w.ctrl;
     loco::controller_context<double> ctx;
     ctrl.resize(ctx);
     loco::motion_recording<double> rec;
@@ -401,7 +402,7 @@ int run_follow(int argc, char** argv) {
     walker<double> w;
     if (!start_walker("follow", a, foot_lock, w, status)) return status;
     const loco::motion_library<double>& lib = w.lib;
-    const loco::controller<double>& ctrl = *w.ctrl;
+    const loco::foot_locked_controller<double>& ctrl = *w.ctrl;
     lp::scenario sc;
     sc.name = "follow";
     sc.agents.push_back({"walker", start, segs.value()});
@@ -455,7 +456,7 @@ int run_demo(int argc, char** argv) {
     if (!library_for("demo", a.get("--library"), w.lib, status)) return status;
     if (!w.start("demo", {}, foot_lock)) return loco_cli::exit_failure;
     const loco::motion_library<double>& lib = w.lib;
-    const loco::controller<double>& ctrl = *w.ctrl;
+    const loco::foot_locked_controller<double>& ctrl = *w.ctrl;
     const lp::scenario sc = lp::corridor_scenario();
     lp::scenario_run_options ro;
     ro.fps = fps;
@@ -497,8 +498,8 @@ int bench_step(walker<Scalar>& walking, std::size_t agents, std::size_t steps, c
     if (!walking.start("bench-step", {}, foot_lock)) return loco_cli::exit_failure;
     const loco::motion_library<Scalar>& lib = walking.lib;
     const loco::control_space<Scalar>& space = *walking.space;
-    const loco::controller<Scalar>& ctrl = *walking.ctrl;
-    loco::crowd<Scalar> crowd(ctrl);
+    const loco::foot_locked_controller<Scalar>& ctrl = *walking.ctrl;
+    loco::crowd<Scalar, loco::dynamic_skeleton, loco::foot_lock<Scalar>> crowd(ctrl);
     crowd.resize(agents);
     // Smoothly drifting inputs inside the hull: each agent moves between two random samples' points.
     loco::splitmix64 rng(12345);

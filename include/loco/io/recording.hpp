@@ -38,8 +38,8 @@ struct motion_recording {
 // Steps `ctrl` once by dt with `input` and returns the frame without storing it: `row` (ctrl.library().dof_count()
 // values, zeroed first) receives the complete skeleton frame. Allocates nothing, so a walk can be streamed to disk frame by frame
 // (io/motion_output.hpp: recording_stream_writer) in bounded memory.
-template <class Scalar, class Skeleton>
-recorded_frame<Scalar> step_frame(const controller<Scalar, Skeleton>& ctrl, controller_context<Scalar, Skeleton>& ctx,
+template <class Scalar, class Skeleton, class FootLock>
+recorded_frame<Scalar> step_frame(const controller<Scalar, Skeleton, FootLock>& ctrl, controller_context<Scalar, Skeleton>& ctx,
                                   Scalar dt, const std::array<Scalar, 3>& input, span<Scalar> row, double t) {
     for (Scalar& x : row) x = Scalar(0);  // DOFs the step does not write read 0, as in a fresh recording row
     recorded_frame<Scalar> f;
@@ -51,8 +51,8 @@ recorded_frame<Scalar> step_frame(const controller<Scalar, Skeleton>& ctrl, cont
 }
 
 // Steps `ctrl` once by dt with `input` and appends the frame to `rec` (step_frame, kept).
-template <class Scalar, class Skeleton>
-void record_step(const controller<Scalar, Skeleton>& ctrl, controller_context<Scalar, Skeleton>& ctx, Scalar dt,
+template <class Scalar, class Skeleton, class FootLock>
+void record_step(const controller<Scalar, Skeleton, FootLock>& ctrl, controller_context<Scalar, Skeleton>& ctx, Scalar dt,
                  const std::array<Scalar, 3>& input, motion_recording<Scalar>& rec, double t) {
     const std::size_t dofs = ctrl.library().dof_count();
     rec.dofs = dofs;

@@ -328,8 +328,8 @@ inline const command_script* find_script(const std::vector<command_script>& scri
 
 // Runs a script through `ctrl` at `fps` (a fresh context, phase 0, the controller's input filter) and records it.
 // A scenario script returns one recording per agent.
-template <class Scalar, class Skeleton>
-result<std::vector<motion_recording<Scalar>>> run_script(const controller<Scalar, Skeleton>& ctrl, const command_script& s,
+template <class Scalar, class Skeleton, class FootLock>
+result<std::vector<motion_recording<Scalar>>> run_script(const controller<Scalar, Skeleton, FootLock>& ctrl, const command_script& s,
                                                          double fps = 60) {
     if (!(fps > 0)) return make_error(error_code::invalid_argument, "fps must be > 0");
     if (s.scenario) {

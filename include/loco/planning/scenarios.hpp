@@ -100,8 +100,8 @@ struct scenario_run_options {
 };
 
 // Runs every agent of `sc` through `ctrl` (one context each, filter as configured in the controller) and records it.
-template <class Scalar, class Skeleton>
-result<std::vector<motion_recording<Scalar>>> run_scenario(const controller<Scalar, Skeleton>& ctrl, const scenario& sc,
+template <class Scalar, class Skeleton, class FootLock>
+result<std::vector<motion_recording<Scalar>>> run_scenario(const controller<Scalar, Skeleton, FootLock>& ctrl, const scenario& sc,
                                                            const scenario_run_options& opt = {}) {
     if (!(opt.fps > 0) || !std::isfinite(opt.fps)) return make_error(error_code::invalid_argument, "fps must be > 0");
     const double duration = opt.duration > 0 ? opt.duration : sc.duration;

@@ -2,6 +2,7 @@
 // filtered input -> control-space cell and weights -> T_d and phase -> blended Fourier pose + root motion.
 //
 //   loco::controller<Scalar, Skeleton>          immutable: the library, the control space and the options; shared
+//   (loco::foot_locked_controller<Scalar, Skeleton>: the same with the foot lock, below)
 //   loco::controller_context<Scalar, Skeleton>  per agent: phase, ground pose, last cell and blend, filter, scratch
 //
 // step(context, dt, input, channels, root) is noexcept, allocates nothing after the context is sized
@@ -50,9 +51,10 @@
 // at a bounded rate whatever the command does. It binds only where the filter's own rate limits exceed applied_rate
 // ranges per second on an axis (a library with a small sample range there). step_report::status stays the input's
 // (clamped when it was outside the hull).
-// Foot lock (options.foot_lock, off by default): after the pose is written, the stance feet are held where they
-// landed with two-bone IK (runtime/foot_lock.hpp); the legs' hip, knee and ankle channels are rewritten in the same
-// buffer and step_report::foot_lock says what was done. The lock state lives in the context (fixed size, no heap);
+// Foot lock (options.foot_lock, off by default; only in foot_locked_controller, the controller whose third argument is
+// loco::foot_lock<Scalar>: this header includes none of its code): after the pose is written, the stance feet are held
+// where they landed with two-bone IK (runtime/foot_lock.hpp); the legs' hip, knee and ankle channels are rewritten in
+// the same buffer and step_report::foot_lock says what was done. The lock state lives in the context (fixed size, no heap);
 // the step stays noexcept and allocation-free. The library must carry its skeleton hierarchy and two-bone legs:
 // controller::create() reports why not; the constructor then leaves the lock off (foot_lock_enabled() false).
 #ifndef LOCO_RUNTIME_CONTROLLER_HPP
@@ -64,7 +66,7 @@
 #include <loco/core/strict_fp.hpp>
 #include <loco/runtime/blend.hpp>
 #include <loco/runtime/control_space.hpp>
-#include <loco/runtime/foot_lock.hpp>
+#include <loco/runtime/foot_lock_types.hpp>
 #include <loco/runtime/input_filter.hpp>
 #include <loco/runtime/motion_library.hpp>
 #include <loco/runtime/root_motion.hpp>
@@ -75,6 +77,7 @@
 #include <cmath>
 #include <cstddef>
 #include <string>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -159,7 +162,7 @@ public:
     const Scalar* blended() const noexcept { return eval(); }
 
 private:
-    template <class S, class K>
+    template <class S, class K, class L>
     friend class controller;
 
     Scalar* eval() noexcept { return m_data; }
@@ -218,13 +221,24 @@ public:
     }
 };
 
-template <class Scalar, class Skeleton = dynamic_skeleton>
+template <class Scalar>
+class foot_lock;  // runtime/foot_lock.hpp
+
+namespace detail {
+struct no_foot_lock {};  // the member a controller without a foot lock holds in its place
+}  // namespace detail
+
+// FootLock: void (no foot lock compiled in: this header alone, no IK or lane-vector code) or loco::foot_lock<Scalar>
+// (include runtime/foot_lock.hpp; foot_locked_controller below names it).
+template <class Scalar, class Skeleton = dynamic_skeleton, class FootLock = void>
 class controller {
     static_assert(check_skeleton_policy<Skeleton>(), "controller: Skeleton is not a skeleton policy");
 
 public:
     using scalar = Scalar;
     using context = controller_context<Scalar, Skeleton>;
+    // Whether this controller type can run the foot lock (options.foot_lock.enabled then turns it on).
+    static constexpr bool has_foot_lock = !std::is_void_v<FootLock>;
 
     // Keeps references: `lib` and `space` (built from `lib`) must outlive the controller. With opt.foot_lock.enabled and
     // a library the foot lock cannot work with, the lock stays off (foot_lock_enabled() is false, foot_lock_error()
@@ -261,12 +275,16 @@ public:
             }
         }
         if (opt.foot_lock.enabled) {
-            auto fl = loco::foot_lock<Scalar>::create(lib, opt.foot_lock);
-            if (fl) {
-                m_foot_lock = std::move(fl).value();
-                m_foot_lock_on = true;
+            if constexpr (has_foot_lock) {
+                auto fl = FootLock::create(lib, opt.foot_lock);
+                if (fl) {
+                    m_foot_lock = std::move(fl).value();
+                    m_foot_lock_on = true;
+                } else {
+                    m_foot_lock_error = fl.err().to_string();
+                }
             } else {
-                m_foot_lock_error = fl.err().to_string();
+                m_foot_lock_error = no_foot_lock_error();
             }
         }
     }
@@ -276,15 +294,25 @@ public:
     static result<controller> create(const motion_library<Scalar>& lib, const control_space<Scalar>& space,
                                      const controller_options<Scalar>& opt = {}, Skeleton skel = Skeleton{}) {
         if (!opt.foot_lock.enabled) return controller(lib, space, opt, skel);
-        auto fl = loco::foot_lock<Scalar>::create(lib, opt.foot_lock);
-        if (!fl) return fl.err();
-        controller_options<Scalar> without = opt;
-        without.foot_lock.enabled = false;
-        controller c(lib, space, without, skel);
-        c.m_options.foot_lock.enabled = true;
-        c.m_foot_lock = std::move(fl).value();
-        c.m_foot_lock_on = true;
-        return c;
+        if constexpr (has_foot_lock) {
+            auto fl = FootLock::create(lib, opt.foot_lock);
+            if (!fl) return fl.err();
+            controller_options<Scalar> without = opt;
+            without.foot_lock.enabled = false;
+            controller c(lib, space, without, skel);
+            c.m_options.foot_lock.enabled = true;
+            c.m_foot_lock = std::move(fl).value();
+            c.m_foot_lock_on = true;
+            return c;
+        } else {
+            return make_error(error_code::unsupported, no_foot_lock_error());
+        }
+    }
+
+    // The reason a controller without a foot lock gives for options.foot_lock.enabled.
+    static std::string no_foot_lock_error() {
+        return "controller: options.foot_lock.enabled, but this controller type has no foot lock (use "
+               "loco::foot_locked_controller from <loco/runtime/foot_lock.hpp>)";
     }
 
     // Whether step() applies the foot lock (options().foot_lock.enabled and the lock could be set up).
@@ -427,11 +455,13 @@ private:
             // channels[map[j]] = out[root_residual_channels + j] for every joint column j (map = joint_dof_map).
             for (const channel_run& r : m_runs)
                 std::copy_n(out + root_residual_channels + r.from, r.count, channels + r.to);
-            if (m_foot_lock_on)  // the report written in place (foot_lock::apply(rep, ...): a copy would stall)
-                m_foot_lock.apply(rep.foot_lock, ctx.m_foot_lock, b, u, dt, root, span<Scalar>(channels, m_lib->dof_count()));
+            if constexpr (has_foot_lock) {
+                if (m_foot_lock_on)  // the report written in place (foot_lock::apply(rep, ...): a copy would stall)
+                    m_foot_lock.apply(rep.foot_lock, ctx.m_foot_lock, b, u, dt, root, span<Scalar>(channels, m_lib->dof_count()));
+            }
             if (m_options.fill_root_channels) write_root_channels(root, span<Scalar>(channels, m_lib->dof_count()));
-        } else if (m_foot_lock_on) {
-            m_foot_lock.skip(ctx.m_foot_lock, b, u, dt);
+        } else if constexpr (has_foot_lock) {
+            if (m_foot_lock_on) m_foot_lock.skip(ctx.m_foot_lock, b, u, dt);
         }
         return rep;
     }
@@ -568,10 +598,14 @@ private:
     bool m_rate_limited = false;
     std::vector<char> m_is_standing;  // per sample: a standing sample (velocities (0, 0, 0))
     bool m_has_standing = false;
-    loco::foot_lock<Scalar> m_foot_lock;  // immutable once built; refers to *m_lib
+    std::conditional_t<has_foot_lock, FootLock, detail::no_foot_lock> m_foot_lock{};  // immutable once built; refers to *m_lib
     bool m_foot_lock_on = false;
     std::string m_foot_lock_error;
 };
+
+// A controller that can run the foot lock (options.foot_lock.enabled turns it on). Needs runtime/foot_lock.hpp.
+template <class Scalar, class Skeleton = dynamic_skeleton>
+using foot_locked_controller = controller<Scalar, Skeleton, foot_lock<Scalar>>;
 
 }  // namespace loco
 

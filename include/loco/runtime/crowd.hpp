@@ -48,10 +48,11 @@ inline agent_range partition(std::size_t n, std::size_t part, std::size_t parts,
     return {edge(part), edge(part + 1)};
 }
 
-template <class Scalar, class Skeleton = dynamic_skeleton>
+// FootLock as in controller: void, or loco::foot_lock<Scalar> for a crowd of foot_locked_controller.
+template <class Scalar, class Skeleton = dynamic_skeleton, class FootLock = void>
 class alignas(64) crowd {
 public:
-    using controller_type = controller<Scalar, Skeleton>;
+    using controller_type = controller<Scalar, Skeleton, FootLock>;
     using context_type = controller_context<Scalar, Skeleton>;
 
     explicit crowd(const controller_type& c) noexcept : m_ctrl(&c) {}

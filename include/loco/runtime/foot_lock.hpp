@@ -4,7 +4,8 @@
 // allocates nothing and is deterministic. It runs AFTER the controller's step, on the pose the step wrote into the
 // caller's buffer, and rewrites the hip, knee and ankle rotation channels of both legs in that same buffer.
 //
-// INTEGRATION. Usually through the controller: controller_options::foot_lock.enabled = true (controller::create
+// INTEGRATION. Usually through the controller: loco::foot_locked_controller<Scalar> (runtime/controller.hpp) with
+// controller_options::foot_lock.enabled = true (controller::create
 // reports a library the lock cannot work with); the controller then owns the foot lock, the context its state, and
 // step() applies it (step_report::foot_lock). Run by hand (the same bits; for a pipeline that edits the pose in
 // between):
@@ -88,6 +89,7 @@
 #include <loco/core/scalar_traits.hpp>
 #include <loco/core/span.hpp>
 #include <loco/runtime/blend.hpp>
+#include <loco/runtime/foot_lock_types.hpp>
 #include <loco/runtime/detail/foot_lock_fast.hpp>
 #include <loco/runtime/detail/foot_lock_ik.hpp>
 #include <loco/runtime/motion_library.hpp>
@@ -109,85 +111,6 @@
 #include <vector>
 
 namespace loco {
-
-template <class Scalar>
-struct foot_lock_options {
-    bool enabled = false;                      // controller_options::foot_lock: on or off (foot_lock::create ignores it)
-    Scalar contact_threshold = Scalar(0.5);    // blended stance indicator at or above this: stance, in (0, 1]
-    Scalar release_time = Scalar(0.15);        // s, fade-out of the correction after lift-off or a release
-    Scalar max_correction = Scalar(0.15);      // m, horizontal correction beyond which the lock is released
-    Scalar max_reach = Scalar(0.995);          // fraction of thigh + shin length the ankle target may be from the hip
-    Scalar support_hysteresis = Scalar(0.004); // m, the other point must be this much lower to become the support
-    // m, depth of the sole below the toe joint's centre (the ball of the foot; anatomically about 2 cm). Sets the
-    // heel point's height; used only when the foot lock is created (heel_proxy_offset).
-    Scalar sole_depth = Scalar(0.02);
-    // Swing clearance (the lift): m, how high above its last stance level a swinging toe joint is held while it moves
-    // fast; 0 turns the lift off. The lift raises the whole foot (its world orientation kept) by
-    // w (swing_clearance - h) when the animated toe is h < swing_clearance above that level, w = smoothstep of the
-    // toe's horizontal speed from swing_speed to 2 swing_speed: a toe rolling off or landing (slow) is left alone.
-    Scalar swing_clearance = Scalar(0.035);
-    Scalar swing_speed = Scalar(1);            // m/s, where the lift starts to act (full at twice this speed)
-    // m, how far the lock may raise a locked foot whose anchor is out of reach (the ankle target moved straight up
-    // onto the reach sphere, the foot held over its anchor); a foot that would need more is released (reach).
-    Scalar max_raise = Scalar(0.06);
-    // Fraction of thigh + shin the ankle target may be from the hip horizontally for the raise to hold the foot;
-    // farther, the lock is released (a raised foot far behind the hip would overstretch the stride).
-    Scalar raise_reach = Scalar(0.53);
-};
-
-enum class foot_lock_mode : std::uint8_t {
-    free,       // no correction: the animated leg is left untouched
-    locked,     // stance: the support point is held at its anchor
-    releasing,  // the last correction fades out
-};
-
-inline const char* to_string(foot_lock_mode m) noexcept {
-    return m == foot_lock_mode::free ? "free" : (m == foot_lock_mode::locked ? "locked" : "releasing");
-}
-
-// Why a lock ended early (or none).
-enum class foot_lock_release : std::uint8_t { none, stance_end, max_correction, reach };
-
-template <class Scalar>
-struct foot_lock_foot {
-    foot_lock_mode mode = foot_lock_mode::free;
-    bool stance = false;       // blended stance indicator of the last frame
-    bool blocked = false;      // released early during this stance: no new lock before the next one
-    bool toe_support = false;  // the support point is the toe joint (else the heel point)
-    Scalar anchor[3] = {0, 0, 0};   // world position of the support point while locked, m
-    Scalar offset[3] = {0, 0, 0};   // correction d at the release (world x, y, z), m: what fades out
-    Scalar applied[3] = {0, 0, 0};  // correction applied at the last frame by the lock and its fade (no swing lift), m
-    Scalar fade = 0;                // 1 while locked, smoothstep down to 0 while releasing
-    Scalar release_elapsed = 0;     // s since the release
-    foot_lock_release last_release = foot_lock_release::none;
-    bool floor_valid = false;       // `floor` holds the toe joint's level of a stance
-    bool toe_valid = false;         // `toe` holds the animated toe of the previous frame
-    Scalar floor = 0;               // world z of the toe joint in the last stance (its lowest while locked), m
-    Scalar hold_elapsed = 0;        // s the lock has held the toe since its stance ended
-    Scalar settle = 0;              // vertical correction (<= 0) of the lock during its stance (the settle), m
-    Scalar settle_elapsed = 0;      // s since the settle began to fade (the stance ended)
-    bool raised = false;            // released early while raised: the rise is kept until the stance ends
-    Scalar toe[2] = {0, 0};         // animated toe joint (world x, y) of the previous frame, m
-};
-
-// Per-agent state: fixed size, trivially copyable; reset() when the walker is teleported.
-template <class Scalar>
-struct foot_lock_state {
-    std::array<foot_lock_foot<Scalar>, 2> feet{};  // [0] left, [1] right
-    bool started = false;
-    void reset() noexcept { *this = foot_lock_state{}; }
-};
-
-template <class Scalar>
-struct foot_lock_report {
-    std::array<foot_lock_mode, 2> mode{{foot_lock_mode::free, foot_lock_mode::free}};
-    std::array<bool, 2> stance{{false, false}};
-    std::array<Scalar, 2> correction{{0, 0}};  // |applied horizontal correction|, m
-    std::array<Scalar, 2> lift{{0, 0}};        // swing clearance lift applied (vertical, m)
-    std::array<foot_lock_release, 2> released{{foot_lock_release::none, foot_lock_release::none}};  // this frame
-    bool applied = false;                      // false: nothing was done (bad input)
-    bool paired = false;                       // this frame's IK ran both legs side by side (the fast path's lanes)
-};
 
 // Blended stance indicator of foot `foot` (0 left, 1 right) at phase phi: sum_i w_i [phi in stance_i], in [0, 1].
 template <class Scalar>
