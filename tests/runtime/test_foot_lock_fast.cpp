@@ -19,7 +19,10 @@
 #include <doctest/doctest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <limits>
 #include <memory>
 #include <string>
@@ -320,5 +323,131 @@ TEST_CASE_TEMPLATE("foot lock: the fast path agrees with the scalar reference ov
         check_paths(r, "Bandai");
         CHECK_FALSE(loco::detail::foot_lock_access::paired(*fx.lock));
         CHECK(r.paired == 0);
+    }
+}
+
+namespace {
+
+// The swing's progress and the lift's height of both feet at phase u, on the reference's path and on the fast path's
+// (its cache in `cached`, kept across calls): the same bits, or `what` fails.
+template <class Scalar>
+void check_swing_same(const loco::foot_lock<Scalar>& fl, loco::foot_lock_state<Scalar>& cached,
+                      const loco::blend_weights<Scalar>& b, Scalar u, int& swinging, const char* what) {
+    for (int foot = 0; foot < 2; ++foot) {
+        Scalar ref[4], fast[4];
+        const bool r = loco::detail::foot_lock_access::swing<Scalar>(fl, nullptr, b, foot, u, ref);
+        const bool f = loco::detail::foot_lock_access::swing<Scalar>(fl, &cached, b, foot, u, fast);
+        swinging += r ? 1 : 0;
+        const bool same = r == f && std::memcmp(ref, fast, sizeof ref) == 0;
+        if (!same)
+            FAIL_CHECK(what << ", foot " << foot << ", u " << u << ": reference " << r << " (" << ref[0] << ", " << ref[1]
+                            << ", " << ref[2] << ", " << ref[3] << "), fast " << f << " (" << fast[0] << ", " << fast[1]
+                            << ", " << fast[2] << ", " << fast[3] << ")");
+    }
+}
+
+}  // namespace
+
+TEST_CASE_TEMPLATE("foot lock: the fast path's cached swing structure gives the reference's swing, bit for bit", Scalar,
+                   float, double) {
+    loco_test::quality_fixture<Scalar> fx;
+    const loco::foot_lock<Scalar>& fl = *fx.lock;
+    const std::size_t samples = fx.lib.sample_count();
+    std::size_t steady = 0;
+    for (std::size_t i = 0; i < samples; ++i) steady += loco::steady_sample(fx.lib.sample(i)) ? 1 : 0;
+    MESSAGE("synthetic library: " << samples << " samples, " << steady << " standing");
+    int swinging = 0, refills = 0;
+    // A controller walk that speeds up, turns, side-steps and stands: the blend's samples change now and then, the
+    // cache is kept in between (as a controller context keeps it).
+    {
+        loco::controller_context<Scalar> ctx;
+        REQUIRE(fx.ctrl->resize(ctx));
+        std::vector<Scalar> ch(fx.lib.dof_count());
+        loco::root_transform<Scalar> root;
+        loco::foot_lock_state<Scalar> cached;
+        std::uint64_t owner = 0;
+        int count = -1, s0 = -1, s1 = -1, s2 = -1, s3 = -1;
+        const int frames = 60 * 120;
+        for (int i = 0; i < frames; ++i) {
+            const double t = i / 60.0;
+            double v = 0.8 + 0.7 * std::sin(0.21 * t) + 0.2 * std::sin(1.3 * t);
+            if (std::sin(0.3 * t) > 0.8) v = 0;
+            const std::array<Scalar, 3> in{{Scalar(v), Scalar(0.5 * std::sin(0.13 * t)), Scalar(0.15 * std::sin(0.31 * t))}};
+            const auto rep = fx.ctrl->step(ctx, Scalar(1) / Scalar(60), in, loco::span<Scalar>(ch), root);
+            check_swing_same(fl, cached, rep.blend, rep.phase, swinging, "walk");
+            const auto& c = cached.swing;
+            if (c.owner != owner || c.count != count || c.samples[0] != s0 || c.samples[1] != s1 || c.samples[2] != s2 ||
+                c.samples[3] != s3)
+                ++refills;
+            owner = c.owner;
+            count = c.count;
+            s0 = c.samples[0];
+            s1 = c.samples[1];
+            s2 = c.samples[2];
+            s3 = c.samples[3];
+        }
+        MESSAGE("walk: " << frames << " frames, " << refills << " cache refills, " << swinging << " foot-frames in swing");
+        CHECK(refills > 10);            // the blend's samples change, and the cache follows them
+        CHECK(refills * 4 < frames);    // and it is kept in between
+        CHECK(swinging > frames / 2);   // the comparison is not vacuous
+    }
+    // Random blends of the library's samples (invalid and repeated ones, zero and negative weights, one to four
+    // samples), each at random phases and at its own contact boundaries, the cache kept from blend to blend.
+    {
+        std::uint64_t seed = 0x9e3779b97f4a7c15ull;
+        const auto next = [&seed]() {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            return seed;
+        };
+        const auto unit = [&next]() { return static_cast<double>(next() >> 11) / 9007199254740992.0; };
+        loco::foot_lock_state<Scalar> cached;
+        int random_swinging = 0;
+        for (int trial = 0; trial < 4000; ++trial) {
+            loco::blend_weights<Scalar> b;
+            b.count = 1 + static_cast<int>(next() % 4);
+            for (int k = 0; k < b.count; ++k) {
+                const auto q = static_cast<std::size_t>(k);
+                const std::uint64_t r = next() % 20;
+                b.samples[q] = r == 0 ? -1 : (r == 1 ? static_cast<int>(samples) : static_cast<int>(next() % samples));
+                const std::uint64_t w = next() % 10;
+                b.weights[q] = w == 0 ? Scalar(0) : (w == 1 ? Scalar(-0.05) : Scalar(unit()));
+            }
+            for (int rep = 0; rep < 6; ++rep) {
+                Scalar u = Scalar(unit());
+                if (rep >= 3 && b.samples[0] >= 0 && static_cast<std::size_t>(b.samples[0]) < samples) {
+                    const auto& contacts = fx.lib.sample(static_cast<std::size_t>(b.samples[0])).contacts[rep % 2];
+                    if (!contacts.empty()) u = rep == 3 ? contacts.front().start : contacts.front().end;
+                }
+                check_swing_same(fl, cached, b, u, random_swinging, "random blend");
+                // The weights change while the samples stay: the cache is kept.
+                for (int k = 0; k < b.count; ++k)
+                    if (b.weights[static_cast<std::size_t>(k)] > Scalar(0))
+                        b.weights[static_cast<std::size_t>(k)] = Scalar(0.001) + Scalar(unit());
+            }
+        }
+        MESSAGE("random blends: " << random_swinging << " foot-frames in swing");
+        CHECK(random_swinging > 4000);
+    }
+    // A state carried over to another foot lock (another create(), here with a contact threshold of its own) is
+    // refilled for it.
+    {
+        loco::foot_lock_options<Scalar> fo;
+        fo.contact_threshold = Scalar(0.3);
+        auto other = loco::foot_lock<Scalar>::create(fx.lib, fo);
+        REQUIRE(other.ok());
+        loco::foot_lock_state<Scalar> cached;
+        loco::blend_weights<Scalar> b;
+        b.count = 2;
+        b.samples[0] = 0;
+        b.samples[1] = static_cast<int>(samples / 2);
+        b.weights[0] = Scalar(0.6);
+        b.weights[1] = Scalar(0.4);
+        int n = 0;
+        check_swing_same(fl, cached, b, Scalar(0.3), n, "first foot lock");
+        const std::uint64_t first = cached.swing.owner;
+        check_swing_same(other.value(), cached, b, Scalar(0.3), n, "second foot lock");
+        CHECK(cached.swing.owner != first);
     }
 }

@@ -90,6 +90,7 @@
 #include <loco/runtime/blend.hpp>
 #include <loco/runtime/detail/foot_lock_fast.hpp>
 #include <loco/runtime/detail/foot_lock_ik.hpp>
+#include <loco/runtime/detail/foot_lock_swing.hpp>
 #include <loco/runtime/motion_library.hpp>
 #include <loco/runtime/root_motion.hpp>
 #include <loco/skeleton/kinematics.hpp>
@@ -175,6 +176,9 @@ template <class Scalar>
 struct foot_lock_state {
     std::array<foot_lock_foot<Scalar>, 2> feet{};  // [0] left, [1] right
     bool started = false;
+    // The fast path's copy of what the current blend's samples say about the swings (the contact boundaries, which
+    // samples step): refilled when the blend's samples change; the reference path does not read it.
+    detail::foot_lock_swing_cache<Scalar> swing{};
     void reset() noexcept { *this = foot_lock_state{}; }
 };
 
@@ -515,22 +519,37 @@ private:
             active[si] = 1;
         }
         if (!active[0] && !active[1]) return;
-        // The progress lift's height (m) of the active swinging feet (swing_lift), else 0: a bump b in [0, 1] over the
-        // swing, scaled down where the blend's stepping samples weigh little (their steps are small), times the
-        // swing's height (swing_height: swing_clearance, or more where steady samples shrink the steps).
-        Scalar swing[2] = {Scalar(0), Scalar(0)};
+        // The progress lift of the active swinging feet (swing_lift): its height H (swing_height: swing_clearance, or
+        // more where steady samples shrink the steps) now, and its bump H b when swing_lift asks for it (a toe at or
+        // above H needs none), b in [0, 1] over the swing, scaled down where the blend's stepping samples weigh little
+        // (their steps are small); 0 for the other feet.
+        Scalar height[2] = {Scalar(0), Scalar(0)};
+        bool swings[2] = {false, false};
         stepping_set sp;
         for (std::size_t si = 0; si < 2; ++si) {
-            Scalar done = 0, left = 0;
             if (!(active[si] && !stance_now[si] && lift_on() && st.feet[si].floor_valid)) continue;
-            if (sp.count < 0) sp = stepping(b);
-            if (swing_progress(b, sp, static_cast<int>(si), phase, done, left)) {
-                const Scalar w = sp.weight;
-                swing[si] = detail::smoothstep01(done / detail::swing_ramp<Scalar>) *
-                            detail::smoothstep01(left / detail::swing_ramp<Scalar>) *
-                            detail::smoothstep01(w / detail::swing_full_weight<Scalar>) * swing_height(sp, static_cast<int>(si), phase);
+            if (sp.count < 0) {
+                if constexpr (Path == path_t::reference)
+                    sp = stepping(b);
+                else
+                    sp = cached_stepping(st.swing, b);
             }
+            swings[si] = true;
+            height[si] = swing_height(sp, static_cast<int>(si), phase);
         }
+        const auto bump = [&](std::size_t si) -> Scalar {
+            if (!swings[si]) return Scalar(0);
+            const int foot = static_cast<int>(si);
+            Scalar done = 0, left = 0;
+            bool swinging;
+            if constexpr (Path == path_t::reference)
+                swinging = swing_progress(b, sp, foot, phase, done, left);
+            else
+                swinging = cached_swing_progress(st.swing, b, sp, foot, phase, done, left);
+            if (!swinging) return Scalar(0);
+            return detail::smoothstep01(done / detail::swing_ramp<Scalar>) * detail::smoothstep01(left / detail::swing_ramp<Scalar>) *
+                   detail::smoothstep01(sp.weight / detail::swing_full_weight<Scalar>) * height[si];
+        };
         Scalar reach[2] = {0, 0}, d[2][3] = {{0, 0, 0}, {0, 0, 0}};
         int solve[2] = {0, 0};  // the legs that end the frame locked, fading or lifted
 #if defined(LOCO_LANE_VECTORS)
@@ -545,7 +564,7 @@ private:
                 thigh = len[si].l1;
                 shin = len[si].l2;
             };
-            if (!lock_legs(st, lf[0].p, lf[1].p, active, dt, swing, rep, reach, d, solve, lengths)) return;
+            if (!lock_legs(st, lf[0].p, lf[1].p, active, dt, height, bump, rep, reach, d, solve, lengths)) return;
             rep.paired = m_fast.template solve<Path == path_t::paired_fallback>(lf, bt, pf, paired, solve, d, reach, len, ch);
             return;
         }
@@ -557,16 +576,17 @@ private:
             thigh = L.fixed_lengths ? L.thigh : std::sqrt((p.knee - p.hip).squaredNorm());
             shin = L.fixed_lengths ? L.shin : std::sqrt((p.ankle - p.knee).squaredNorm());
         };
-        if (!lock_legs(st, fr.p[0], fr.p[1], active, dt, swing, rep, reach, d, solve, lengths)) return;
+        if (!lock_legs(st, fr.p[0], fr.p[1], active, dt, height, bump, rep, reach, d, solve, lengths)) return;
         reference_solve(fr, solve, d, reach, ch);
     }
 
     // The lock state machine of the active legs (update_state) from their animated points p0 (left), p1 (right): the
     // corrections d and the reach of their ankle targets (max_reach x (thigh + shin), the bone lengths from
     // lengths(si, points, thigh, shin)); solve: the legs that end the frame locked or fading. Returns whether any does.
-    template <class Lengths>
+    // height, bump(si): the progress lift's height and bump of leg si (run_legs).
+    template <class Bump, class Lengths>
     EIGEN_ALWAYS_INLINE bool lock_legs(foot_lock_state<Scalar>& st, const leg_points& p0, const leg_points& p1,
-                                       const int (&active)[2], Scalar dt, const Scalar (&swing)[2],
+                                       const int (&active)[2], Scalar dt, const Scalar (&height)[2], const Bump& bump,
                                        foot_lock_report<Scalar>& rep,
                                        Scalar (&reach)[2], Scalar (&d)[2][3], int (&solve)[2],
                                        const Lengths& lengths) const noexcept {
@@ -577,7 +597,7 @@ private:
             Scalar thigh = 0, shin = 0;
             lengths(si, p, thigh, shin);
             reach[si] = m_options.max_reach * (thigh + shin);
-            if (!update_state(st.feet[si], p, reach[si], dt, swing[si], rep, si, d[si])) continue;
+            if (!update_state(st.feet[si], p, reach[si], dt, height[si], [&]() { return bump(si); }, rep, si, d[si])) continue;
             solve[si] = 1;
             any_solve = true;
         }
@@ -643,8 +663,10 @@ private:
     // ---- The lock state machine -----------------------------------------------------------------------------------
     // The lock state machine of one active foot (header comment: lock, release), from the animated leg's points.
     // Writes the horizontal correction to apply into d; returns false when the foot ends the frame free.
+    // height, bump(): the progress lift's height and bump of this foot (swing_lift).
+    template <class Bump>
     EIGEN_ALWAYS_INLINE bool update_state(foot_lock_foot<Scalar>& f, const leg_points& p, Scalar reach, Scalar dt,
-                                          Scalar swing, foot_lock_report<Scalar>& rep, std::size_t si,
+                                          Scalar height, const Bump& bump, foot_lock_report<Scalar>& rep, std::size_t si,
                                           Scalar* d) const noexcept {
         const bool stance = rep.stance[si];
         const Scalar sole = m_options.sole_depth;
@@ -741,7 +763,7 @@ private:
         f.applied[0] = d[0];
         f.applied[1] = d[1];
         f.applied[2] = d[2];
-        if (!stance && lift_on() && f.floor_valid) d[2] += swing_lift(f, p, d, dt, swing);
+        if (!stance && lift_on() && f.floor_valid) d[2] += swing_lift(f, p, d, dt, height, bump);
         f.toe[0] = p.toe.x() + d[0];
         f.toe[1] = p.toe.y() + d[1];
         f.toe_valid = true;
@@ -759,12 +781,11 @@ private:
     // indicator is a step function of u whose steps are the contact boundaries of the blend's samples (at most
     // swing_points of them are used); the swing is the run of steps below the threshold that holds u, by the same
     // test as stance_now (blended_stance).
-    static constexpr int swing_points = 16;
-    // The blend's stepping samples (not steady_sample), in blend order: their contacts and weights, and the sum of
+    static constexpr int swing_points = detail::swing_points;
+    // The blend's stepping samples (not steady_sample), in blend order: their indices and weights, and the sum of
     // those weights (the stepping weight), added in the order gait_stance adds them. count < 0: not yet taken.
     struct stepping_set {
         int count = -1;
-        const std::vector<phase_interval<Scalar>>* contacts[4][2] = {};
         int sample[4] = {-1, -1, -1, -1};
         Scalar w[4] = {0, 0, 0, 0};
         Scalar weight = 0;
@@ -777,10 +798,7 @@ private:
             const int sample = b.samples[k];
             if (sample < 0 || static_cast<std::size_t>(sample) >= m_lib->sample_count() || m_steady[static_cast<std::size_t>(sample)])
                 continue;
-            const sample_info<Scalar>& m = m_lib->sample(static_cast<std::size_t>(sample));
             const auto n = static_cast<std::size_t>(sp.count++);
-            sp.contacts[n][0] = &m.contacts[0];
-            sp.contacts[n][1] = &m.contacts[1];
             sp.sample[n] = sample;
             sp.w[n] = b.weights[k];
             sp.weight += b.weights[k];
@@ -792,7 +810,7 @@ private:
         Scalar s = 0;
         for (int j = 0; j < sp.count; ++j) {
             const auto k = static_cast<std::size_t>(j);
-            for (const auto& iv : *sp.contacts[k][fi])
+            for (const auto& iv : m_lib->sample(static_cast<std::size_t>(sp.sample[k])).contacts[fi])
                 if (iv.contains(phi)) {
                     s += sp.w[k];
                     break;
@@ -803,23 +821,8 @@ private:
     bool swing_progress(const blend_weights<Scalar>& b, const stepping_set& sp, int foot, Scalar u, Scalar& done,
                         Scalar& left) const noexcept {
         Scalar pt[swing_points];
-        int n = 0;
         const std::size_t fi = foot == 0 ? 0 : 1;
-        for (int i = 0; i < b.count && i < 4; ++i) {
-            const auto k = static_cast<std::size_t>(i);
-            const int sample = b.samples[k];
-            if (!(b.weights[k] > Scalar(0)) || sample < 0 || static_cast<std::size_t>(sample) >= m_lib->sample_count()) continue;
-            for (const auto& iv : m_lib->sample(static_cast<std::size_t>(sample)).contacts[fi])
-                for (const Scalar x : {iv.start, iv.end}) {
-                    // Sorted insertion without duplicates.
-                    int j = 0;
-                    while (j < n && pt[j] < x) ++j;
-                    if (n == swing_points || (j < n && pt[j] == x)) continue;
-                    for (int q = n; q > j; --q) pt[q] = pt[q - 1];
-                    pt[j] = x;
-                    ++n;
-                }
-        }
+        const int n = contact_boundaries(b, fi, pt);
         if (n == 0) return false;
         const auto on = [&](int k) { return stepping_stance(sp, fi, pt[(k % n + n) % n]); };
         int j = n - 1;  // the step that holds u: [pt[j], pt[j + 1]), circularly
@@ -836,6 +839,123 @@ private:
         left = wrap(pt[end] - u);
         return true;
     }
+    // The contact boundaries of foot fi over the blend's samples with a positive weight: their interval starts and
+    // ends, sorted, without duplicates, the first swing_points of them in blend order. Returns how many.
+    int contact_boundaries(const blend_weights<Scalar>& b, std::size_t fi, Scalar (&pt)[swing_points]) const noexcept {
+        int n = 0;
+        for (int i = 0; i < b.count && i < 4; ++i) {
+            const auto k = static_cast<std::size_t>(i);
+            const int sample = b.samples[k];
+            if (!(b.weights[k] > Scalar(0)) || sample < 0 || static_cast<std::size_t>(sample) >= m_lib->sample_count()) continue;
+            for (const auto& iv : m_lib->sample(static_cast<std::size_t>(sample)).contacts[fi])
+                for (const Scalar x : {iv.start, iv.end}) {
+                    // Sorted insertion without duplicates.
+                    int j = 0;
+                    while (j < n && pt[j] < x) ++j;
+                    if (n == swing_points || (j < n && pt[j] == x)) continue;
+                    for (int q = n; q > j; --q) pt[q] = pt[q - 1];
+                    pt[j] = x;
+                    ++n;
+                }
+        }
+        return n;
+    }
+
+    // ---- The fast path's stepping() and swing_progress() ---------------------------------------------------------
+    // The same results from the blend's structure kept in the agent's state (detail::foot_lock_swing_cache), which is
+    // refilled first when it does not hold this blend's samples: the weights, added in the same order, and per
+    // boundary the stepping samples in stance there.
+    using swing_cache = detail::foot_lock_swing_cache<Scalar>;
+    stepping_set cached_stepping(swing_cache& c, const blend_weights<Scalar>& b) const noexcept {
+        if (!c.holds(m_serial, b)) fill_swing_cache(c, b);
+        stepping_set sp;
+        sp.count = c.steps;
+        for (int j = 0; j < c.steps; ++j) {
+            const auto k = static_cast<std::size_t>(j);
+            const auto slot = static_cast<std::size_t>(c.step_slot[k]);
+            sp.sample[k] = b.samples[slot];
+            sp.w[k] = b.weights[slot];
+            sp.weight += b.weights[slot];
+        }
+        return sp;
+    }
+    // swing_progress from the cache that cached_stepping(c, b) has just checked, sp its stepping set. The stance test
+    // once per distinct set of stepping samples in stance at a boundary (their weights added in stepping_stance's
+    // order; a weight not in the set adds +0, which leaves the sum as it is, the sums starting at +0), the steps as
+    // bit masks over the boundaries, and the step that holds u found from the previous frame's (c.hint).
+    bool cached_swing_progress(swing_cache& c, const blend_weights<Scalar>& b, const stepping_set& sp, int foot,
+                               Scalar u, Scalar& done, Scalar& left) const noexcept {
+        const std::size_t fi = foot == 0 ? 0 : 1;
+        if (!c.ordered) return swing_progress(b, sp, foot, u, done, left);
+        const int n = c.points[fi];
+        if (n == 0) return false;
+        const Scalar* pt = c.at[fi];
+        const bool stands = !(sp.weight >= detail::gait_weight_min<Scalar>);
+        const Scalar need = m_options.contact_threshold * sp.weight;
+        unsigned on = 0;  // bit k: boundary k is in stance
+        for (int i = 0; i < c.kinds[fi]; ++i) {
+            const auto q = static_cast<std::size_t>(i);
+            const unsigned m = c.kind_mask[fi][q];
+            Scalar s = 0;
+            for (std::size_t j = 0; j < 4; ++j) s += ((m >> j) & 1u) ? sp.w[j] : Scalar(0);
+            on |= (stands || s >= need) ? unsigned(c.kind_points[fi][q]) : 0u;
+        }
+        if (on == 0) return false;
+        // The last boundary at or before u (the boundaries are sorted): from the previous frame's.
+        int j = c.hint[fi] < n ? c.hint[fi] : n - 1;
+        if (j >= 0 && !(pt[j] <= u)) {
+            do --j;
+            while (j >= 0 && !(pt[j] <= u));
+        } else {
+            while (j + 1 < n && pt[j + 1] <= u) ++j;
+        }
+        c.hint[fi] = j;
+        if (j < 0) j = n - 1;  // the step that holds u (swing_progress)
+        // The first boundary in stance after j (circularly, j itself last) and the last one before it.
+        const unsigned after = on & ~((2u << j) - 1u), before = on & ((1u << j) - 1u);
+        const int end = detail::lowest_bit(after ? after : on);
+        const int q = detail::highest_bit(before ? before : on);
+        const int start = q + 1 < n ? q + 1 : 0;
+        const auto wrap = [](Scalar x) { return x < Scalar(0) ? x + Scalar(1) : x; };
+        done = wrap(u - pt[start]);
+        left = wrap(pt[end] - u);
+        return true;
+    }
+    void fill_swing_cache(swing_cache& c, const blend_weights<Scalar>& b) const noexcept {
+        c = swing_cache{};
+        c.owner = m_serial;
+        c.count = b.count;
+        for (int i = 0; i < b.count && i < 4; ++i) {
+            const auto k = static_cast<std::size_t>(i);
+            c.samples[k] = b.samples[k];
+            c.positive |= b.weights[k] > Scalar(0) ? 1u << i : 0u;
+            const int sample = b.samples[k];
+            if (sample < 0 || static_cast<std::size_t>(sample) >= m_lib->sample_count() || m_steady[static_cast<std::size_t>(sample)])
+                continue;
+            c.step_slot[static_cast<std::size_t>(c.steps++)] = static_cast<std::uint8_t>(i);
+        }
+        for (std::size_t fi = 0; fi < 2; ++fi) {
+            const int n = contact_boundaries(b, fi, c.at[fi]);
+            c.points[fi] = n;
+            for (int k = 0; k < n; ++k) {
+                const Scalar x = c.at[fi][static_cast<std::size_t>(k)];
+                c.ordered = c.ordered && x == x;
+                unsigned bits = 0;
+                for (int j = 0; j < c.steps; ++j) {
+                    const int sample = b.samples[c.step_slot[static_cast<std::size_t>(j)]];
+                    for (const auto& iv : m_lib->sample(static_cast<std::size_t>(sample)).contacts[fi])
+                        if (iv.contains(x)) {
+                            bits |= 1u << j;
+                            break;
+                        }
+                }
+                int q = 0;
+                while (q < c.kinds[fi] && c.kind_mask[fi][static_cast<std::size_t>(q)] != bits) ++q;
+                if (q == c.kinds[fi]) c.kind_mask[fi][static_cast<std::size_t>(c.kinds[fi]++)] = static_cast<std::uint8_t>(bits);
+                c.kind_points[fi][static_cast<std::size_t>(q)] |= static_cast<std::uint16_t>(1u << k);
+            }
+        }
+    }
     // The swing clearance lift of a swinging foot (foot_lock_options::swing_clearance), m, the larger of two, with h the
     // animated toe joint's height above the stance level and c = swing_clearance:
     //  - by the swing's progress: `bump` - h, bump = H b, b = smoothstep(done / r) smoothstep(left / r) times the
@@ -846,11 +966,15 @@ private:
     //  - by the toe's speed, while h < c: w (c - h), w the smoothstep of its horizontal speed as shown (the animated
     //    toe moved by this frame's horizontal correction d, against the previous frame's) from swing_speed to 2
     //    swing_speed (0 without a previous frame): a fast toe near either end of the swing is kept off the floor.
-    // 0 when h >= max(c, bump); at most max(c, bump).
-    Scalar swing_lift(const foot_lock_foot<Scalar>& f, const leg_points& p, const Scalar* d, Scalar dt,
-                      Scalar bump) const noexcept {
+    // 0 when h >= max(c, bump); at most max(c, bump). bump_of() gives the bump, at most `height` (H; a product of
+    // smoothsteps, each at most 1, times H): it is not asked for when h >= max(c, height).
+    template <class Bump>
+    Scalar swing_lift(const foot_lock_foot<Scalar>& f, const leg_points& p, const Scalar* d, Scalar dt, Scalar height,
+                      const Bump& bump_of) const noexcept {
         const Scalar c = m_options.swing_clearance;
         const Scalar h = p.toe.z() + d[2] - f.floor;
+        if (!(h < (height > c ? height : c))) return Scalar(0);
+        const Scalar bump = bump_of();
         const Scalar most = bump > c ? bump : c;
         if (!(h < most)) return Scalar(0);
         Scalar lift = 0;
@@ -948,6 +1072,7 @@ private:
 
 
     const motion_library<Scalar>* m_lib = nullptr;  // not owned; must outlive the foot lock
+    std::uint64_t m_serial = 0;                      // detail::next_foot_lock_serial() of create()
     foot_lock_options<Scalar> m_options;
     std::size_t m_dofs = 0;
     std::array<leg, 2> m_legs{};
@@ -975,6 +1100,27 @@ struct foot_lock_access {
         else
             fl.apply_path(rep, P, st, b, phase, dt, root, channels);
         return rep;
+    }
+    // Where foot `foot` is in its swing at registered phase u for blend b (foot_lock::swing_progress: done, left) and
+    // the lift's height (swing_height), from the reference's stepping set and swing_progress, or, with `cache`, from
+    // the fast path's (cached_stepping, cached_swing_progress on cache->swing, kept and refilled as apply() does).
+    // out: {done, left, stepping weight, swing height}; returns swing_progress's result.
+    template <class Scalar>
+    static bool swing(const foot_lock<Scalar>& fl, foot_lock_state<Scalar>* cache, const blend_weights<Scalar>& b,
+                      int foot, Scalar u, Scalar (&out)[4]) noexcept {
+        typename foot_lock<Scalar>::stepping_set sp;
+        bool r;
+        out[0] = out[1] = Scalar(0);
+        if (cache) {
+            sp = fl.cached_stepping(cache->swing, b);
+            r = fl.cached_swing_progress(cache->swing, b, sp, foot, u, out[0], out[1]);
+        } else {
+            sp = fl.stepping(b);
+            r = fl.swing_progress(b, sp, foot, u, out[0], out[1]);
+        }
+        out[2] = sp.weight;
+        out[3] = fl.swing_height(sp, foot, u);
+        return r;
     }
     template <class Scalar>
     static bool paired(const foot_lock<Scalar>& fl) noexcept {

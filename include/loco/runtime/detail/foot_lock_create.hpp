@@ -34,6 +34,7 @@ result<foot_lock<Scalar>> foot_lock<Scalar>::create(const motion_library<Scalar>
     const semantic_map m = map ? *map : auto_semantic_map(s);
     foot_lock fl;
     fl.m_lib = &lib;
+    fl.m_serial = detail::next_foot_lock_serial();
     fl.m_options = options;
     fl.m_dofs = lib.dof_count();
     // The chains start at the library's motion root (the pelvis, whose world transform the step writes), not at
