@@ -386,10 +386,10 @@ TEST_CASE_TEMPLATE("foot lock: the fast path's cached swing structure gives the 
             s2 = c.samples[2];
             s3 = c.samples[3];
         }
-        MESSAGE("walk: " << frames << " frames, " << refills << " cache refills, " << swinging << " foot-frames in swing");
+        MESSAGE("walk: " << frames << " frames, " << refills << " cache refills, " << swinging << " foot-frames with a swing");
         CHECK(refills > 10);            // the blend's samples change, and the cache follows them
         CHECK(refills * 4 < frames);    // and it is kept in between
-        CHECK(swinging > frames / 2);   // the comparison is not vacuous
+        CHECK(swinging > frames / 2);   // the comparison is not vacuous: most frames find a swing
     }
     // Random blends of the library's samples (invalid and repeated ones, zero and negative weights, one to four
     // samples), each at random phases and at its own contact boundaries, the cache kept from blend to blend.
@@ -417,7 +417,7 @@ TEST_CASE_TEMPLATE("foot lock: the fast path's cached swing structure gives the 
             for (int rep = 0; rep < 6; ++rep) {
                 Scalar u = Scalar(unit());
                 if (rep >= 3 && b.samples[0] >= 0 && static_cast<std::size_t>(b.samples[0]) < samples) {
-                    const auto& contacts = fx.lib.sample(static_cast<std::size_t>(b.samples[0])).contacts[rep % 2];
+                    const auto& contacts = fx.lib.sample(static_cast<std::size_t>(b.samples[0])).contacts[static_cast<std::size_t>(rep % 2)];
                     if (!contacts.empty()) u = rep == 3 ? contacts.front().start : contacts.front().end;
                 }
                 check_swing_same(fl, cached, b, u, random_swinging, "random blend");
@@ -427,7 +427,7 @@ TEST_CASE_TEMPLATE("foot lock: the fast path's cached swing structure gives the 
                         b.weights[static_cast<std::size_t>(k)] = Scalar(0.001) + Scalar(unit());
             }
         }
-        MESSAGE("random blends: " << random_swinging << " foot-frames in swing");
+        MESSAGE("random blends: " << random_swinging << " foot-frames with a swing");
         CHECK(random_swinging > 4000);
     }
     // A state carried over to another foot lock (another create(), here with a contact threshold of its own) is

@@ -73,7 +73,9 @@
 // (reference_forward, reference_solve: chain forward kinematics with std::sin/std::cos, two_bone_ik, Euler angles
 // with the C library's atan2/asin). Where lane vectors exist (g++ and clang, unless LOCO_NO_LANE_VECTORS:
 // detail/lane_vectors.hpp) apply() runs the fast path of detail/foot_lock_fast.hpp instead (polynomial sin, cos and
-// atan2 in lane batches, both legs side by side), which tests/runtime/test_foot_lock_fast.cpp holds to the reference.
+// atan2 in lane batches, both legs side by side; the swing's progress from the blend's contact boundaries kept in
+// foot_lock_state::swing while the blend holds the same samples, detail/foot_lock_cache.hpp), which
+// tests/runtime/test_foot_lock_fast.cpp holds to the reference.
 // foot_points() is the reference forward kinematics everywhere (the tests and offline/quality.hpp measure the result
 // with it).
 // Units: metres, seconds, radians; positions in loco's world frame (z up). Buffers: `channels` is the caller's frame
@@ -258,7 +260,6 @@ inline Eigen::Vector3d heel_proxy_offset(const skeleton& s, int toe, double sole
     const Eigen::Vector3d toe_world = F * s.offset(toe);  // toe from the ankle, world axes, rest pose
     return F.transpose() * Eigen::Vector3d(0, 0, toe_world.z() - sole_depth);
 }
-
 
 namespace detail {
 // The two Tait-Bryan solutions of R = R_i(a) R_j(b) R_k(c), (a, b, c) and (a + pi, pi - b, c + pi), each moved to
@@ -519,33 +520,24 @@ private:
             active[si] = 1;
         }
         if (!active[0] && !active[1]) return;
-        // The progress lift of the active swinging feet (swing_lift): its height H (swing_height: swing_clearance, or
-        // more where steady samples shrink the steps) now, and its bump H b when swing_lift asks for it (a toe at or
-        // above H needs none), b in [0, 1] over the swing, scaled down where the blend's stepping samples weigh little
-        // (their steps are small); 0 for the other feet.
+        // The progress lift of the active swinging feet (swing_lift): its height H > 0 (swing_height: swing_clearance,
+        // or more where steady samples shrink the steps) now, its bump H b when swing_lift asks for it (a toe at or
+        // above H needs none), b in [0, 1] over the swing, less where the blend's stepping samples weigh little (their
+        // steps are small); 0 for the other feet.
         Scalar height[2] = {Scalar(0), Scalar(0)};
-        bool swings[2] = {false, false};
         stepping_set sp;
         for (std::size_t si = 0; si < 2; ++si) {
             if (!(active[si] && !stance_now[si] && lift_on() && st.feet[si].floor_valid)) continue;
-            if (sp.count < 0) {
-                if constexpr (Path == path_t::reference)
-                    sp = stepping(b);
-                else
-                    sp = cached_stepping(st.swing, b);
-            }
-            swings[si] = true;
+            if (sp.count < 0 && Path == path_t::reference) sp = stepping(b);
+            if (sp.count < 0 && Path != path_t::reference) cached_stepping(st.swing, b, sp);
             height[si] = swing_height(sp, static_cast<int>(si), phase);
         }
         const auto bump = [&](std::size_t si) -> Scalar {
-            if (!swings[si]) return Scalar(0);
+            if (!(height[si] > Scalar(0))) return Scalar(0);
             const int foot = static_cast<int>(si);
             Scalar done = 0, left = 0;
-            bool swinging;
-            if constexpr (Path == path_t::reference)
-                swinging = swing_progress(b, sp, foot, phase, done, left);
-            else
-                swinging = cached_swing_progress(st.swing, b, sp, foot, phase, done, left);
+            const bool swinging = Path == path_t::reference ? swing_progress(b, sp, foot, phase, done, left)
+                                                            : cached_swing_progress(st.swing, b, sp, foot, phase, done, left);
             if (!swinging) return Scalar(0);
             return detail::smoothstep01(done / detail::swing_ramp<Scalar>) * detail::smoothstep01(left / detail::swing_ramp<Scalar>) *
                    detail::smoothstep01(sp.weight / detail::swing_full_weight<Scalar>) * height[si];
@@ -861,101 +853,13 @@ private:
         return n;
     }
 
-    // ---- The fast path's stepping() and swing_progress() ---------------------------------------------------------
-    // The same results from the blend's structure kept in the agent's state (detail::foot_lock_swing_cache), which is
-    // refilled first when it does not hold this blend's samples: the weights, added in the same order, and per
-    // boundary the stepping samples in stance there.
+    // ---- The fast path's stepping() and swing_progress(), from the agent's swing_cache (detail/foot_lock_cache.hpp)
     using swing_cache = detail::foot_lock_swing_cache<Scalar>;
-    stepping_set cached_stepping(swing_cache& c, const blend_weights<Scalar>& b) const noexcept {
-        if (!c.holds(m_serial, b)) fill_swing_cache(c, b);
-        stepping_set sp;
-        sp.count = c.steps;
-        for (int j = 0; j < c.steps; ++j) {
-            const auto k = static_cast<std::size_t>(j);
-            const auto slot = static_cast<std::size_t>(c.step_slot[k]);
-            sp.sample[k] = b.samples[slot];
-            sp.w[k] = b.weights[slot];
-            sp.weight += b.weights[slot];
-        }
-        return sp;
-    }
-    // swing_progress from the cache that cached_stepping(c, b) has just checked, sp its stepping set. The stance test
-    // once per distinct set of stepping samples in stance at a boundary (their weights added in stepping_stance's
-    // order; a weight not in the set adds +0, which leaves the sum as it is, the sums starting at +0), the steps as
-    // bit masks over the boundaries, and the step that holds u found from the previous frame's (c.hint).
+    void cached_stepping(swing_cache& c, const blend_weights<Scalar>& b, stepping_set& sp) const noexcept;
     bool cached_swing_progress(swing_cache& c, const blend_weights<Scalar>& b, const stepping_set& sp, int foot,
-                               Scalar u, Scalar& done, Scalar& left) const noexcept {
-        const std::size_t fi = foot == 0 ? 0 : 1;
-        if (!c.ordered) return swing_progress(b, sp, foot, u, done, left);
-        const int n = c.points[fi];
-        if (n == 0) return false;
-        const Scalar* pt = c.at[fi];
-        const bool stands = !(sp.weight >= detail::gait_weight_min<Scalar>);
-        const Scalar need = m_options.contact_threshold * sp.weight;
-        unsigned on = 0;  // bit k: boundary k is in stance
-        for (int i = 0; i < c.kinds[fi]; ++i) {
-            const auto q = static_cast<std::size_t>(i);
-            const unsigned m = c.kind_mask[fi][q];
-            Scalar s = 0;
-            for (std::size_t j = 0; j < 4; ++j) s += ((m >> j) & 1u) ? sp.w[j] : Scalar(0);
-            on |= (stands || s >= need) ? unsigned(c.kind_points[fi][q]) : 0u;
-        }
-        if (on == 0) return false;
-        // The last boundary at or before u (the boundaries are sorted): from the previous frame's.
-        int j = c.hint[fi] < n ? c.hint[fi] : n - 1;
-        if (j >= 0 && !(pt[j] <= u)) {
-            do --j;
-            while (j >= 0 && !(pt[j] <= u));
-        } else {
-            while (j + 1 < n && pt[j + 1] <= u) ++j;
-        }
-        c.hint[fi] = j;
-        if (j < 0) j = n - 1;  // the step that holds u (swing_progress)
-        // The first boundary in stance after j (circularly, j itself last) and the last one before it.
-        const unsigned after = on & ~((2u << j) - 1u), before = on & ((1u << j) - 1u);
-        const int end = detail::lowest_bit(after ? after : on);
-        const int q = detail::highest_bit(before ? before : on);
-        const int start = q + 1 < n ? q + 1 : 0;
-        const auto wrap = [](Scalar x) { return x < Scalar(0) ? x + Scalar(1) : x; };
-        done = wrap(u - pt[start]);
-        left = wrap(pt[end] - u);
-        return true;
-    }
-    void fill_swing_cache(swing_cache& c, const blend_weights<Scalar>& b) const noexcept {
-        c = swing_cache{};
-        c.owner = m_serial;
-        c.count = b.count;
-        for (int i = 0; i < b.count && i < 4; ++i) {
-            const auto k = static_cast<std::size_t>(i);
-            c.samples[k] = b.samples[k];
-            c.positive |= b.weights[k] > Scalar(0) ? 1u << i : 0u;
-            const int sample = b.samples[k];
-            if (sample < 0 || static_cast<std::size_t>(sample) >= m_lib->sample_count() || m_steady[static_cast<std::size_t>(sample)])
-                continue;
-            c.step_slot[static_cast<std::size_t>(c.steps++)] = static_cast<std::uint8_t>(i);
-        }
-        for (std::size_t fi = 0; fi < 2; ++fi) {
-            const int n = contact_boundaries(b, fi, c.at[fi]);
-            c.points[fi] = n;
-            for (int k = 0; k < n; ++k) {
-                const Scalar x = c.at[fi][static_cast<std::size_t>(k)];
-                c.ordered = c.ordered && x == x;
-                unsigned bits = 0;
-                for (int j = 0; j < c.steps; ++j) {
-                    const int sample = b.samples[c.step_slot[static_cast<std::size_t>(j)]];
-                    for (const auto& iv : m_lib->sample(static_cast<std::size_t>(sample)).contacts[fi])
-                        if (iv.contains(x)) {
-                            bits |= 1u << j;
-                            break;
-                        }
-                }
-                int q = 0;
-                while (q < c.kinds[fi] && c.kind_mask[fi][static_cast<std::size_t>(q)] != bits) ++q;
-                if (q == c.kinds[fi]) c.kind_mask[fi][static_cast<std::size_t>(c.kinds[fi]++)] = static_cast<std::uint8_t>(bits);
-                c.kind_points[fi][static_cast<std::size_t>(q)] |= static_cast<std::uint16_t>(1u << k);
-            }
-        }
-    }
+                               Scalar u, Scalar& done, Scalar& left) const noexcept;
+    void fill_swing_cache(swing_cache& c, const blend_weights<Scalar>& b) const noexcept;
+
     // The swing clearance lift of a swinging foot (foot_lock_options::swing_clearance), m, the larger of two, with h the
     // animated toe joint's height above the stance level and c = swing_clearance:
     //  - by the swing's progress: `bump` - h, bump = H b, b = smoothstep(done / r) smoothstep(left / r) times the
@@ -1086,56 +990,10 @@ private:
 #endif
 };
 
-namespace detail {
-// The test and benchmark access point: a frame computed on path P (detail::foot_lock_path; the same contract as
-// foot_lock::apply), and whether the fast path runs both legs side by side.
-struct foot_lock_access {
-    template <foot_lock_path P, class Scalar>
-    static foot_lock_report<Scalar> apply_path(const foot_lock<Scalar>& fl, foot_lock_state<Scalar>& st,
-                                               const blend_weights<Scalar>& b, Scalar phase, Scalar dt,
-                                               const root_transform<Scalar>& root, span<Scalar> channels) noexcept {
-        foot_lock_report<Scalar> rep;
-        if constexpr (P == foot_lock_path::reference)
-            fl.apply_reference(rep, st, b, phase, dt, root, channels);
-        else
-            fl.apply_path(rep, P, st, b, phase, dt, root, channels);
-        return rep;
-    }
-    // Where foot `foot` is in its swing at registered phase u for blend b (foot_lock::swing_progress: done, left) and
-    // the lift's height (swing_height), from the reference's stepping set and swing_progress, or, with `cache`, from
-    // the fast path's (cached_stepping, cached_swing_progress on cache->swing, kept and refilled as apply() does).
-    // out: {done, left, stepping weight, swing height}; returns swing_progress's result.
-    template <class Scalar>
-    static bool swing(const foot_lock<Scalar>& fl, foot_lock_state<Scalar>* cache, const blend_weights<Scalar>& b,
-                      int foot, Scalar u, Scalar (&out)[4]) noexcept {
-        typename foot_lock<Scalar>::stepping_set sp;
-        bool r;
-        out[0] = out[1] = Scalar(0);
-        if (cache) {
-            sp = fl.cached_stepping(cache->swing, b);
-            r = fl.cached_swing_progress(cache->swing, b, sp, foot, u, out[0], out[1]);
-        } else {
-            sp = fl.stepping(b);
-            r = fl.swing_progress(b, sp, foot, u, out[0], out[1]);
-        }
-        out[2] = sp.weight;
-        out[3] = fl.swing_height(sp, foot, u);
-        return r;
-    }
-    template <class Scalar>
-    static bool paired(const foot_lock<Scalar>& fl) noexcept {
-#if defined(LOCO_LANE_VECTORS)
-        return fl.m_fast.paired();
-#else
-        (void)fl;
-        return false;
-#endif
-    }
-};
-}  // namespace detail
-
 }  // namespace loco
 
+#include <loco/runtime/detail/foot_lock_access.hpp>
+#include <loco/runtime/detail/foot_lock_cache.hpp>
 #include <loco/runtime/detail/foot_lock_create.hpp>
 
 #endif

@@ -10,6 +10,7 @@
 #include <loco/runtime/blend.hpp>
 
 #include <atomic>
+#include <cstddef>
 #include <cstdint>
 
 namespace loco {
