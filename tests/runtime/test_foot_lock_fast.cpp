@@ -340,7 +340,7 @@ void check_swing_same(const loco::foot_lock<Scalar>& fl, loco::foot_lock_state<S
         swinging += r ? 1 : 0;
         const bool same = r == f && std::memcmp(ref, fast, sizeof ref) == 0;
         if (!same)
-            FAIL_CHECK(what << ", foot " << foot << ", u " << u << ": reference " << r << " (" << ref[0] << ", " << ref[1]
+            FAIL_CHECK(std::string(what) << ", foot " << foot << ", u " << u << ": reference " << r << " (" << ref[0] << ", " << ref[1]
                             << ", " << ref[2] << ", " << ref[3] << "), fast " << f << " (" << fast[0] << ", " << fast[1]
                             << ", " << fast[2] << ", " << fast[3] << ")");
     }
