@@ -74,7 +74,9 @@
 // (reference_forward, reference_solve: chain forward kinematics with std::sin/std::cos, two_bone_ik, Euler angles
 // with the C library's atan2/asin). Where lane vectors exist (g++ and clang, unless LOCO_NO_LANE_VECTORS:
 // detail/lane_vectors.hpp) apply() runs the fast path of detail/foot_lock_fast.hpp instead (polynomial sin, cos and
-// atan2 in lane batches, both legs side by side), which tests/runtime/test_foot_lock_fast.cpp holds to the reference.
+// atan2 in lane batches, both legs side by side; the swing's progress from the blend's contact boundaries kept in
+// foot_lock_state::swing while the blend holds the same samples, detail/foot_lock_cache.hpp), which
+// tests/runtime/test_foot_lock_fast.cpp holds to the reference.
 // foot_points() is the reference forward kinematics everywhere (the tests and offline/quality.hpp measure the result
 // with it).
 // Units: metres, seconds, radians; positions in loco's world frame (z up). Buffers: `channels` is the caller's frame
@@ -92,6 +94,7 @@
 #include <loco/runtime/foot_lock_types.hpp>
 #include <loco/runtime/detail/foot_lock_fast.hpp>
 #include <loco/runtime/detail/foot_lock_ik.hpp>
+#include <loco/runtime/detail/foot_lock_swing.hpp>
 #include <loco/runtime/motion_library.hpp>
 #include <loco/runtime/root_motion.hpp>
 #include <loco/skeleton/kinematics.hpp>
@@ -177,7 +180,6 @@ inline Eigen::Vector3d heel_proxy_offset(const skeleton& s, int toe, double sole
     const Eigen::Vector3d toe_world = F * s.offset(toe);  // toe from the ankle, world axes, rest pose
     return F.transpose() * Eigen::Vector3d(0, 0, toe_world.z() - sole_depth);
 }
-
 
 namespace detail {
 // The two Tait-Bryan solutions of R = R_i(a) R_j(b) R_k(c), (a, b, c) and (a + pi, pi - b, c + pi), each moved to
@@ -438,22 +440,28 @@ private:
             active[si] = 1;
         }
         if (!active[0] && !active[1]) return;
-        // The progress lift's height (m) of the active swinging feet (swing_lift), else 0: a bump b in [0, 1] over the
-        // swing, scaled down where the blend's stepping samples weigh little (their steps are small), times the
-        // swing's height (swing_height: swing_clearance, or more where steady samples shrink the steps).
-        Scalar swing[2] = {Scalar(0), Scalar(0)};
+        // The progress lift of the active swinging feet (swing_lift): its height H > 0 (swing_height: swing_clearance,
+        // or more where steady samples shrink the steps) now, its bump H b when swing_lift asks for it (a toe at or
+        // above H needs none), b in [0, 1] over the swing, less where the blend's stepping samples weigh little (their
+        // steps are small); 0 for the other feet.
+        Scalar height[2] = {Scalar(0), Scalar(0)};
         stepping_set sp;
         for (std::size_t si = 0; si < 2; ++si) {
-            Scalar done = 0, left = 0;
             if (!(active[si] && !stance_now[si] && lift_on() && st.feet[si].floor_valid)) continue;
-            if (sp.count < 0) sp = stepping(b);
-            if (swing_progress(b, sp, static_cast<int>(si), phase, done, left)) {
-                const Scalar w = sp.weight;
-                swing[si] = detail::smoothstep01(done / detail::swing_ramp<Scalar>) *
-                            detail::smoothstep01(left / detail::swing_ramp<Scalar>) *
-                            detail::smoothstep01(w / detail::swing_full_weight<Scalar>) * swing_height(sp, static_cast<int>(si), phase);
-            }
+            if (sp.count < 0 && Path == path_t::reference) sp = stepping(b);
+            if (sp.count < 0 && Path != path_t::reference) cached_stepping(st.swing, b, sp);
+            height[si] = swing_height(sp, static_cast<int>(si), phase);
         }
+        const auto bump = [&](std::size_t si) -> Scalar {
+            if (!(height[si] > Scalar(0))) return Scalar(0);
+            const int foot = static_cast<int>(si);
+            Scalar done = 0, left = 0;
+            const bool swinging = Path == path_t::reference ? swing_progress(b, sp, foot, phase, done, left)
+                                                            : cached_swing_progress(st.swing, b, sp, foot, phase, done, left);
+            if (!swinging) return Scalar(0);
+            return detail::smoothstep01(done / detail::swing_ramp<Scalar>) * detail::smoothstep01(left / detail::swing_ramp<Scalar>) *
+                   detail::smoothstep01(sp.weight / detail::swing_full_weight<Scalar>) * height[si];
+        };
         Scalar reach[2] = {0, 0}, d[2][3] = {{0, 0, 0}, {0, 0, 0}};
         int solve[2] = {0, 0};  // the legs that end the frame locked, fading or lifted
 #if defined(LOCO_LANE_VECTORS)
@@ -468,7 +476,7 @@ private:
                 thigh = len[si].l1;
                 shin = len[si].l2;
             };
-            if (!lock_legs(st, lf[0].p, lf[1].p, active, dt, swing, rep, reach, d, solve, lengths)) return;
+            if (!lock_legs(st, lf[0].p, lf[1].p, active, dt, height, bump, rep, reach, d, solve, lengths)) return;
             rep.paired = m_fast.template solve<Path == path_t::paired_fallback>(lf, bt, pf, paired, solve, d, reach, len, ch);
             return;
         }
@@ -480,16 +488,17 @@ private:
             thigh = L.fixed_lengths ? L.thigh : std::sqrt((p.knee - p.hip).squaredNorm());
             shin = L.fixed_lengths ? L.shin : std::sqrt((p.ankle - p.knee).squaredNorm());
         };
-        if (!lock_legs(st, fr.p[0], fr.p[1], active, dt, swing, rep, reach, d, solve, lengths)) return;
+        if (!lock_legs(st, fr.p[0], fr.p[1], active, dt, height, bump, rep, reach, d, solve, lengths)) return;
         reference_solve(fr, solve, d, reach, ch);
     }
 
     // The lock state machine of the active legs (update_state) from their animated points p0 (left), p1 (right): the
     // corrections d and the reach of their ankle targets (max_reach x (thigh + shin), the bone lengths from
     // lengths(si, points, thigh, shin)); solve: the legs that end the frame locked or fading. Returns whether any does.
-    template <class Lengths>
+    // height, bump(si): the progress lift's height and bump of leg si (run_legs).
+    template <class Bump, class Lengths>
     EIGEN_ALWAYS_INLINE bool lock_legs(foot_lock_state<Scalar>& st, const leg_points& p0, const leg_points& p1,
-                                       const int (&active)[2], Scalar dt, const Scalar (&swing)[2],
+                                       const int (&active)[2], Scalar dt, const Scalar (&height)[2], const Bump& bump,
                                        foot_lock_report<Scalar>& rep,
                                        Scalar (&reach)[2], Scalar (&d)[2][3], int (&solve)[2],
                                        const Lengths& lengths) const noexcept {
@@ -500,7 +509,7 @@ private:
             Scalar thigh = 0, shin = 0;
             lengths(si, p, thigh, shin);
             reach[si] = m_options.max_reach * (thigh + shin);
-            if (!update_state(st.feet[si], p, reach[si], dt, swing[si], rep, si, d[si])) continue;
+            if (!update_state(st.feet[si], p, reach[si], dt, height[si], [&]() { return bump(si); }, rep, si, d[si])) continue;
             solve[si] = 1;
             any_solve = true;
         }
@@ -566,8 +575,10 @@ private:
     // ---- The lock state machine -----------------------------------------------------------------------------------
     // The lock state machine of one active foot (header comment: lock, release), from the animated leg's points.
     // Writes the horizontal correction to apply into d; returns false when the foot ends the frame free.
+    // height, bump(): the progress lift's height and bump of this foot (swing_lift).
+    template <class Bump>
     EIGEN_ALWAYS_INLINE bool update_state(foot_lock_foot<Scalar>& f, const leg_points& p, Scalar reach, Scalar dt,
-                                          Scalar swing, foot_lock_report<Scalar>& rep, std::size_t si,
+                                          Scalar height, const Bump& bump, foot_lock_report<Scalar>& rep, std::size_t si,
                                           Scalar* d) const noexcept {
         const bool stance = rep.stance[si];
         const Scalar sole = m_options.sole_depth;
@@ -664,7 +675,7 @@ private:
         f.applied[0] = d[0];
         f.applied[1] = d[1];
         f.applied[2] = d[2];
-        if (!stance && lift_on() && f.floor_valid) d[2] += swing_lift(f, p, d, dt, swing);
+        if (!stance && lift_on() && f.floor_valid) d[2] += swing_lift(f, p, d, dt, height, bump);
         f.toe[0] = p.toe.x() + d[0];
         f.toe[1] = p.toe.y() + d[1];
         f.toe_valid = true;
@@ -682,12 +693,11 @@ private:
     // indicator is a step function of u whose steps are the contact boundaries of the blend's samples (at most
     // swing_points of them are used); the swing is the run of steps below the threshold that holds u, by the same
     // test as stance_now (blended_stance).
-    static constexpr int swing_points = 16;
-    // The blend's stepping samples (not steady_sample), in blend order: their contacts and weights, and the sum of
+    static constexpr int swing_points = detail::swing_points;
+    // The blend's stepping samples (not steady_sample), in blend order: their indices and weights, and the sum of
     // those weights (the stepping weight), added in the order gait_stance adds them. count < 0: not yet taken.
     struct stepping_set {
         int count = -1;
-        const std::vector<phase_interval<Scalar>>* contacts[4][2] = {};
         int sample[4] = {-1, -1, -1, -1};
         Scalar w[4] = {0, 0, 0, 0};
         Scalar weight = 0;
@@ -700,10 +710,7 @@ private:
             const int sample = b.samples[k];
             if (sample < 0 || static_cast<std::size_t>(sample) >= m_lib->sample_count() || m_steady[static_cast<std::size_t>(sample)])
                 continue;
-            const sample_info<Scalar>& m = m_lib->sample(static_cast<std::size_t>(sample));
             const auto n = static_cast<std::size_t>(sp.count++);
-            sp.contacts[n][0] = &m.contacts[0];
-            sp.contacts[n][1] = &m.contacts[1];
             sp.sample[n] = sample;
             sp.w[n] = b.weights[k];
             sp.weight += b.weights[k];
@@ -715,7 +722,7 @@ private:
         Scalar s = 0;
         for (int j = 0; j < sp.count; ++j) {
             const auto k = static_cast<std::size_t>(j);
-            for (const auto& iv : *sp.contacts[k][fi])
+            for (const auto& iv : m_lib->sample(static_cast<std::size_t>(sp.sample[k])).contacts[fi])
                 if (iv.contains(phi)) {
                     s += sp.w[k];
                     break;
@@ -726,23 +733,8 @@ private:
     bool swing_progress(const blend_weights<Scalar>& b, const stepping_set& sp, int foot, Scalar u, Scalar& done,
                         Scalar& left) const noexcept {
         Scalar pt[swing_points];
-        int n = 0;
         const std::size_t fi = foot == 0 ? 0 : 1;
-        for (int i = 0; i < b.count && i < 4; ++i) {
-            const auto k = static_cast<std::size_t>(i);
-            const int sample = b.samples[k];
-            if (!(b.weights[k] > Scalar(0)) || sample < 0 || static_cast<std::size_t>(sample) >= m_lib->sample_count()) continue;
-            for (const auto& iv : m_lib->sample(static_cast<std::size_t>(sample)).contacts[fi])
-                for (const Scalar x : {iv.start, iv.end}) {
-                    // Sorted insertion without duplicates.
-                    int j = 0;
-                    while (j < n && pt[j] < x) ++j;
-                    if (n == swing_points || (j < n && pt[j] == x)) continue;
-                    for (int q = n; q > j; --q) pt[q] = pt[q - 1];
-                    pt[j] = x;
-                    ++n;
-                }
-        }
+        const int n = contact_boundaries(b, fi, pt);
         if (n == 0) return false;
         const auto on = [&](int k) { return stepping_stance(sp, fi, pt[(k % n + n) % n]); };
         int j = n - 1;  // the step that holds u: [pt[j], pt[j + 1]), circularly
@@ -759,6 +751,35 @@ private:
         left = wrap(pt[end] - u);
         return true;
     }
+    // The contact boundaries of foot fi over the blend's samples with a positive weight: their interval starts and
+    // ends, sorted, without duplicates, the first swing_points of them in blend order. Returns how many.
+    int contact_boundaries(const blend_weights<Scalar>& b, std::size_t fi, Scalar (&pt)[swing_points]) const noexcept {
+        int n = 0;
+        for (int i = 0; i < b.count && i < 4; ++i) {
+            const auto k = static_cast<std::size_t>(i);
+            const int sample = b.samples[k];
+            if (!(b.weights[k] > Scalar(0)) || sample < 0 || static_cast<std::size_t>(sample) >= m_lib->sample_count()) continue;
+            for (const auto& iv : m_lib->sample(static_cast<std::size_t>(sample)).contacts[fi])
+                for (const Scalar x : {iv.start, iv.end}) {
+                    // Sorted insertion without duplicates.
+                    int j = 0;
+                    while (j < n && pt[j] < x) ++j;
+                    if (n == swing_points || (j < n && pt[j] == x)) continue;
+                    for (int q = n; q > j; --q) pt[q] = pt[q - 1];
+                    pt[j] = x;
+                    ++n;
+                }
+        }
+        return n;
+    }
+
+    // ---- The fast path's stepping() and swing_progress(), from the agent's swing_cache (detail/foot_lock_cache.hpp)
+    using swing_cache = detail::foot_lock_swing_cache<Scalar>;
+    void cached_stepping(swing_cache& c, const blend_weights<Scalar>& b, stepping_set& sp) const noexcept;
+    bool cached_swing_progress(swing_cache& c, const blend_weights<Scalar>& b, const stepping_set& sp, int foot,
+                               Scalar u, Scalar& done, Scalar& left) const noexcept;
+    void fill_swing_cache(swing_cache& c, const blend_weights<Scalar>& b) const noexcept;
+
     // The swing clearance lift of a swinging foot (foot_lock_options::swing_clearance), m, the larger of two, with h the
     // animated toe joint's height above the stance level and c = swing_clearance:
     //  - by the swing's progress: `bump` - h, bump = H b, b = smoothstep(done / r) smoothstep(left / r) times the
@@ -769,11 +790,15 @@ private:
     //  - by the toe's speed, while h < c: w (c - h), w the smoothstep of its horizontal speed as shown (the animated
     //    toe moved by this frame's horizontal correction d, against the previous frame's) from swing_speed to 2
     //    swing_speed (0 without a previous frame): a fast toe near either end of the swing is kept off the floor.
-    // 0 when h >= max(c, bump); at most max(c, bump).
-    Scalar swing_lift(const foot_lock_foot<Scalar>& f, const leg_points& p, const Scalar* d, Scalar dt,
-                      Scalar bump) const noexcept {
+    // 0 when h >= max(c, bump); at most max(c, bump). bump_of() gives the bump, at most `height` (H; a product of
+    // smoothsteps, each at most 1, times H): it is not asked for when h >= max(c, height).
+    template <class Bump>
+    Scalar swing_lift(const foot_lock_foot<Scalar>& f, const leg_points& p, const Scalar* d, Scalar dt, Scalar height,
+                      const Bump& bump_of) const noexcept {
         const Scalar c = m_options.swing_clearance;
         const Scalar h = p.toe.z() + d[2] - f.floor;
+        if (!(h < (height > c ? height : c))) return Scalar(0);
+        const Scalar bump = bump_of();
         const Scalar most = bump > c ? bump : c;
         if (!(h < most)) return Scalar(0);
         Scalar lift = 0;
@@ -871,6 +896,7 @@ private:
 
 
     const motion_library<Scalar>* m_lib = nullptr;  // not owned; must outlive the foot lock
+    std::uint64_t m_serial = 0;                      // detail::next_foot_lock_serial() of create()
     foot_lock_options<Scalar> m_options;
     std::size_t m_dofs = 0;
     std::array<leg, 2> m_legs{};
@@ -884,35 +910,10 @@ private:
 #endif
 };
 
-namespace detail {
-// The test and benchmark access point: a frame computed on path P (detail::foot_lock_path; the same contract as
-// foot_lock::apply), and whether the fast path runs both legs side by side.
-struct foot_lock_access {
-    template <foot_lock_path P, class Scalar>
-    static foot_lock_report<Scalar> apply_path(const foot_lock<Scalar>& fl, foot_lock_state<Scalar>& st,
-                                               const blend_weights<Scalar>& b, Scalar phase, Scalar dt,
-                                               const root_transform<Scalar>& root, span<Scalar> channels) noexcept {
-        foot_lock_report<Scalar> rep;
-        if constexpr (P == foot_lock_path::reference)
-            fl.apply_reference(rep, st, b, phase, dt, root, channels);
-        else
-            fl.apply_path(rep, P, st, b, phase, dt, root, channels);
-        return rep;
-    }
-    template <class Scalar>
-    static bool paired(const foot_lock<Scalar>& fl) noexcept {
-#if defined(LOCO_LANE_VECTORS)
-        return fl.m_fast.paired();
-#else
-        (void)fl;
-        return false;
-#endif
-    }
-};
-}  // namespace detail
-
 }  // namespace loco
 
+#include <loco/runtime/detail/foot_lock_access.hpp>
+#include <loco/runtime/detail/foot_lock_cache.hpp>
 #include <loco/runtime/detail/foot_lock_create.hpp>
 
 #endif

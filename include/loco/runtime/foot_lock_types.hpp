@@ -4,6 +4,8 @@
 #ifndef LOCO_RUNTIME_FOOT_LOCK_TYPES_HPP
 #define LOCO_RUNTIME_FOOT_LOCK_TYPES_HPP
 
+#include <loco/runtime/detail/foot_lock_swing.hpp>
+
 #include <array>
 #include <cstdint>
 
@@ -74,6 +76,9 @@ template <class Scalar>
 struct foot_lock_state {
     std::array<foot_lock_foot<Scalar>, 2> feet{};  // [0] left, [1] right
     bool started = false;
+    // The fast path's copy of what the current blend's samples say about the swings (the contact boundaries, which
+    // samples step): refilled when the blend's samples change; the reference path does not read it.
+    detail::foot_lock_swing_cache<Scalar> swing{};
     void reset() noexcept { *this = foot_lock_state{}; }
 };
 
