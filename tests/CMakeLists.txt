@@ -6,12 +6,19 @@ target_link_libraries(loco_test_main PRIVATE doctest::doctest loco::loco)
 
 # Every tests/<part>/test_<name>.cpp is its own CTest test "<part>.<name>" (label <part>), run in parallel by ctest.
 # Executables: the files of one part are compiled together as ONE translation unit (a unity build: they
-# instantiate the same templates, so this halves the CPU time of a full build) into loco_test_<part>, and each
+# instantiate the same templates, so this halves the CPU time of a full build; LOCO_TEST_UNITY_BATCHES below can
+# split it) into loco_test_<part>, and each
 # test runs that executable filtered to its own file (doctest --source-file); a filter that selects no test case
 # fails the test, so a file can never be silently left out. A file that replaces the global operator new
 # (allocation counting) gets an executable of its own, loco_test_<part>_<name>, as does every file when
 # LOCO_TEST_UNITY_BUILD is OFF.
 option(LOCO_TEST_UNITY_BUILD "Compile the tests of each part as one translation unit" ON)
+# A build that compiles one part on N cores (e.g. .ci/steps/builds.sh: the runtime tests alone) splits each part's
+# unity build into N translation units of consecutive files; a full build keeps one per part (less CPU in all).
+set(LOCO_TEST_UNITY_BATCHES 1 CACHE STRING "Translation units per test part in the unity build")
+if(NOT LOCO_TEST_UNITY_BATCHES MATCHES "^[1-9][0-9]*$")
+  message(FATAL_ERROR "loco: LOCO_TEST_UNITY_BATCHES must be a positive integer, got '${LOCO_TEST_UNITY_BATCHES}'")
+endif()
 file(GLOB _loco_test_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*/test_*.cpp")
 list(SORT _loco_test_sources)
 # tests/tool/ runs the `loco` tool end to end: only when it is built (LOCO_BUILD_TOOLS).
@@ -27,6 +34,29 @@ if(NOT LOCO_TEST_ALLOCATION_COUNTS)
   message(STATUS "loco: LOCO_TEST_ALLOCATION_COUNTS=OFF: the allocation-counting tests are left out")
 endif()
 set(LOCO_TEST_TARGETS "" CACHE INTERNAL "")
+
+# The library-building helpers (support/library_support.cpp: offline::build_library for float and double, the
+# clip_library.hpp functions) are compiled in a translation unit of their own: the test files that build a library
+# (through support/clip_library.hpp or support/quality_fixture.hpp, which declare those instantiations extern)
+# then leave the builder uninstantiated. A full build compiles it once, into loco_test_support, linked into the
+# executables of such files; a split build (LOCO_TEST_UNITY_BATCHES > 1, one part at a time) compiles it inside the
+# part's own target, so that it compiles in parallel with the part's batches (a target waits for the libraries it
+# links before compiling anything).
+set(_loco_library_support "${CMAKE_CURRENT_SOURCE_DIR}/support/library_support.cpp")
+if(LOCO_TEST_UNITY_BATCHES EQUAL 1)
+  add_library(loco_test_support STATIC "${_loco_library_support}")
+  target_link_libraries(loco_test_support PRIVATE loco::loco loco_warnings doctest::doctest)
+  target_include_directories(loco_test_support PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
+  target_compile_definitions(loco_test_support PRIVATE LOCO_ASSERT_MODE=2)
+endif()
+function(loco_use_library_support _target)
+  if(TARGET loco_test_support)
+    target_link_libraries(${_target} PRIVATE loco_test_support)
+  else()
+    target_sources(${_target} PRIVATE "${_loco_library_support}")
+    set_source_files_properties("${_loco_library_support}" PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+  endif()
+endfunction()
 
 function(loco_add_test_executable _target)
   add_executable(${_target} ${ARGN} $<TARGET_OBJECTS:loco_test_main>)
@@ -81,8 +111,12 @@ foreach(_src IN LISTS _loco_test_sources)
   get_filename_component(_part "${_dir}" NAME)
   string(REGEX REPLACE "^test_" "" _name "${_stem}")
   file(STRINGS "${_src}" _replaces_new REGEX "operator new|support/alloc_counter\\.hpp")
+  file(STRINGS "${_src}" _builds_library REGEX "support/(clip_library|quality_fixture)\\.hpp")
   if(_replaces_new OR _name MATCHES "_contracted$|_tinygltf$" OR NOT LOCO_TEST_UNITY_BUILD)
     loco_add_test_executable(loco_test_${_part}_${_name} "${_src}")
+    if(_builds_library)
+      loco_use_library_support(loco_test_${_part}_${_name})
+    endif()
     list(APPEND _loco_part_targets_${_part} loco_test_${_part}_${_name})
     list(APPEND _loco_all_parts ${_part})
     add_test(NAME "${_part}.${_name}" COMMAND loco_test_${_part}_${_name})
@@ -96,6 +130,9 @@ foreach(_src IN LISTS _loco_test_sources)
   else()
     list(APPEND _loco_test_parts ${_part})
     list(APPEND _loco_part_sources_${_part} "${_src}")
+    if(_builds_library)
+      set(_loco_part_builds_library_${_part} ON)
+    endif()
     add_test(NAME "${_part}.${_name}" COMMAND loco_test_${_part} "--source-file=*/${_part}/${_stem}.cpp")
     # doctest prints "test cases: 0 |" when the filter selected nothing.
     set_tests_properties("${_part}.${_name}" PROPERTIES FAIL_REGULAR_EXPRESSION "test cases: +0 \\|")
@@ -116,7 +153,12 @@ endforeach()
 list(REMOVE_DUPLICATES _loco_test_parts)
 foreach(_part IN LISTS _loco_test_parts)
   loco_add_test_executable(loco_test_${_part} ${_loco_part_sources_${_part}})
-  set_target_properties(loco_test_${_part} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0)
+  list(LENGTH _loco_part_sources_${_part} _count)
+  math(EXPR _batch "(${_count} + ${LOCO_TEST_UNITY_BATCHES} - 1) / ${LOCO_TEST_UNITY_BATCHES}")
+  set_target_properties(loco_test_${_part} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE ${_batch})
+  if(_loco_part_builds_library_${_part})
+    loco_use_library_support(loco_test_${_part})
+  endif()
   list(APPEND _loco_part_targets_${_part} loco_test_${_part})
   list(APPEND _loco_all_parts ${_part})
 endforeach()

@@ -9,9 +9,10 @@
 set -eu
 cd "$(dirname "$0")/../.."
 J=${JOBS:-2}
-# The allocation-counting tests are the test preset's: these builds check the code paths their flags select.
+# The allocation-counting tests are the test preset's: these builds check the code paths their flags select. Each
+# builds one or two test parts, each part split into $J translation units so that every core compiles.
 common=(-DLOCO_BUILD_BENCHMARKS=OFF -DLOCO_BUILD_EXAMPLES=OFF -DLOCO_BUILD_TESTS=ON -DLOCO_HEADER_CHECK=OFF
-        -DLOCO_TEST_ALLOCATION_COUNTS=OFF)
+        -DLOCO_TEST_ALLOCATION_COUNTS=OFF "-DLOCO_TEST_UNITY_BATCHES=$J")
 
 echo "-- clang++ plain Release, LOCO_NO_LANE_VECTORS"
 B=build/ci-clang-portable

@@ -8,11 +8,12 @@ cd "$(dirname "$0")/../.."
 B=build/ci-native
 # -Wno-maybe-uninitialized -Wno-uninitialized: g++ 12 warns inside its own AVX-512 intrinsics header as inlined
 # into Eigen (the _mm512_undefined_pd() operand of _mm512_unpacklo_pd in Eigen's ptranspose, GCC bug 105593).
-# The allocation-counting tests are the test preset's (LOCO_TEST_ALLOCATION_COUNTS=OFF here).
+# The allocation-counting tests are the test preset's (LOCO_TEST_ALLOCATION_COUNTS=OFF here). The runtime part is
+# split into JOBS translation units so that every core compiles.
 cmake -S . -B "$B" -DCMAKE_BUILD_TYPE=Release \
     "-DCMAKE_CXX_FLAGS_RELEASE=-O2 -march=native -Wno-maybe-uninitialized -Wno-uninitialized" \
     -DLOCO_WERROR=ON -DLOCO_BUILD_BENCHMARKS=OFF -DLOCO_BUILD_EXAMPLES=OFF -DLOCO_BUILD_TESTS=ON -DLOCO_HEADER_CHECK=OFF \
-    -DLOCO_TEST_ALLOCATION_COUNTS=OFF >/dev/null
+    -DLOCO_TEST_ALLOCATION_COUNTS=OFF "-DLOCO_TEST_UNITY_BATCHES=${JOBS:-2}" >/dev/null
 cmake --build "$B" -j "${JOBS:-2}" --target loco_tests_runtime
 ctest --test-dir "$B" -j "${JOBS:-2}" -R '^runtime\.' --output-on-failure --no-tests=error
 

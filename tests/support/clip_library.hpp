@@ -6,6 +6,7 @@
 
 #include <loco/io/bvh.hpp>
 #include <loco/offline/library_builder.hpp>
+#include "support/library_builder_instances.hpp"
 #include <loco/offline/mirror.hpp>
 #include <loco/runtime/control_space.hpp>
 
@@ -43,19 +44,7 @@ struct read_clips {
     std::vector<double> first_time;
 };
 
-inline read_clips read_as_tool(const std::vector<std::string>& files) {
-    read_clips out;
-    for (const auto& f : files) {
-        loco::bvh_read_options ro;
-        ro.leading_tpose = loco::bvh_tpose::detect;
-        loco::bvh_read_report rep;
-        auto c = loco::read_bvh_file(f, ro, &rep);
-        REQUIRE_MESSAGE(c.ok(), c.err().to_string());
-        out.first_time.push_back(rep.tpose_dropped ? c->frame_time : 0.0);
-        out.clips.push_back(std::move(*c));
-    }
-    return out;
-}
+read_clips read_as_tool(const std::vector<std::string>& files);  // support/library_support.cpp
 
 // A library as `loco build FILES` makes it with the defaults: every cycle, each clip followed by its left/right
 // mirror (mirror = false: as `--mirror off`), T-pose detection; a clip (or mirror) the builder cannot use is skipped
@@ -65,37 +54,7 @@ struct tool_build {
     std::vector<loco::motion_clip> clips;
 };
 
-inline tool_build build_as_tool(const std::vector<std::string>& files, bool mirror = true) {
-    tool_build out;
-    auto [clips, first] = read_as_tool(files);
-    loco::offline::builder_options bo;
-    bo.all_cycles = true;
-    loco::offline::library_builder<double> b(bo);
-    for (std::size_t i = 0; i < clips.size(); ++i) {
-        loco::offline::builder_clip in;
-        in.name = files[i].substr(files[i].rfind('/') + 1);
-        in.clip = &clips[i];
-        in.first_time = first[i];
-        if (auto r = b.add(in); !r) {
-            MESSAGE("skipped " << files[i] << ": " << r.err().message);
-            continue;
-        }
-        if (!mirror) continue;
-        auto map = loco::offline::make_mirror_map(clips[i].skeleton, {}, files[i]);
-        REQUIRE_MESSAGE(map.ok(), map.err().to_string());
-        auto m = loco::offline::mirror_clip(clips[i], map.value(), in.name);
-        REQUIRE_MESSAGE(m.ok(), m.err().to_string());
-        loco::offline::builder_clip mi = in;
-        mi.name = in.name + " (mirror)";
-        mi.clip = &m.value();
-        if (auto rm = b.add(mi); !rm) MESSAGE("skipped the mirror of " << files[i] << ": " << rm.err().message);
-    }
-    auto lib = b.finish();
-    REQUIRE_MESSAGE(lib.ok(), lib.err().to_string());
-    out.lib = std::move(lib).value();
-    out.clips = std::move(clips);
-    return out;
-}
+tool_build build_as_tool(const std::vector<std::string>& files, bool mirror = true);  // support/library_support.cpp
 
 // The library of `clips` (offline::build_library with `options`): clip i named names[i] (default "clip<i>"), its
 // first frame at first_time[i] (default 0). REQUIREs that every clip is accepted.

@@ -6,6 +6,7 @@
 #define LOCO_TESTS_QUALITY_FIXTURE_HPP
 
 #include <loco/offline/library_builder.hpp>
+#include "support/library_builder_instances.hpp"
 #include <loco/offline/synthetic_walker.hpp>
 #include <loco/runtime/control_space.hpp>
 #include <loco/runtime/controller.hpp>
