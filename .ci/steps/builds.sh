@@ -9,22 +9,24 @@
 set -eu
 cd "$(dirname "$0")/../.."
 J=${JOBS:-2}
-# The allocation-counting tests are the test preset's: these builds check the code paths their flags select. Each
-# builds one or two test parts, each part split into $J translation units so that every core compiles.
+# The allocation-counting tests are the test preset's: these builds check the code paths their flags select.
 common=(-DLOCO_BUILD_BENCHMARKS=OFF -DLOCO_BUILD_EXAMPLES=OFF -DLOCO_BUILD_TESTS=ON -DLOCO_HEADER_CHECK=OFF
-        -DLOCO_TEST_ALLOCATION_COUNTS=OFF "-DLOCO_TEST_UNITY_BATCHES=$J")
+        -DLOCO_TEST_ALLOCATION_COUNTS=OFF)
+# The runtime tests alone: their part split into $J translation units so that every core compiles (the geometry
+# and io build has several executables to compile side by side already).
+split=("-DLOCO_TEST_UNITY_BATCHES=$J")
 
 echo "-- clang++ plain Release, LOCO_NO_LANE_VECTORS"
 B=build/ci-clang-portable
 cmake -S . -B "$B" -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_CXX_FLAGS=-DLOCO_NO_LANE_VECTORS \
-    "${common[@]}" >/dev/null
+    "${common[@]}" "${split[@]}" >/dev/null
 cmake --build "$B" -j "$J" --target loco_tests_runtime
 ctest --test-dir "$B" -j "$J" -R '^runtime\.' --output-on-failure --no-tests=error
 
 echo "-- g++ -O2 -mavx2 -mfma, LOCO_WERROR"
 B=build/ci-avx2
 cmake -S . -B "$B" -DCMAKE_BUILD_TYPE=Release "-DCMAKE_CXX_FLAGS_RELEASE=-O2 -mavx2 -mfma" -DLOCO_WERROR=ON \
-    "${common[@]}" >/dev/null
+    "${common[@]}" "${split[@]}" >/dev/null
 cmake --build "$B" -j "$J" --target loco_tests_runtime
 ctest --test-dir "$B" -j "$J" -R '^runtime\.' --output-on-failure --no-tests=error
 
