@@ -8,11 +8,11 @@
 // the check.
 #include <loco/runtime/foot_lock.hpp>
 
-#include <loco/io/bvh.hpp>
 #include <loco/offline/library_builder.hpp>
 #include <loco/runtime/control_space.hpp>
 #include <loco/runtime/controller.hpp>
 
+#include "support/clip_library.hpp"
 #include "support/quality_fixture.hpp"
 #include "support/test_support.hpp"
 
@@ -228,16 +228,9 @@ struct fast_mocap_fixture {
     std::unique_ptr<loco::controller<Scalar>> ctrl;
     std::unique_ptr<loco::foot_lock<Scalar>> lock;
     explicit fast_mocap_fixture(const std::vector<std::string>& files) {
-        std::vector<double> first;
-        for (const auto& f : files) {
-            loco::bvh_read_options o;
-            o.leading_tpose = loco::bvh_tpose::detect;
-            loco::bvh_read_report rep;
-            auto c = loco::read_bvh_file(f, o, &rep);
-            REQUIRE_MESSAGE(c.ok(), c.err().to_string());
-            first.push_back(rep.tpose_dropped ? c->frame_time : 0.0);
-            clips.push_back(std::move(*c));
-        }
+        auto read = loco_test::read_as_tool(files);
+        clips = std::move(read.clips);
+        const std::vector<double>& first = read.first_time;
         std::vector<loco::offline::builder_clip> in;
         for (std::size_t i = 0; i < files.size(); ++i) {
             loco::offline::builder_clip b;
