@@ -8,6 +8,7 @@
 #include <loco/geometry/triangulation.hpp>
 
 #include "geometry/cell_frame_fixture.hpp"
+#include <support/test_support.hpp>
 
 #include <doctest/doctest.h>
 
@@ -16,6 +17,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 #include <vector>
 
@@ -197,8 +199,8 @@ std::vector<P3> frames_cube(std::size_t n, std::uint64_t seed) {
 // Every query answered identically (status, cell, vertices, steps, point; weights within the two bounds) by `a`
 // (frames) and `b` (walk only), each hinted by b's previous cell, or by a random cell every 7th query. A query
 // strictly inside its hint cell is also checked against that cell's frame rebuilt independently from the input
-// points (frame_tetra + make_frame + locate_in_frame): when that frame accepts, a's weights must be its weights bit
-// for bit. Returns how many of the queries that frame answered, and how many of a's weights differ from b's bits.
+// points (frame_tetra + make_frames, the kernel the triangulation uses, + locate_in_frame): when that frame accepts,
+// a's weights must be its weights bit for bit. Returns how many of the queries that frame answered, and how many of a's weights differ from b's bits.
 struct frame_use {
     int framed = 0, differs = 0;
 };
@@ -224,7 +226,7 @@ frame_use same_answers(const triangulation<double>& a, const triangulation<doubl
             REQUIRE(cx.pts[0] == P(0));  // positively oriented already: p0 is the cell's first vertex
             const exact_answer ex = exact_weights(cx, qs[t].data());
             loco::geometry::location<double> lf;
-            if (ex.strictly_inside && gd::locate_in_frame(cx, gd::make_frame(cx, cx.cells[0]), 0, qs[t].data(), lf)) {
+            if (ex.strictly_inside && gd::locate_in_frame(cx, gd::make_frames(cx)[0], 0, qs[t].data(), lf)) {
                 ++use.framed;
                 REQUIRE(la.cell == hint);
                 CHECK(la.steps == 0);
@@ -331,4 +333,80 @@ TEST_CASE("cell frames: built for at most k_frame_max_cells cells, and not at al
     }
     CHECK(framed >= 3500);  // of the 4000 interior queries (weights >= 0.05 / 4.05)
     CHECK(framed_bits_differ > 0);
+}
+
+namespace {
+
+// The same bits, or both NaN.
+bool same_double(double a, double b) {
+    if (std::isnan(a) || std::isnan(b)) return std::isnan(a) && std::isnan(b);
+    std::uint64_t x = 0, y = 0;
+    std::memcpy(&x, &a, sizeof x);
+    std::memcpy(&y, &b, sizeof y);
+    return x == y;
+}
+
+}  // namespace
+
+TEST_CASE("cell frames: the block kernel (make_frames) agrees with make_frame (bit for bit without FMA)") {
+    // A complex whose cells are random vertex quadruples of a point set with every kind of cell make_frame tells
+    // apart: well-shaped, slivers, flat and repeated-vertex cells (det = 0), cells whose products overflow (no frame
+    // from a non-finite g or r), NaN and infinite coordinates, at scales 1e-250 .. 1e200; 3 blocks and a partial one.
+    gd::cell_complex cx;
+    loco::splitmix64 rng(loco_test::logged_seed(0xb10c, "cell frames: block kernel"));
+    for (int i = 0; i < 40; ++i) cx.pts.push_back({{rng.uniform01(), rng.uniform01(), rng.uniform01()}});
+    for (int i = 0; i < 8; ++i) cx.pts.push_back({{1e6 + rng.uniform01(), 1e6, 1e6 + 1e-9 * rng.uniform01()}});
+    cx.pts.push_back({{0.5, 0.5, 0}});  // coplanar with the next three
+    cx.pts.push_back({{0, 0, 0}});
+    cx.pts.push_back({{1, 0, 0}});
+    cx.pts.push_back({{0, 1, 0}});
+    cx.pts.push_back({{0.5, 0.5, 1e-9}});
+    for (double big : {1e154, 1e200, -3e180}) cx.pts.push_back({{big, 1e-250, big * 0.5}});
+    cx.pts.push_back({{std::numeric_limits<double>::quiet_NaN(), 0, 0}});
+    cx.pts.push_back({{0, std::numeric_limits<double>::infinity(), 0}});
+    const int nv = static_cast<int>(cx.pts.size());
+    cx.pts3 = cx.pts;
+    for (int i = 0; i < nv; ++i) cx.input_of_vertex.push_back(i);
+    const std::size_t count = 3 * gd::k_frame_block + 37;
+    for (std::size_t c = 0; c < count; ++c) {
+        gd::cell C{{0, 0, 0, 0}, {-1, -1, -1, -1}};
+        for (int& v : C.v) v = static_cast<int>(rng.below(static_cast<std::uint64_t>(nv)));
+        if (c % 5 == 0) C.v[3] = C.v[1];  // a repeated vertex
+        if (c % 7 == 0) C.v[0] = nv - 1 - static_cast<int>(c % 8);  // one of the special points
+        cx.cells.push_back(C);
+    }
+    cx.finite = count;
+    const std::vector<gd::cell_frame> block = gd::make_frames(cx);
+    REQUIRE(block.size() == count);
+    int framed = 0, unframed = 0, mismatches = 0;
+    for (std::size_t c = 0; c < count; ++c) {
+        const gd::cell_frame f = gd::make_frame(cx, cx.cells[c]), &b = block[c];
+        (std::isfinite(f.tau0) ? framed : unframed) += 1;
+#if defined(__FMA__) || defined(__ARM_FEATURE_FMA) || defined(__FP_FAST_FMA)
+        // With FMA the compiler may fuse different products in the two loops (it does, at -O2 -mfma), so the frames
+        // agree as any two certified frames of the cell do: |M_k A - I| <= g_k entrywise gives
+        // |M_1 - M_2| = |(G_1 - G_2) A^-1| <= (g_1 + g_2) * 3 max |A^-1| <= 3.3 (g_1 + g_2) max(r_1, r_2) (r_k: M_k's
+        // largest row sum, within 3 g_k of A^-1's), with g_k and r_k read back from tau0 and tau1.
+        if (std::isfinite(f.tau0) != std::isfinite(b.tau0)) {
+            ++mismatches;
+            continue;
+        }
+        if (!std::isfinite(f.tau0)) continue;
+        const double u = gd::k_eps;
+        const double g1 = f.tau0 / 4.25 / (1 + 1e-6) - u, g2 = b.tau0 / 4.25 / (1 + 1e-6) - u;
+        const double r = std::max(f.tau1, b.tau1) / (16.5 * u * (1 + 1e-6));
+        for (std::size_t i = 0; i < 3; ++i)
+            for (std::size_t k = 0; k < 3; ++k)
+                mismatches += std::fabs(f.m[i][k] - b.m[i][k]) <= 3.3 * (g1 + g2) * r ? 0 : 1;
+#else
+        bool same = same_double(f.tau0, b.tau0) && same_double(f.tau1, b.tau1);
+        for (std::size_t i = 0; i < 3; ++i)
+            for (std::size_t k = 0; k < 3; ++k) same = same && same_double(f.m[i][k], b.m[i][k]);
+        mismatches += same ? 0 : 1;
+#endif
+    }
+    CHECK(mismatches == 0);
+    MESSAGE(framed << " cells with a frame, " << unframed << " without");
+    CHECK(framed > 30);  // both kinds occur
+    CHECK(unframed > 60);
 }

@@ -16,6 +16,7 @@
 #include <cstddef>
 #include <string>
 #include <utility>
+#include <vector>
 
 namespace {
 
@@ -36,9 +37,9 @@ struct sweep_counts {
 };
 
 // Queries from a point of facet i (opposite vertex i) stepped ulp by ulp in coordinate k, from 300 ulps on one side
-// to 300 on the other: each acceptance is checked against the exact orientations.
-void sweep_facet(const gdc::cell_complex& cx, int i, std::size_t k, const double* w3, sweep_counts& n) {
-    const gdc::cell_frame f = gdc::make_frame(cx, cx.cells[0]);
+// to 300 on the other, located by frame f of cx's cell: each acceptance is checked against the exact orientations.
+void sweep_facet(const gdc::cell_complex& cx, const gdc::cell_frame& f, int i, std::size_t k, const double* w3,
+                 sweep_counts& n) {
     REQUIRE(std::isfinite(f.tau0));
     P3c base{{0, 0, 0}};
     std::size_t j = 0;
@@ -80,17 +81,22 @@ TEST_CASE("cell frames (contracted): ulp sweeps across facets, accepted only str
         for (auto& v : p)
             for (double& c : v) c = offset + scale * rng.uniform01();
         const auto cx = loco_test::frame_tetra(p[0], p[1], p[2], p[3]);
-        if (!std::isfinite(gdc::make_frame(cx, cx.cells[0]).tau0)) continue;  // slivers have no frame
+        const gdc::cell_frame reference = gdc::make_frame(cx, cx.cells[0]);
+        if (!std::isfinite(reference.tau0)) continue;  // slivers have no frame
         ++tetras;
-        for (int i = 0; i < 4; ++i) {
-            double w[3], s = 0;
-            for (double& x : w) s += (x = 0.1 + rng.uniform01());
-            for (double& x : w) x /= s;
-            sweep_facet(cx, i, rng.below(3), w, n);
-        }
+        // the reference frame and the block kernel's (vectorized here too, and contracted its own way)
+        const std::vector<gdc::cell_frame> block = gdc::make_frames(cx);
+        REQUIRE(block.size() == 1);
+        for (const gdc::cell_frame* f : {&reference, &block[0]})
+            for (int i = 0; i < 4; ++i) {
+                double w[3], s = 0;
+                for (double& x : w) s += (x = 0.1 + rng.uniform01());
+                for (double& x : w) x /= s;
+                sweep_facet(cx, *f, i, rng.below(3), w, n);
+            }
     }
     MESSAGE("accepted " << n.accepted << ", of them " << n.fused_differs << " with l1 other than separately rounded");
-    CHECK(n.accepted > 1000);  // the side of the sweep inside the cell, beyond tau (a few ulps) from the facet
+    CHECK(n.accepted > 2000);  // the side of the sweep inside the cell, beyond tau (a few ulps) from the facet
 #if defined(LOCO_TEST_EXPECT_FMA)
     CHECK(n.fused_differs > 0);  // contraction really happened inside locate_in_frame
 #else

@@ -823,33 +823,33 @@ TEST_CASE("triangulation: pinned cells and locations for fixed seeded inputs") {
     seeded.seed = 12345;
     const triangulation<float>::options float_opts;
     all.push_back({"cube 100", pinned_hash<double>(random_cube(100, 7), opts{}, 1),
-                   {0x64e89f5f1ff0e9b4ull, 0x9df7767f91d0fe16ull}, false});
+                   {0x64e89f5f1ff0e9b4ull, 0xd0d1736f0105fc31ull}, false});
     all.push_back({"cube 1000", pinned_hash<double>(random_cube(1000, 8), opts{}, 2),
-                   {0xdfcf5ab6eced7444ull, 0x81b0af0a45988180ull}, false});
+                   {0xdfcf5ab6eced7444ull, 0x01b5748e65b67853ull}, false});
     all.push_back({"cube 5000", pinned_hash<double>(random_cube(5000, 9), opts{}, 3),
-                   {0xcc3e63bc869ce909ull, 0x4817a02806ce19d6ull}, false});
+                   {0xcc3e63bc869ce909ull, 0x63f2e0ea11e9fc95ull}, false});
     all.push_back({"cube 5000 seed", pinned_hash<double>(random_cube(5000, 9), seeded, 3),
-                   {0xe58ded7202d30f4dull, 0xa0096a45b077d906ull}, false});
+                   {0xe58ded7202d30f4dull, 0x7c2600f7cc954fc5ull}, false});
     all.push_back({"cube 3000 float", pinned_hash<float>(random_cube(3000, 10), float_opts, 4),
-                   {0x0d3c4a2172318a6bull, 0xabbe0339c8678ffdull}, false});
+                   {0x0d3c4a2172318a6bull, 0xf368d917654df2efull}, false});
     all.push_back({"cube 600 input order", pinned_hash<double>(random_cube(600, 11), input_order, 5),
-                   {0x86a224a3e235f2cfull, 0xf599e0bc883d2eb0ull}, false});
+                   {0x86a224a3e235f2cfull, 0x396895d88704632bull}, false});
     all.push_back({"grid 5", pinned_hash<double>(grid(5), opts{}, 6),
-                   {0x22292dfd1c0fc108ull, 0xdc39009b29c67c2dull}, false});
+                   {0x22292dfd1c0fc108ull, 0xfa69f5519adda8ceull}, false});
     all.push_back({"grid 12", pinned_hash<double>(grid(12), opts{}, 7),
-                   {0x0f3a35559dac3064ull, 0xf9e7268f0a42725eull}, false});
+                   {0x0f3a35559dac3064ull, 0xf49a7bf0d8ab16e6ull}, false});
     all.push_back({"library", pinned_hash<double>(library_shaped(0.0, 5), opts{}, 8),
-                   {0x35ace72d21cb8aa4ull, 0x4357582bf9cfad3eull}, false});
+                   {0x35ace72d21cb8aa4ull, 0x2b111e2671ca4756ull}, false});
     all.push_back({"library noisy", pinned_hash<double>(noisy(library_shaped(0.0, 5), 0.01, 5), opts{}, 9),
-                   {0x7f2ff22f9ad541d3ull, 0xcfe479cc08b1389eull}, false});
+                   {0x7f2ff22f9ad541d3ull, 0x189eb94144e7d8bfull}, false});
     all.push_back({"cube 2000 duplicates", pinned_hash<double>(with_duplicates(random_cube(2000, 12), 13), opts{}, 10),
-                   {0x6c72359497f101a2ull, 0xf6780949ea9fb641ull}, false});
+                   {0x6c72359497f101a2ull, 0x4695a708f083a993ull}, false});
     all.push_back({"plane 500", pinned_hash<double>(plane(500, false, 14), opts{}, 11),
-                   {0x5dac414dc2f13d0bull, 0xfb615eae7a6a0241ull}, false});
+                   {0x5dac414dc2f13d0bull, 0xb3b2aa6bb038b62cull}, false});
     all.push_back({"tilted plane 3000", pinned_hash<double>(plane(3000, true, 15), opts{}, 12),
-                   {0x295529fccb09aa7cull, 0x8938a03bc8c2c919ull}, true});
+                   {0x295529fccb09aa7cull, 0xbc37ba98bf24c8b1ull}, true});
     all.push_back({"line 300", pinned_hash<double>(line(300, 16), opts{}, 13),
-                   {0xac486c82d6736eacull, 0xd5a534434f3a33e4ull}, false});
+                   {0xac486c82d6736eacull, 0x842e692c576d303cull}, false});
     if (k_may_fuse)
         MESSAGE("FMA target: walk answers (query cells, steps) and the tilted plane's cells are not pinned here");
     for (const auto& p : all) {

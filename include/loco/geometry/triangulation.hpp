@@ -22,7 +22,7 @@
 //
 // Locate (per frame: noexcept, no allocation, deterministic): a visibility walk (detail/walk.hpp) from `hint` (the
 // cell of the previous location, or -1 for "none": then a start cell is taken from a uniform jump grid built with the
-// triangulation, detail/jump_grid.hpp, whose buckets hold the cell of their centre; a hint cell that a query is
+// triangulation, detail/jump_grid.hpp, whose buckets hold a cell near their centre; a hint cell that a query is
 // outside of and more than about one cell away from is replaced by the grid's cell too), with exact signs where the
 // floating-point filters cannot decide. A step cap (options::max_walk_steps) falls back to a brute-force scan of all
 // cells, which still returns the right answer. In 3D a hinted query is first tried against the hint cell's
@@ -339,9 +339,7 @@ private:
                                                    : static_cast<int>(std::min<std::size_t>(
                                                          4 * m_cx.cells.size() + 64,
                                                          static_cast<std::size_t>(std::numeric_limits<int>::max())));
-        m_grid.build<D>(m_cx.pts, m_options.seed, [this](const double* q, int c, splitmix64& rng) noexcept {
-            return detail::walk_near<D>(m_cx, q, c, rng, m_max_steps);
-        });
+        m_grid.build<D>(m_cx);
         if constexpr (D == 3)
             if (m_options.cell_frames) m_frames = detail::make_frames(m_cx);
         return {};

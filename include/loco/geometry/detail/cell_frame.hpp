@@ -26,6 +26,7 @@
 #include <loco/geometry/location.hpp>
 #include <loco/geometry/predicates.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <limits>
@@ -101,12 +102,75 @@ inline cell_frame make_frame(const cell_complex& cx, const cell& C) noexcept {
     return f;
 }
 
+// Frames are built this many cells at a time by make_frame_block.
+constexpr std::size_t k_frame_block = 64;
+
+// The frames of cells [first, first + n) (n <= k_frame_block) into out: make_frame's arithmetic, operation for
+// operation, on structure-of-arrays blocks and with selects in place of its early returns, so that the compiler can
+// vectorize the loop (the quiet comparisons std::isgreater and std::islessequal cannot trap, so they need no branch). make_frame is the reference; test_cell_frames holds the two equal bit for bit.
+inline void make_frame_block(const cell_complex& cx, std::size_t first, std::size_t n, cell_frame* out) noexcept {
+    constexpr double u = k_eps, inf = std::numeric_limits<double>::infinity();
+    double e[9][k_frame_block];  // edges a, b, c = p1, p2, p3 - p0, by coordinate
+    for (std::size_t i = 0; i < n; ++i) {
+        const cell& C = cx.cells[first + i];
+        const double *p0 = cx.P(C.v[0]), *p1 = cx.P(C.v[1]), *p2 = cx.P(C.v[2]), *p3 = cx.P(C.v[3]);
+        for (std::size_t k = 0; k < 3; ++k) {
+            e[k][i] = p1[k] - p0[k];
+            e[3 + k][i] = p2[k] - p0[k];
+            e[6 + k][i] = p3[k] - p0[k];
+        }
+    }
+    double m[9][k_frame_block], t0[k_frame_block], t1[k_frame_block];
+    for (std::size_t i = 0; i < n; ++i) {
+        const double ax = e[0][i], ay = e[1][i], az = e[2][i];
+        const double bx = e[3][i], by = e[4][i], bz = e[5][i];
+        const double cx_ = e[6][i], cy = e[7][i], cz = e[8][i];
+        const double bc0 = by * cz - bz * cy, bc1 = bz * cx_ - bx * cz, bc2 = bx * cy - by * cx_;
+        const double ca0 = cy * az - cz * ay, ca1 = cz * ax - cx_ * az, ca2 = cx_ * ay - cy * ax;
+        const double ab0 = ay * bz - az * by, ab1 = az * bx - ax * bz, ab2 = ax * by - ay * bx;
+        const double det = (ax * bc0 + ay * bc1) + az * bc2;
+        const bool has_inverse = std::isgreater(std::fabs(det), 0.0) & std::isfinite(det);
+        const double inv = 1.0 / det;
+        const double m00 = bc0 * inv, m01 = bc1 * inv, m02 = bc2 * inv;
+        const double m10 = ca0 * inv, m11 = ca1 * inv, m12 = ca2 * inv;
+        const double m20 = ab0 * inv, m21 = ab1 * inv, m22 = ab2 * inv;
+        const double r = max_of(max_of(std::fabs(m00) + std::fabs(m01) + std::fabs(m02),
+                                       std::fabs(m10) + std::fabs(m11) + std::fabs(m12)),
+                                std::fabs(m20) + std::fabs(m21) + std::fabs(m22));
+        const double row0[3] = {m00, m01, m02}, row1[3] = {m10, m11, m12}, row2[3] = {m20, m21, m22};
+        double g = max_of(max_of(frame_residual(row0, ax, ay, az, 1), frame_residual(row0, bx, by, bz, 0)),
+                          frame_residual(row0, cx_, cy, cz, 0));
+        g = max_of(g, max_of(max_of(frame_residual(row1, ax, ay, az, 0), frame_residual(row1, bx, by, bz, 1)),
+                             frame_residual(row1, cx_, cy, cz, 0)));
+        g = max_of(g, max_of(max_of(frame_residual(row2, ax, ay, az, 0), frame_residual(row2, bx, by, bz, 0)),
+                             frame_residual(row2, cx_, cy, cz, 1)));
+        const bool finite = std::isfinite(g) & std::isfinite(r);
+        const double gs = g * (1 + 1e-6);
+        const double tau0 = 4.25 * (gs + u), tau1 = 16.5 * u * r * (1 + 1e-6);
+        const double extent = max_of(max_of(max_abs4(ax, ay, az, bx), max_abs4(by, bz, cx_, cy)), std::fabs(cz));
+        const bool framed = has_inverse & finite & std::islessequal(gs, 1.0 / 64) &
+                            std::islessequal(tau0 + tau1 * extent * (1 + 1e-6), k_frame_accuracy);
+        m[0][i] = has_inverse ? m00 : 0.0, m[1][i] = has_inverse ? m01 : 0.0, m[2][i] = has_inverse ? m02 : 0.0;
+        m[3][i] = has_inverse ? m10 : 0.0, m[4][i] = has_inverse ? m11 : 0.0, m[5][i] = has_inverse ? m12 : 0.0;
+        m[6][i] = has_inverse ? m20 : 0.0, m[7][i] = has_inverse ? m21 : 0.0, m[8][i] = has_inverse ? m22 : 0.0;
+        t0[i] = framed ? tau0 : inf;
+        t1[i] = framed ? tau1 : 0.0;
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+        cell_frame& f = out[i];
+        for (std::size_t k = 0; k < 9; ++k) f.m[k / 3][k % 3] = m[k][i];
+        f.tau0 = t0[i];
+        f.tau1 = t1[i];
+    }
+}
+
 // Frames of the finite cells [0, cx.finite) of a 3D triangulation, or none above k_frame_max_cells.
 inline std::vector<cell_frame> make_frames(const cell_complex& cx) {
     std::vector<cell_frame> frames;
     if (cx.finite > k_frame_max_cells) return frames;
-    frames.reserve(cx.finite);  // not resize: no zeroing of what is written next
-    for (std::size_t c = 0; c < cx.finite; ++c) frames.push_back(make_frame(cx, cx.cells[c]));
+    frames.resize(cx.finite);
+    for (std::size_t c = 0; c < cx.finite; c += k_frame_block)
+        make_frame_block(cx, c, std::min(k_frame_block, cx.finite - c), frames.data() + c);
     return frames;
 }
 

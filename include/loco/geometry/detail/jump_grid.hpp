@@ -4,14 +4,15 @@
 #ifndef LOCO_GEOMETRY_DETAIL_JUMP_GRID_HPP
 #define LOCO_GEOMETRY_DETAIL_JUMP_GRID_HPP
 
-#include <loco/core/rng.hpp>
 #include <loco/core/strict_fp.hpp>
+#include <loco/geometry/detail/cell_complex.hpp>
 
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 namespace loco::geometry::detail {
@@ -24,10 +25,13 @@ struct jump_grid {
     int far_n = 1;
     std::vector<int> cells;       // start cell of each bucket, x fastest
 
-    // Buckets over the vertices pts (subspace coordinates, D used); start(q, c, rng) returns a finite cell near
-    // point q, walking from cell c (the previous bucket's), with rng a SplitMix64 stream seeded from `seed`.
-    template <int D, class StartCell>
-    void build(const std::vector<std::array<double, 3>>& pts, std::uint64_t seed, StartCell&& start) {
+    // Buckets over the vertices of cx (subspace coordinates, D used) after a build: each bucket gets the finite cell
+    // whose centroid is nearest the bucket's centre among the cells whose centroids lie in it (the lowest index on
+    // a tie); a bucket with no centroid gets the cell of the nearest bucket that has one (breadth first over the
+    // buckets' axis neighbours, in index order). No predicate and no walk: O(cells + buckets), deterministic.
+    template <int D>
+    void build(const cell_complex& cx) {
+        const std::vector<std::array<double, 3>>& pts = cx.pts;
         const std::size_t nv = pts.size();
         double hi[3] = {0, 0, 0};
         for (int k = 0; k < D; ++k) {
@@ -41,39 +45,70 @@ struct jump_grid {
         g = std::max(1, std::min(g, D == 3 ? 64 : D == 2 ? 512 : 65536));
         far_n = g;
         for (int k = 0; k < D; ++k) far_inv[k] = hi[k] > lo[k] ? g / (hi[k] - lo[k]) : 0.0;
-        // Buckets: about one per vertex in 1D and 2D, one per 4 vertices in 3D (filling a bucket is a walk of a few
-        // cells: at one per vertex, 4 % of a 3D build of 1e3 points; a cold walk from a bucket cell 1.6 times as far
-        // away then costs about 1.4 times as much), at least 6 per axis in 3D, 8 in 2D (small sets: a cold query then
-        // starts within about a bucket of its cell; 6^3 rather than 8^3 buckets keeps small builds cheap).
+        // Buckets: about one per vertex in 1D and 2D, one per 4 vertices in 3D, at least 6 per axis in 3D, 8 in 2D
+        // (small sets: a cold query then starts within about a bucket of its cell).
         if (D == 3) g = std::max(1, std::min(64, static_cast<int>(std::floor(std::cbrt(per_vertex / 4)))));
         g = std::max(D == 1 ? 1 : D == 3 ? 6 : 8, g);
         n = g;
         std::size_t total = 1;
         for (int k = 0; k < D; ++k) total *= static_cast<std::size_t>(g);
-        cells.assign(total, 0);
         double w[3] = {0, 0, 0};
         for (int k = 0; k < D; ++k) {
             inv[k] = hi[k] > lo[k] ? g / (hi[k] - lo[k]) : 0.0;
             w[k] = inv[k] > 0 ? 1.0 / inv[k] : 0.0;
         }
-        splitmix64 rng(seed ^ 0x2545f4914f6cdd1dull);
+        cells.assign(total, -1);
+        std::vector<double> best(total, std::numeric_limits<double>::infinity());
         const std::size_t gs = static_cast<std::size_t>(g);
-        const std::size_t nz = D == 3 ? gs : 1, ny = D >= 2 ? gs : 1;
-        // The cell holding each bucket's centre, buckets in boustrophedon order (consecutive buckets are adjacent:
-        // each walk is short).
-        int c = 0;
-        for (std::size_t z = 0; z < nz; ++z)
-            for (std::size_t yy = 0; yy < ny; ++yy) {
-                const std::size_t y = (z & 1) ? ny - 1 - yy : yy;
-                for (std::size_t xx = 0; xx < gs; ++xx) {
-                    const std::size_t x = ((z * ny + yy) & 1) ? gs - 1 - xx : xx;
-                    const std::size_t ijk[3] = {x, y, z};
-                    double q[3] = {0, 0, 0};
-                    for (int k = 0; k < D; ++k) q[k] = lo[k] + (static_cast<double>(ijk[k]) + 0.5) * w[k];
-                    c = start(static_cast<const double*>(q), c, rng);
-                    cells[x + gs * (y + gs * z)] = c;
+        for (std::size_t c = 0; c < cx.finite; ++c) {
+            double q[3] = {0, 0, 0};
+            for (int i = 0; i <= D; ++i) {
+                const double* p = cx.P(cx.cells[c].v[i]);
+                for (int k = 0; k < D; ++k) q[k] += p[k];
+            }
+            std::size_t b = 0, mul = 1;
+            double d2 = 0;
+            for (int k = 0; k < D; ++k) {
+                q[k] *= 1.0 / (D + 1);
+                const std::size_t ik = bucket_of(q[k], k);
+                const double d = q[k] - (lo[k] + (static_cast<double>(ik) + 0.5) * w[k]);
+                d2 += d * d;
+                b += ik * mul;
+                mul *= gs;
+            }
+            if (d2 < best[b]) best[b] = d2, cells[b] = static_cast<int>(c);
+        }
+        struct bucket {
+            std::size_t b;
+            std::size_t ijk[3];
+        };
+        std::vector<bucket> queue;
+        queue.reserve(total);
+        for (std::size_t z = 0, b = 0; z < (D == 3 ? gs : 1); ++z)
+            for (std::size_t y = 0; y < (D >= 2 ? gs : 1); ++y)
+                for (std::size_t x = 0; x < gs; ++x, ++b)
+                    if (cells[b] >= 0) queue.push_back({b, {x, y, z}});
+        if (queue.empty()) {  // no finite cell (not after a successful build)
+            cells.assign(total, 0);
+            return;
+        }
+        for (std::size_t head = 0; head < queue.size(); ++head) {
+            const bucket e = queue[head];
+            std::size_t mul = 1;
+            for (int k = 0; k < D; ++k, mul *= gs) {
+                const std::size_t ik = e.ijk[k];
+                if (ik > 0 && cells[e.b - mul] < 0) {
+                    cells[e.b - mul] = cells[e.b];
+                    queue.push_back(e);
+                    queue.back().b -= mul, --queue.back().ijk[k];
+                }
+                if (ik + 1 < gs && cells[e.b + mul] < 0) {
+                    cells[e.b + mul] = cells[e.b];
+                    queue.push_back(e);
+                    queue.back().b += mul, ++queue.back().ijk[k];
                 }
             }
+        }
     }
 
     // Start cell of the bucket holding q (queries outside the box: the nearest bucket).
@@ -81,12 +116,16 @@ struct jump_grid {
     int cell_at(const double* q) const noexcept {
         std::size_t b = 0, mul = 1;
         for (int k = 0; k < D; ++k) {
-            double t = (q[k] - lo[k]) * inv[k];
-            int ik = t > 0 ? (t < n ? static_cast<int>(t) : n - 1) : 0;
-            b += static_cast<std::size_t>(ik) * mul;
+            b += bucket_of(q[k], k) * mul;
             mul *= static_cast<std::size_t>(n);
         }
         return cells[b];
+    }
+
+    // Bucket index of coordinate x on axis k, clamped to [0, n).
+    std::size_t bucket_of(double x, int k) const noexcept {
+        const double t = (x - lo[k]) * inv[k];
+        return static_cast<std::size_t>(t > 0 ? (t < n ? static_cast<int>(t) : n - 1) : 0);
     }
 };
 

@@ -88,34 +88,6 @@ inline int walk_exact(const cell_complex& cx, const double* q, int c, splitmix64
     }
 }
 
-// Start cell for a cold query near q (jump-grid construction): the visibility walk of locate with the semi-static
-// filter only (D = 3; undecided facets count as not crossed, so it may stop one cell short: a start cell need not
-// contain q), or the exact walk (D < 3). Returns a finite cell.
-template <int D>
-inline int walk_near(const cell_complex& cx, const double* q, int c, splitmix64& rng, int max_steps) noexcept {
-    if constexpr (D == 3) {
-        double o[4];
-        int prev = -1;
-        for (int steps = 0; steps <= max_steps; ++steps) {
-            const cell& C = cx.cells[idx(c)];
-            const double b = cx.orient_all3_semi(C, q, o);
-            int cand[4], nc = 0;
-            for (int i = 0; i < 4; ++i)
-                if (C.n[i] != prev && o[i] < -b) cand[nc++] = i;
-            if (nc == 0) return c;
-            const int next = C.n[cand[nc > 1 ? rng.below(static_cast<std::uint64_t>(nc)) : 0]];
-            if (static_cast<std::size_t>(next) >= cx.finite) return c;
-            prev = c;
-            c = next;
-        }
-        return c;
-    } else {
-        c = walk_exact<D>(cx, q, c, rng);
-        const int k = inf_pos<D>(cx.cells[idx(c)]);
-        return k >= 0 ? cx.cells[idx(c)].n[k] : c;
-    }
-}
-
 // Sets loc to cell c with barycentric weights o (the orientations of q against each facet, clamped at 0): status
 // inside with point q3 when the query lies on the affine hull, else clamped with the point the weights give.
 template <int D, class Scalar>
