@@ -823,27 +823,27 @@ TEST_CASE("triangulation: pinned cells and locations for fixed seeded inputs") {
     seeded.seed = 12345;
     const triangulation<float>::options float_opts;
     all.push_back({"cube 100", pinned_hash<double>(random_cube(100, 7), opts{}, 1),
-                   {0x64e89f5f1ff0e9b4ull, 0xd0d1736f0105fc31ull}, false});
+                   {0x64e89f5f1ff0e9b4ull, 0xe41bc29b98d1843aull}, false});
     all.push_back({"cube 1000", pinned_hash<double>(random_cube(1000, 8), opts{}, 2),
-                   {0xdfcf5ab6eced7444ull, 0x01b5748e65b67853ull}, false});
+                   {0xdfcf5ab6eced7444ull, 0x1e7c9edc9d765277ull}, false});
     all.push_back({"cube 5000", pinned_hash<double>(random_cube(5000, 9), opts{}, 3),
-                   {0xcc3e63bc869ce909ull, 0x63f2e0ea11e9fc95ull}, false});
+                   {0xcc3e63bc869ce909ull, 0x9812d98585d0f402ull}, false});
     all.push_back({"cube 5000 seed", pinned_hash<double>(random_cube(5000, 9), seeded, 3),
-                   {0xe58ded7202d30f4dull, 0x7c2600f7cc954fc5ull}, false});
+                   {0xe58ded7202d30f4dull, 0xb34550347f7bd3aaull}, false});
     all.push_back({"cube 3000 float", pinned_hash<float>(random_cube(3000, 10), float_opts, 4),
-                   {0x0d3c4a2172318a6bull, 0xf368d917654df2efull}, false});
+                   {0x0d3c4a2172318a6bull, 0x4cd49996fc717577ull}, false});
     all.push_back({"cube 600 input order", pinned_hash<double>(random_cube(600, 11), input_order, 5),
-                   {0x86a224a3e235f2cfull, 0x396895d88704632bull}, false});
+                   {0x86a224a3e235f2cfull, 0xe8377686adb8d5e7ull}, false});
     all.push_back({"grid 5", pinned_hash<double>(grid(5), opts{}, 6),
-                   {0x22292dfd1c0fc108ull, 0xfa69f5519adda8ceull}, false});
+                   {0x22292dfd1c0fc108ull, 0x3cefab95c6c2cf77ull}, false});
     all.push_back({"grid 12", pinned_hash<double>(grid(12), opts{}, 7),
-                   {0x0f3a35559dac3064ull, 0xf49a7bf0d8ab16e6ull}, false});
+                   {0x0f3a35559dac3064ull, 0x8b61d56f532dad3dull}, false});
     all.push_back({"library", pinned_hash<double>(library_shaped(0.0, 5), opts{}, 8),
-                   {0x35ace72d21cb8aa4ull, 0x2b111e2671ca4756ull}, false});
+                   {0x35ace72d21cb8aa4ull, 0xf994d405cea10b52ull}, false});
     all.push_back({"library noisy", pinned_hash<double>(noisy(library_shaped(0.0, 5), 0.01, 5), opts{}, 9),
-                   {0x7f2ff22f9ad541d3ull, 0x189eb94144e7d8bfull}, false});
+                   {0x7f2ff22f9ad541d3ull, 0xa8a82dfde3207db8ull}, false});
     all.push_back({"cube 2000 duplicates", pinned_hash<double>(with_duplicates(random_cube(2000, 12), 13), opts{}, 10),
-                   {0x6c72359497f101a2ull, 0x4695a708f083a993ull}, false});
+                   {0x6c72359497f101a2ull, 0x6b69566870dfc538ull}, false});
     all.push_back({"plane 500", pinned_hash<double>(plane(500, false, 14), opts{}, 11),
                    {0x5dac414dc2f13d0bull, 0xb3b2aa6bb038b62cull}, false});
     all.push_back({"tilted plane 3000", pinned_hash<double>(plane(3000, true, 15), opts{}, 12),

@@ -45,10 +45,9 @@ struct jump_grid {
         g = std::max(1, std::min(g, D == 3 ? 64 : D == 2 ? 512 : 65536));
         far_n = g;
         for (int k = 0; k < D; ++k) far_inv[k] = hi[k] > lo[k] ? g / (hi[k] - lo[k]) : 0.0;
-        // Buckets: about one per vertex in 1D and 2D, one per 4 vertices in 3D, at least 6 per axis in 3D, 8 in 2D
-        // (small sets: a cold query then starts within about a bucket of its cell).
-        if (D == 3) g = std::max(1, std::min(64, static_cast<int>(std::floor(std::cbrt(per_vertex / 4)))));
-        g = std::max(D == 1 ? 1 : D == 3 ? 6 : 8, g);
+        // Buckets: about one per vertex, at least 8 per axis in 2D and 3D (small sets: a cold query then starts within
+        // about a bucket of its cell).
+        g = std::max(D == 1 ? 1 : 8, g);
         n = g;
         std::size_t total = 1;
         for (int k = 0; k < D; ++k) total *= static_cast<std::size_t>(g);
