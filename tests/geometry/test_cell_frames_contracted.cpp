@@ -84,10 +84,14 @@ TEST_CASE("cell frames (contracted): ulp sweeps across facets, accepted only str
         const gdc::cell_frame reference = gdc::make_frame(cx, cx.cells[0]);
         if (!std::isfinite(reference.tau0)) continue;  // slivers have no frame
         ++tetras;
-        // the reference frame and the block kernel's (vectorized here too, and contracted its own way)
-        const std::vector<gdc::cell_frame> block = gdc::make_frames(cx);
-        REQUIRE(block.size() == 1);
-        for (const gdc::cell_frame* f : {&reference, &block[0]})
+        // the reference frame and the block kernel's, from the vectorized body of its loop (a block of copies of the
+        // cell; the loop's remainder computes the last) and contracted its own way
+        gdc::cell_complex copies = cx;
+        copies.cells.assign(gdc::k_frame_block + 1, cx.cells[0]);
+        copies.finite = copies.cells.size();
+        const std::vector<gdc::cell_frame> block = gdc::make_frames(copies);
+        REQUIRE(block.size() == copies.finite);
+        for (const gdc::cell_frame* f : {&reference, &block[0], &block.back()})
             for (int i = 0; i < 4; ++i) {
                 double w[3], s = 0;
                 for (double& x : w) s += (x = 0.1 + rng.uniform01());
@@ -96,7 +100,7 @@ TEST_CASE("cell frames (contracted): ulp sweeps across facets, accepted only str
             }
     }
     MESSAGE("accepted " << n.accepted << ", of them " << n.fused_differs << " with l1 other than separately rounded");
-    CHECK(n.accepted > 2000);  // the side of the sweep inside the cell, beyond tau (a few ulps) from the facet
+    CHECK(n.accepted > 3000);  // the side of the sweep inside the cell, beyond tau (a few ulps) from the facet
 #if defined(LOCO_TEST_EXPECT_FMA)
     CHECK(n.fused_differs > 0);  // contraction really happened inside locate_in_frame
 #else

@@ -107,7 +107,9 @@ constexpr std::size_t k_frame_block = 64;
 
 // The frames of cells [first, first + n) (n <= k_frame_block) into out: make_frame's arithmetic, operation for
 // operation, on structure-of-arrays blocks and with selects in place of its early returns, so that the compiler can
-// vectorize the loop (the quiet comparisons std::isgreater and std::islessequal cannot trap, so they need no branch). make_frame is the reference; test_cell_frames holds the two equal bit for bit.
+// vectorize the loop (the quiet comparisons std::isgreater and std::islessequal cannot trap, so they need no
+// branch). make_frame is the reference: test_cell_frames holds the two equal bit for bit without FMA, and within
+// the bound any two certified frames of a cell obey with it (the compiler may fuse other products in each loop).
 inline void make_frame_block(const cell_complex& cx, std::size_t first, std::size_t n, cell_frame* out) noexcept {
     constexpr double u = k_eps, inf = std::numeric_limits<double>::infinity();
     double e[9][k_frame_block];  // edges a, b, c = p1, p2, p3 - p0, by coordinate
@@ -129,7 +131,8 @@ inline void make_frame_block(const cell_complex& cx, std::size_t first, std::siz
         const double ca0 = cy * az - cz * ay, ca1 = cz * ax - cx_ * az, ca2 = cx_ * ay - cy * ax;
         const double ab0 = ay * bz - az * by, ab1 = az * bx - ax * bz, ab2 = ax * by - ay * bx;
         const double det = (ax * bc0 + ay * bc1) + az * bc2;
-        const bool has_inverse = std::isgreater(std::fabs(det), 0.0) & std::isfinite(det);
+        const bool nonzero = std::isgreater(std::fabs(det), 0.0), finite_det = std::isfinite(det);
+        const bool has_inverse = nonzero & finite_det;
         const double inv = 1.0 / det;
         const double m00 = bc0 * inv, m01 = bc1 * inv, m02 = bc2 * inv;
         const double m10 = ca0 * inv, m11 = ca1 * inv, m12 = ca2 * inv;
@@ -144,12 +147,13 @@ inline void make_frame_block(const cell_complex& cx, std::size_t first, std::siz
                              frame_residual(row1, cx_, cy, cz, 0)));
         g = max_of(g, max_of(max_of(frame_residual(row2, ax, ay, az, 0), frame_residual(row2, bx, by, bz, 0)),
                              frame_residual(row2, cx_, cy, cz, 1)));
-        const bool finite = std::isfinite(g) & std::isfinite(r);
+        const bool finite_g = std::isfinite(g), finite_r = std::isfinite(r);
         const double gs = g * (1 + 1e-6);
         const double tau0 = 4.25 * (gs + u), tau1 = 16.5 * u * r * (1 + 1e-6);
         const double extent = max_of(max_of(max_abs4(ax, ay, az, bx), max_abs4(by, bz, cx_, cy)), std::fabs(cz));
-        const bool framed = has_inverse & finite & std::islessequal(gs, 1.0 / 64) &
-                            std::islessequal(tau0 + tau1 * extent * (1 + 1e-6), k_frame_accuracy);
+        const bool small_g = std::islessequal(gs, 1.0 / 64);
+        const bool accurate = std::islessequal(tau0 + tau1 * extent * (1 + 1e-6), k_frame_accuracy);
+        const bool framed = has_inverse & finite_g & finite_r & small_g & accurate;
         m[0][i] = has_inverse ? m00 : 0.0, m[1][i] = has_inverse ? m01 : 0.0, m[2][i] = has_inverse ? m02 : 0.0;
         m[3][i] = has_inverse ? m10 : 0.0, m[4][i] = has_inverse ? m11 : 0.0, m[5][i] = has_inverse ? m12 : 0.0;
         m[6][i] = has_inverse ? m20 : 0.0, m[7][i] = has_inverse ? m21 : 0.0, m[8][i] = has_inverse ? m22 : 0.0;

@@ -11,7 +11,6 @@
 #include <array>
 #include <cmath>
 #include <cstddef>
-#include <cstdint>
 #include <limits>
 #include <vector>
 
@@ -75,7 +74,7 @@ struct jump_grid {
                 b += ik * mul;
                 mul *= gs;
             }
-            if (d2 < best[b]) best[b] = d2, cells[b] = static_cast<int>(c);
+            if (cells[b] < 0 || d2 < best[b]) best[b] = d2, cells[b] = static_cast<int>(c);  // d2 may be inf
         }
         struct bucket {
             std::size_t b;
@@ -87,7 +86,7 @@ struct jump_grid {
             for (std::size_t y = 0; y < (D >= 2 ? gs : 1); ++y)
                 for (std::size_t x = 0; x < gs; ++x, ++b)
                     if (cells[b] >= 0) queue.push_back({b, {x, y, z}});
-        if (queue.empty()) {  // no finite cell (not after a successful build)
+        if (queue.empty()) {  // no finite cell: not after a successful build
             cells.assign(total, 0);
             return;
         }

@@ -1,6 +1,5 @@
 // Visibility walks over a triangulation's cells (private to loco::geometry): the exact walk that locates each
-// point of a build, the filtered walk that fills the jump grid, and the walk of locate with its barycentric
-// weights.
+// point of a build, and the walk of locate with its barycentric weights.
 //
 // locate's walk: from the hint cell (or the jump grid's cell; a hint cell that the query is outside of and more
 // than about one cell away from is replaced by the grid's cell too). In 3D the four orientations of a cell are
