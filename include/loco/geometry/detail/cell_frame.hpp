@@ -54,6 +54,17 @@ inline double frame_residual(const double* row, double ex, double ey, double ez,
     return std::fabs(s) + 8 * k_eps * perm;
 }
 
+// g >= max |M A - I| over the nine entries (rows m0, m1, m2 of M; columns a, b, c of A), from frame_residual.
+inline double frame_residual_max(const double* m0, const double* m1, const double* m2, double ax, double ay, double az,
+                                 double bx, double by, double bz, double cx, double cy, double cz) noexcept {
+    double g = max_of(max_of(frame_residual(m0, ax, ay, az, 1), frame_residual(m0, bx, by, bz, 0)),
+                      frame_residual(m0, cx, cy, cz, 0));
+    g = max_of(g, max_of(max_of(frame_residual(m1, ax, ay, az, 0), frame_residual(m1, bx, by, bz, 1)),
+                         frame_residual(m1, cx, cy, cz, 0)));
+    return max_of(g, max_of(max_of(frame_residual(m2, ax, ay, az, 0), frame_residual(m2, bx, by, bz, 0)),
+                            frame_residual(m2, cx, cy, cz, 1)));
+}
+
 // The frame of finite cell C (D = 3); tau0 = +inf when the certificate would be too loose for k_frame_accuracy.
 // Written out rather than in loops over axes: g++ -O2 would keep the small arrays of such loops in memory.
 inline cell_frame make_frame(const cell_complex& cx, const cell& C) noexcept {
@@ -82,15 +93,7 @@ inline cell_frame make_frame(const cell_complex& cx, const cell& C) noexcept {
                                    std::fabs(f.m[1][0]) + std::fabs(f.m[1][1]) + std::fabs(f.m[1][2])),
                             std::fabs(f.m[2][0]) + std::fabs(f.m[2][1]) + std::fabs(f.m[2][2]));
     // g >= max |M A - I| (exact A), from the computed residual (frame_residual)
-    const double* m0 = f.m[0];
-    const double* m1 = f.m[1];
-    const double* m2 = f.m[2];
-    double g = max_of(max_of(frame_residual(m0, ax, ay, az, 1), frame_residual(m0, bx, by, bz, 0)),
-                      frame_residual(m0, cx_, cy, cz, 0));
-    g = max_of(g, max_of(max_of(frame_residual(m1, ax, ay, az, 0), frame_residual(m1, bx, by, bz, 1)),
-                         frame_residual(m1, cx_, cy, cz, 0)));
-    g = max_of(g, max_of(max_of(frame_residual(m2, ax, ay, az, 0), frame_residual(m2, bx, by, bz, 0)),
-                         frame_residual(m2, cx_, cy, cz, 1)));
+    double g = frame_residual_max(f.m[0], f.m[1], f.m[2], ax, ay, az, bx, by, bz, cx_, cy, cz);
     if (!std::isfinite(g) || !std::isfinite(r)) return f;  // max_of would drop a NaN: overflowed products, no frame
     g *= 1 + 1e-6;
     const double tau0 = 4.25 * (g + u), tau1 = 16.5 * u * r * (1 + 1e-6);
@@ -141,12 +144,7 @@ inline void make_frame_block(const cell_complex& cx, std::size_t first, std::siz
                                        std::fabs(m10) + std::fabs(m11) + std::fabs(m12)),
                                 std::fabs(m20) + std::fabs(m21) + std::fabs(m22));
         const double row0[3] = {m00, m01, m02}, row1[3] = {m10, m11, m12}, row2[3] = {m20, m21, m22};
-        double g = max_of(max_of(frame_residual(row0, ax, ay, az, 1), frame_residual(row0, bx, by, bz, 0)),
-                          frame_residual(row0, cx_, cy, cz, 0));
-        g = max_of(g, max_of(max_of(frame_residual(row1, ax, ay, az, 0), frame_residual(row1, bx, by, bz, 1)),
-                             frame_residual(row1, cx_, cy, cz, 0)));
-        g = max_of(g, max_of(max_of(frame_residual(row2, ax, ay, az, 0), frame_residual(row2, bx, by, bz, 0)),
-                             frame_residual(row2, cx_, cy, cz, 1)));
+        const double g = frame_residual_max(row0, row1, row2, ax, ay, az, bx, by, bz, cx_, cy, cz);
         const bool finite_g = std::isfinite(g), finite_r = std::isfinite(r);
         const double gs = g * (1 + 1e-6);
         const double tau0 = 4.25 * (gs + u), tau1 = 16.5 * u * r * (1 + 1e-6);
