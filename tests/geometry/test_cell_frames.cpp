@@ -389,7 +389,7 @@ TEST_CASE("cell frames: the block kernel (make_frames) agrees with make_frame (b
         // |M_1 - M_2| = |(G_1 - G_2) A^-1| <= (g_1 + g_2) * 3 max |A^-1| <= 3.3 (g_1 + g_2) max(r_1, r_2) (r_k: M_k's
         // largest row sum, within 3 g_k of A^-1's), with g_k and r_k read back from tau0 and tau1.
         // Which cells near the thresholds (g <= 1/64, tau <= k_frame_accuracy) get a frame is then a rounding choice
-        // of each loop: counted, and bounded below (7 of 4 262 framed random tetrahedra at -O2 -mfma).
+        // of each loop: counted, and bounded below (rare: a cell must sit within rounding of a threshold).
         if (std::isfinite(f.tau0) != std::isfinite(b.tau0)) {
             ++threshold_flips;
             continue;
